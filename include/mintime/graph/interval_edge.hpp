@@ -1,0 +1,146 @@
+#pragma once
+// mintime/graph/interval_edge.hpp — the shooting edge over (s_k, u_k, ΔT_k, s_{k+1}).
+//
+//   IntervalEdge<Rocket> edge(&s[k], &u[k], &dT[k], &s[k + 1], /*first_row=*/3 * k, checks, bounded);
+//   edge.declare(jacobian_builder, hessian_builder);     // once, at set-up
+//   edge.evaluate(plant, Integrator::RK4, 50, DerivativeOrder::Second, Derivatives::Exact);
+//   edge.constraints(g);  edge.jacobian(jac_values);  edge.add_hessian(lambda, hess_values);
+//
+// Rows, in order: continuity s_{k+1} - Φ(s_k, u_k, ΔT_k) = 0 (nx rows), then for every
+// interior check point the bounded state components x_i(t_k + l·ΔT_k/(checks+1)) within
+// their bounds (the paper's Remark 1). The Jacobian block w.r.t. z = [s_k, u_k, ΔT_k] and the
+// Hessian block over z are fixed-size; fixed components of a vertex are simply skipped.
+
+#include <vector>
+
+#include "../derivatives/interval_derivatives.hpp"
+#include "sparsity.hpp"
+#include "vertex.hpp"
+
+namespace mintime {
+
+template <class Plant>
+class IntervalEdge {
+ public:
+  static constexpr int nx = Plant::nx;
+  static constexpr int nu = Plant::nu;
+  static constexpr int nz = nx + nu + 1;
+  using Eval = IntervalEvaluation<Plant>;
+  using Z = typename Eval::Z;
+
+  IntervalEdge(const Vertex<nx>* from, const Vertex<nu>* control, const Vertex<1>* length, const Vertex<nx>* to,
+               int first_row, int interior_checks, const std::vector<int>& checked_components)
+      : from_(from), control_(control), length_(length), to_(to), first_row_(first_row),
+        checked_(&checked_components), eval_(interior_checks) {}
+
+  /// Number of constraint rows this edge owns.
+  int rows() const { return nx + eval_.interior_checks() * static_cast<int>(checked_->size()); }
+  int first_row() const { return first_row_; }
+  const Eval& evaluation() const { return eval_; }
+
+  /// Decision-vector index of local z component j, or -1 if that component is fixed.
+  int column(int j) const {
+    if (j < nx) return from_->index[static_cast<std::size_t>(j)];
+    if (j < nx + nu) return control_->index[static_cast<std::size_t>(j - nx)];
+    return length_->index[0];
+  }
+
+  Z z() const {
+    Z z;
+    z << from_->value, control_->value, length_->value;
+    return z;
+  }
+
+  /// Records every structural non-zero of this edge and keeps the slots.
+  void declare(SparsityBuilder& jacobian, SparsityBuilder& hessian) {
+    jac_z_.assign(static_cast<std::size_t>(rows()), {});
+    for (int r = 0; r < rows(); ++r)
+      for (int j = 0; j < nz; ++j)
+        jac_z_[static_cast<std::size_t>(r)][static_cast<std::size_t>(j)] =
+            column(j) >= 0 ? jacobian.add(first_row_ + r, column(j)) : -1;
+    for (int i = 0; i < nx; ++i)
+      jac_next_[static_cast<std::size_t>(i)] =
+          to_->is_free(i) ? jacobian.add(first_row_ + i, to_->index[static_cast<std::size_t>(i)]) : -1;
+    for (int a = 0; a < nz; ++a)
+      for (int b = 0; b <= a; ++b) {
+        const int ca = column(a), cb = column(b);
+        hess_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] =
+            (ca >= 0 && cb >= 0) ? hessian.add(std::max(ca, cb), std::min(ca, cb)) : -1;
+      }
+  }
+
+  /// Integrates the interval at the current vertex values; false on NaN/Inf.
+  bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
+    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_);
+  }
+
+  /// Writes this edge's constraint values into g (global row indexing).
+  void constraints(double* g) const {
+    for (int i = 0; i < nx; ++i) g[first_row_ + i] = to_->value[i] - eval_.end.x[i];
+    int r = first_row_ + nx;
+    for (const auto& point : eval_.checks)
+      for (int c : *checked_) g[r++] = point.x[c];
+  }
+
+  /// Bounds of this edge's rows: continuity rows are equalities, check rows the state bounds.
+  template <class State>
+  void constraint_bounds(const State& state_lower, const State& state_upper, double* lo, double* hi) const {
+    for (int i = 0; i < nx; ++i) lo[first_row_ + i] = hi[first_row_ + i] = 0.0;
+    int r = first_row_ + nx;
+    for (int p = 0; p < eval_.interior_checks(); ++p)
+      for (int c : *checked_) {
+        lo[r] = state_lower[c];
+        hi[r] = state_upper[c];
+        ++r;
+      }
+  }
+
+  /// Writes this edge's Jacobian values into their slots.
+  void jacobian(double* values) const {
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < nz; ++j) {
+        const int slot = jac_z_[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        if (slot >= 0) values[slot] = -eval_.end.jac(i, j);
+      }
+      if (jac_next_[static_cast<std::size_t>(i)] >= 0) values[jac_next_[static_cast<std::size_t>(i)]] = 1.0;
+    }
+    int r = nx;
+    for (const auto& point : eval_.checks)
+      for (int c : *checked_) {
+        for (int j = 0; j < nz; ++j) {
+          const int slot = jac_z_[static_cast<std::size_t>(r)][static_cast<std::size_t>(j)];
+          if (slot >= 0) values[slot] = point.jac(c, j);
+        }
+        ++r;
+      }
+  }
+
+  /// Adds Σ_r lambda_r ∇²g_r over this edge's rows into the lower-triangle Hessian slots.
+  void add_hessian(const double* lambda, double* values) const {
+    typename Eval::Hessian h;
+    h.setZero();
+    for (int i = 0; i < nx; ++i) h.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
+    int r = first_row_ + nx;
+    for (const auto& point : eval_.checks)
+      for (int c : *checked_) h.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+    for (int a = 0; a < nz; ++a)
+      for (int b = 0; b <= a; ++b) {
+        const int slot = hess_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+        if (slot >= 0) values[slot] += h(a, b);
+      }
+  }
+
+ private:
+  const Vertex<nx>* from_;
+  const Vertex<nu>* control_;
+  const Vertex<1>* length_;
+  const Vertex<nx>* to_;
+  int first_row_;
+  const std::vector<int>* checked_;  ///< state components with a finite bound (owned by the NLP)
+  Eval eval_;
+  std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
+  std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
+  std::array<std::array<int, nz>, nz> hess_{};  ///< lower-triangle slots over z (-1: fixed)
+};
+
+}  // namespace mintime

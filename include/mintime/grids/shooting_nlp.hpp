@@ -1,0 +1,272 @@
+#pragma once
+// mintime/grids/shooting_nlp.hpp — problem (6) of the paper as a hypergraph NLP.
+//
+//   mintime::ShootingNlp<Rocket> nlp(problem, mintime::Derivatives::Exact);
+//   std::vector<double> x(nlp.variables());
+//   nlp.initial_guess(x.data());          // the paper's guess: linear states, zero controls
+//   nlp.set_point(x.data());
+//   std::vector<double> g(nlp.constraints());
+//   nlp.constraints(g.data());
+//
+// Vertices: shooting nodes s_0..s_K, controls u_0..u_{K-1}, interval lengths (one per
+// interval on the dynamic grid, one shared on the uniform grid). Edges: one IntervalEdge per
+// interval (continuity + interior state checks) and TimeCostEdges for the objective. Bounds
+// on nodes, controls and lengths are variable bounds. The sparsity patterns of the
+// constraint Jacobian and of the lower triangle of the Lagrangian Hessian are built once in
+// the constructor.
+//
+// Evaluation caching: set_point() marks a new point; the first request for values or
+// derivatives integrates every interval once at the highest order that will be needed at
+// that point (with exact Hessians a Jacobian request already computes second derivatives),
+// and later requests at the same point reuse it.
+//
+// Common mistake: the problem must be valid (mintime::validate) before construction; the
+// solvers do that for you.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "../graph/interval_edge.hpp"
+#include "../graph/time_cost_edge.hpp"
+#include "../problem.hpp"
+
+namespace mintime {
+
+template <class Plant>
+class ShootingNlp {
+ public:
+  static constexpr int nx = Plant::nx;
+  static constexpr int nu = Plant::nu;
+  using State = StateOf<Plant>;
+  using Control = ControlOf<Plant>;
+
+  ShootingNlp(const Problem<Plant>& problem, Derivatives mode) : problem_(problem), mode_(mode) { build(); }
+  ShootingNlp(const ShootingNlp&) = delete;  // edges point into this object's vertices
+  ShootingNlp& operator=(const ShootingNlp&) = delete;
+
+  const Problem<Plant>& problem() const { return problem_; }
+  Derivatives derivatives() const { return mode_; }
+  int variables() const { return variables_; }
+  int constraints() const { return constraints_; }
+  int intervals() const { return problem_.intervals; }
+  const SparsityPattern& jacobian_pattern() const { return jacobian_.pattern(); }
+  const SparsityPattern& hessian_pattern() const { return hessian_.pattern(); }
+
+  // ---- bounds and starting points -------------------------------------------------------
+
+  void variable_bounds(double* lo, double* hi) const {
+    for (int k = 1; k <= problem_.intervals; ++k) write_bounds(states_[idx(k)], problem_.state_lower, problem_.state_upper, lo, hi);
+    for (const auto& u : controls_) write_bounds(u, problem_.control_lower, problem_.control_upper, lo, hi);
+    const Eigen::Matrix<double, 1, 1> dlo(problem_.interval_min), dhi(problem_.interval_max);
+    for (const auto& d : lengths_) write_bounds(d, dlo, dhi, lo, hi);
+  }
+
+  void constraint_bounds(double* lo, double* hi) const {
+    for (const auto& e : edges_) e.constraint_bounds(problem_.state_lower, problem_.state_upper, lo, hi);
+  }
+
+  /// The paper's initial guess: nodes linearly interpolated from start to target (free target
+  /// components stay at their start value), zero controls (clipped into their bounds),
+  /// every interval time_guess / intervals (clipped into the interval bounds).
+  void initial_guess(double* x) const {
+    const int K = problem_.intervals;
+    std::vector<State> s(idx(K + 1));
+    std::vector<Control> u(idx(K));
+    std::vector<double> dt(idx(K), problem_.time_guess / K);
+    State target = problem_.target;
+    for (int i = 0; i < nx; ++i)
+      if (problem_.target_free[idx(i)]) target[i] = problem_.start[i];
+    for (int k = 0; k <= K; ++k) s[idx(k)] = problem_.start + (target - problem_.start) * (double(k) / K);
+    for (auto& c : u) c = Control::Zero().cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+    for (auto& d : dt) d = std::clamp(d, problem_.interval_min, problem_.interval_max);
+    from_trajectory(s, u, dt, x);
+  }
+
+  /// Writes a decision vector from trajectories with this NLP's number of intervals.
+  /// Fixed components (start, fixed target components) keep the problem's values; on the
+  /// uniform grid the shared length is the mean of dt.
+  void from_trajectory(const std::vector<State>& s, const std::vector<Control>& u, const std::vector<double>& dt,
+                       double* x) const {
+    const int K = problem_.intervals;
+    for (int k = 1; k <= K; ++k) states_[idx(k)].write_from(s[idx(k)], x);
+    for (int k = 0; k < K; ++k) controls_[idx(k)].write_from(u[idx(k)], x);
+    if (problem_.grid == Grid::Dynamic) {
+      for (int k = 0; k < K; ++k) lengths_[idx(k)].write_from(Eigen::Matrix<double, 1, 1>(dt[idx(k)]), x);
+    } else {
+      double mean = 0.0;
+      for (double d : dt) mean += d;
+      lengths_[0].write_from(Eigen::Matrix<double, 1, 1>(mean / K), x);
+    }
+  }
+
+  /// Reads trajectories (nodes incl. fixed components, controls, per-interval lengths) from x.
+  void to_trajectory(const double* x, std::vector<State>& s, std::vector<Control>& u, std::vector<double>& dt) const {
+    const int K = problem_.intervals;
+    s.resize(idx(K + 1));
+    u.resize(idx(K));
+    dt.resize(idx(K));
+    for (int k = 0; k <= K; ++k) s[idx(k)] = states_[idx(k)].read_copy(x);
+    for (int k = 0; k < K; ++k) u[idx(k)] = controls_[idx(k)].read_copy(x);
+    for (int k = 0; k < K; ++k) dt[idx(k)] = length_of(k).read_copy(x)[0];
+  }
+
+  // ---- evaluation ---------------------------------------------------------------------------
+
+  /// Takes x as the current point. Cheap: copies the free components into the vertices.
+  void set_point(const double* x) {
+    for (auto& v : states_) v.read(x);
+    for (auto& v : controls_) v.read(x);
+    for (auto& v : lengths_) v.read(x);
+    computed_ = -1;
+  }
+
+  double objective() const {
+    double f = 0.0;
+    for (const auto& c : costs_) f += c.value();
+    return f;
+  }
+
+  void objective_gradient(double* grad) const {
+    std::fill(grad, grad + variables_, 0.0);
+    for (const auto& c : costs_) c.add_gradient(grad);
+  }
+
+  /// Constraint values at the current point; false if the plant produced NaN/Inf.
+  bool constraints(double* g) {
+    if (!ensure(DerivativeOrder::Values)) return false;
+    for (const auto& e : edges_) e.constraints(g);
+    return true;
+  }
+
+  /// Jacobian values in jacobian_pattern() order; false on NaN/Inf.
+  bool jacobian(double* values) {
+    if (!ensure(DerivativeOrder::First)) return false;
+    for (const auto& e : edges_) e.jacobian(values);
+    return true;
+  }
+
+  /// Lower-triangle Lagrangian Hessian σ∇²f + Σ λ_r ∇²g_r in hessian_pattern() order. The
+  /// objective is linear in the lengths, so σ does not contribute. False on NaN/Inf.
+  bool hessian(double /*objective_factor*/, const double* lambda, double* values) {
+    if (!ensure(DerivativeOrder::Second)) return false;
+    std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
+    for (const auto& e : edges_) e.add_hessian(lambda, values);
+    return true;
+  }
+
+  /// Largest violation of any constraint or variable bound at x, in the problem's units.
+  double max_violation(const double* x) {
+    set_point(x);
+    std::vector<double> g(idx(constraints_)), glo(idx(constraints_)), ghi(idx(constraints_));
+    std::vector<double> xlo(idx(variables_)), xhi(idx(variables_));
+    if (!constraints(g.data())) return std::numeric_limits<double>::infinity();
+    constraint_bounds(glo.data(), ghi.data());
+    variable_bounds(xlo.data(), xhi.data());
+    double worst = 0.0;
+    for (int r = 0; r < constraints_; ++r) worst = std::max({worst, glo[idx(r)] - g[idx(r)], g[idx(r)] - ghi[idx(r)]});
+    for (int i = 0; i < variables_; ++i) worst = std::max({worst, xlo[idx(i)] - x[i], x[i] - xhi[idx(i)]});
+    return worst;
+  }
+
+ private:
+  template <int Dim>
+  struct Block : Vertex<Dim> {
+    template <class V>
+    void write_from(const V& v, double* x) const {
+      Block copy = *this;
+      copy.value = v;
+      copy.write(x);
+    }
+    Eigen::Matrix<double, Dim, 1> read_copy(const double* x) const {
+      Block copy = *this;
+      copy.read(x);
+      return copy.value;
+    }
+  };
+
+  static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+  const Block<1>& length_of(int k) const { return lengths_[problem_.grid == Grid::Dynamic ? idx(k) : 0]; }
+
+  template <int Dim, class B>
+  static void write_bounds(const Block<Dim>& v, const B& lower, const B& upper, double* lo, double* hi) {
+    for (int i = 0; i < Dim; ++i)
+      if (v.is_free(i)) {
+        lo[v.index[idx(i)]] = lower[i];
+        hi[v.index[idx(i)]] = upper[i];
+      }
+  }
+
+  void build() {
+    const int K = problem_.intervals;
+    states_.resize(idx(K + 1));
+    controls_.resize(idx(K));
+    lengths_.resize(problem_.grid == Grid::Dynamic ? idx(K) : 1);
+
+    // Decision-vector order follows time (u_k, ΔT_k, s_{k+1}) so the KKT matrix is banded;
+    // the start node is fixed and the uniform grid's shared length comes last.
+    int next = 0;
+    states_[0].value = problem_.start;
+    for (int k = 0; k < K; ++k) {
+      for (int i = 0; i < nu; ++i) controls_[idx(k)].index[idx(i)] = next++;
+      if (problem_.grid == Grid::Dynamic) lengths_[idx(k)].index[0] = next++;
+      auto& s = states_[idx(k + 1)];
+      for (int i = 0; i < nx; ++i) {
+        const bool fixed = (k + 1 == K) && !problem_.target_free[idx(i)];
+        if (fixed) s.value[i] = problem_.target[i];
+        else s.index[idx(i)] = next++;
+      }
+    }
+    if (problem_.grid == Grid::Uniform) lengths_[0].index[0] = next++;
+    variables_ = next;
+
+    checked_.clear();
+    for (int i = 0; i < nx; ++i)
+      if (std::isfinite(problem_.state_lower[i]) || std::isfinite(problem_.state_upper[i])) checked_.push_back(i);
+
+    edges_.clear();
+    edges_.reserve(idx(K));
+    int row = 0;
+    for (int k = 0; k < K; ++k) {
+      edges_.emplace_back(&states_[idx(k)], &controls_[idx(k)], &length_of(k), &states_[idx(k + 1)], row,
+                          problem_.interior_checks, checked_);
+      row += edges_.back().rows();
+    }
+    constraints_ = row;
+
+    costs_.clear();
+    if (problem_.grid == Grid::Dynamic)
+      for (int k = 0; k < K; ++k) costs_.emplace_back(&lengths_[idx(k)], 1.0);
+    else
+      costs_.emplace_back(&lengths_[0], double(K));
+
+    for (auto& e : edges_) e.declare(jacobian_, hessian_);
+  }
+
+  bool ensure(DerivativeOrder order) {
+    // With second derivatives in use, a Jacobian request is followed by a Hessian request at
+    // the same point: integrate once at second order for both.
+    if (order == DerivativeOrder::First && mode_ != Derivatives::LimitedMemory) order = DerivativeOrder::Second;
+    if (computed_ >= static_cast<int>(order)) return finite_;
+    finite_ = true;
+    for (auto& e : edges_)
+      finite_ = e.evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_) && finite_;
+    computed_ = static_cast<int>(order);
+    return finite_;
+  }
+
+  Problem<Plant> problem_;
+  Derivatives mode_;
+  std::vector<Block<nx>> states_;
+  std::vector<Block<nu>> controls_;
+  std::vector<Block<1>> lengths_;
+  std::vector<int> checked_;
+  std::vector<IntervalEdge<Plant>> edges_;
+  std::vector<TimeCostEdge> costs_;
+  SparsityBuilder jacobian_, hessian_;
+  int variables_ = 0, constraints_ = 0;
+  int computed_ = -1;  ///< highest DerivativeOrder available at the current point, -1: none
+  bool finite_ = true;
+};
+
+}  // namespace mintime

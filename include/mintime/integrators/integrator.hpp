@@ -1,0 +1,113 @@
+#pragma once
+// mintime/integrators/integrator.hpp — fixed-step integration of one shooting interval.
+//
+//   mintime::plants::Rocket rocket;
+//   Eigen::Vector3d x0(0, 0, 1);
+//   Eigen::Matrix<double, 1, 1> u(1.0);
+//   // 0.5 s with RK4 in 10 equal sub-steps, recording the state after sub-steps 5 (one
+//   // interior check point splits the interval in two halves):
+//   Eigen::Vector3d x1 = mintime::integrate_interval(rocket, mintime::Integrator::RK4, x0, u,
+//       0.5, /*substeps=*/10, /*interior_checks=*/1,
+//       [](int point, const Eigen::Vector3d& x) { /* point == 0, x = x(0.25) */ });
+//
+// The sub-step is h = dt / substeps, so the result is a smooth function of dt: that is what
+// lets every interval length of the dynamic grid be a decision variable. All functions are
+// templated on the scalar so the same code runs with doubles and with dual numbers.
+//
+// Common mistake: interior_checks + 1 must divide substeps (check points sit on sub-step
+// boundaries); Problem validation reports it, this low-level function asserts it.
+
+#include <cassert>
+#include <string>
+
+#include "../model.hpp"
+#include "butcher_tableau.hpp"
+
+namespace mintime {
+
+/// Explicit fixed-step integration schemes.
+enum class Integrator {
+  Euler,  ///< forward Euler, order 1, one plant evaluation per sub-step (the paper's choice)
+  RK4,    ///< classic Runge-Kutta, order 4, four evaluations per sub-step
+  RK5,    ///< Dormand-Prince 5th-order weights, fixed step, six evaluations per sub-step
+};
+
+inline const char* to_string(Integrator method) {
+  switch (method) {
+    case Integrator::Euler: return "euler";
+    case Integrator::RK4: return "rk4";
+    case Integrator::RK5: return "rk5";
+  }
+  return "unknown";
+}
+
+/// Parses "euler", "rk4" or "rk5"; returns false (leaving `out` untouched) otherwise.
+inline bool parse_integrator(const std::string& name, Integrator& out) {
+  if (name == "euler") out = Integrator::Euler;
+  else if (name == "rk4") out = Integrator::RK4;
+  else if (name == "rk5") out = Integrator::RK5;
+  else return false;
+  return true;
+}
+
+/// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
+template <class Method, class Plant, class T>
+void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                      const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+  using State = Eigen::Matrix<T, Plant::nx, 1>;
+  State k[Method::stages];
+  for (int i = 0; i < Method::stages; ++i) {
+    State xi = x;
+    for (int j = 0; j < i; ++j)
+      if (Method::a[i][j] != 0.0) xi += (h * Method::a[i][j]) * k[j];
+    plant(xi, u, k[i]);
+  }
+  for (int i = 0; i < Method::stages; ++i)
+    if (Method::b[i] != 0.0) x += (h * Method::b[i]) * k[i];
+}
+
+namespace detail {
+template <class Method, class Plant, class T, class OnCheck>
+Eigen::Matrix<T, Plant::nx, 1> integrate_with(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1> x,
+                                              const Eigen::Matrix<T, Plant::nu, 1>& u, const T& dt,
+                                              int substeps, int interior_checks, OnCheck& on_check) {
+  const T h = dt / double(substeps);
+  const int steps_per_segment = substeps / (interior_checks + 1);
+  for (int step = 1; step <= substeps; ++step) {
+    runge_kutta_step<Method>(plant, x, u, h);
+    if (step % steps_per_segment == 0 && step < substeps) on_check(step / steps_per_segment - 1, x);
+  }
+  return x;
+}
+}  // namespace detail
+
+/// Integrates x' = plant(x, u) over [0, dt] from x0 with `substeps` equal steps.
+/// `on_check(point, x)` is called at the `interior_checks` equally spaced interior points
+/// (point = 0 .. interior_checks-1, at times (point+1) * dt / (interior_checks+1)).
+template <class Plant, class T, class OnCheck>
+Eigen::Matrix<T, Plant::nx, 1> integrate_interval(const Plant& plant, Integrator method,
+                                                  const Eigen::Matrix<T, Plant::nx, 1>& x0,
+                                                  const Eigen::Matrix<T, Plant::nu, 1>& u, const T& dt,
+                                                  int substeps, int interior_checks, OnCheck&& on_check) {
+  assert(substeps >= 1 && interior_checks >= 0 && substeps % (interior_checks + 1) == 0);
+  switch (method) {
+    case Integrator::Euler:
+      return detail::integrate_with<tableau::Euler>(plant, x0, u, dt, substeps, interior_checks, on_check);
+    case Integrator::RK4:
+      return detail::integrate_with<tableau::RK4>(plant, x0, u, dt, substeps, interior_checks, on_check);
+    case Integrator::RK5:
+      break;
+  }
+  return detail::integrate_with<tableau::DormandPrince5>(plant, x0, u, dt, substeps, interior_checks, on_check);
+}
+
+/// Same without interior check points.
+template <class Plant, class T>
+Eigen::Matrix<T, Plant::nx, 1> integrate_interval(const Plant& plant, Integrator method,
+                                                  const Eigen::Matrix<T, Plant::nx, 1>& x0,
+                                                  const Eigen::Matrix<T, Plant::nu, 1>& u, const T& dt,
+                                                  int substeps) {
+  return integrate_interval(plant, method, x0, u, dt, substeps, 0, [](int, const auto&) {});
+}
+
+}  // namespace mintime

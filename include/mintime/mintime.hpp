@@ -1,0 +1,26 @@
+#pragma once
+// mintime/mintime.hpp — everything a user needs, in dependency order.
+//
+//   #include <mintime/mintime.hpp>
+//   mintime::Problem<MyPlant> problem;   // start, target, bounds, intervals, integrator
+//   auto solution = mintime::IpoptSolver<MyPlant>().solve(problem);
+//
+// plant concept -> integrators -> hypergraph (vertices, edges, sparsity, derivatives)
+// -> grids (dynamic, uniform) -> solver adapters.
+
+#include "model.hpp"
+#include "status.hpp"
+#include "integrators/integrator.hpp"
+#include "derivatives/derivative_mode.hpp"
+#include "derivatives/interval_derivatives.hpp"
+#include "graph/vertex.hpp"
+#include "graph/sparsity.hpp"
+#include "graph/interval_edge.hpp"
+#include "graph/time_cost_edge.hpp"
+#include "grids/grid_kind.hpp"
+#include "problem.hpp"
+#include "solution.hpp"
+#include "grids/shooting_nlp.hpp"
+#include "simulation/resimulate.hpp"
+#include "solvers/ipopt/ipopt_options.hpp"
+#include "solvers/ipopt/ipopt_solver.hpp"

@@ -1,0 +1,56 @@
+#pragma once
+// mintime/model.hpp — what a plant looks like to the library.
+//
+//   struct DoubleIntegrator {
+//     static constexpr int nx = 2;  // state: position, velocity
+//     static constexpr int nu = 1;  // control: acceleration
+//     template <class T>
+//     void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+//                     Eigen::Matrix<T, nx, 1>& dx) const {
+//       dx(0) = x(1);
+//       dx(1) = u(0);
+//     }
+//   };
+//
+// The scalar type T is `double` for plain simulation and a dual number for exact
+// derivatives, so the body must be generic: write `T(0.5) * x(0)` or `0.5 * x(0)`, use
+// `using std::sin; sin(x(0))` (found by argument-dependent lookup for dual numbers), and do
+// not branch on values in a way that makes the dynamics discontinuous.
+//
+// Common mistake: declaring `operator()` non-const or for `double` only; the static_asserts
+// below turn that into one readable compile error instead of pages of template noise.
+
+#include <Eigen/Core>
+#include <type_traits>
+#include <utility>
+
+namespace mintime {
+
+template <class Plant>
+using StateOf = Eigen::Matrix<double, Plant::nx, 1>;
+template <class Plant>
+using ControlOf = Eigen::Matrix<double, Plant::nu, 1>;
+
+namespace detail {
+template <class Plant, class T, class = void>
+struct callable_with : std::false_type {};
+template <class Plant, class T>
+struct callable_with<Plant, T,
+                     std::void_t<decltype(std::declval<const Plant&>()(
+                         std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
+                         std::declval<const Eigen::Matrix<T, Plant::nu, 1>&>(),
+                         std::declval<Eigen::Matrix<T, Plant::nx, 1>&>()))>> : std::true_type {};
+}  // namespace detail
+
+/// Compile-time check that `Plant` satisfies the plant concept; used by every entry point.
+template <class Plant>
+constexpr bool check_plant() {
+  static_assert(Plant::nx >= 1, "Plant::nx (number of states) must be a positive constexpr int");
+  static_assert(Plant::nu >= 1, "Plant::nu (number of controls) must be a positive constexpr int");
+  static_assert(detail::callable_with<Plant, double>::value,
+                "Plant must provide: template <class T> void operator()(const Eigen::Matrix<T,nx,1>& x, "
+                "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nx,1>& dx) const");
+  return true;
+}
+
+}  // namespace mintime

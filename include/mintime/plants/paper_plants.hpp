@@ -1,0 +1,110 @@
+#pragma once
+// mintime/plants/paper_plants.hpp — the three systems of the paper and their problems,
+// shared by examples, tests and benchmarks (and a template for your own plant).
+//
+//   auto problem = mintime::plants::rocket_problem();   // Section III-A, dynamic grid, 3 intervals
+//   problem.intervals = 75;  problem.grid = mintime::Grid::Uniform;  // the 76-node reference
+//   auto sol = mintime::IpoptSolver<mintime::plants::Rocket>().solve(problem);
+//
+// Defaults are the paper's bounds, start and target; the integration defaults to RK4 with
+// 50 sub-steps per interval (accurate on the dynamic grid's long intervals). Set
+// `integrator = Integrator::Euler, substeps = 1` for the paper's forward-Euler setting.
+
+#include <cmath>
+
+#include "../problem.hpp"
+
+namespace mintime::plants {
+
+/// Free-space rocket, eq. (7): x = [s, v, m], u = thrust.
+struct Rocket {
+  static constexpr int nx = 3;
+  static constexpr int nu = 1;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+    dx(0) = x(1);
+    dx(1) = (u(0) - 0.02 * x(1) * x(1)) / x(2);
+    dx(2) = -0.01 * u(0) * u(0);
+  }
+};
+
+/// Van der Pol oscillator, eq. (8): x = [x, x'], u = forcing.
+struct VanDerPol {
+  static constexpr int nx = 2;
+  static constexpr int nu = 1;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+    dx(0) = x(1);
+    dx(1) = -(x(0) * x(0) - 1.0) * x(1) - x(0) + u(0);
+  }
+};
+
+/// Servo drive with nonlinear friction, eq. (9) with the friction read as
+/// Fc·tanh(α·ẋ) + d·ẋ (the paper misplaces a parenthesis); parameters of Section III-C.
+/// x = [angle, angular velocity], u = motor current.
+struct Servo {
+  static constexpr int nx = 2;
+  static constexpr int nu = 1;
+  double k = 9.5e-2, J = 3.39e-2, Fc = 9.39e-2, alpha = 5.37, d = 1.93e-2;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+    using std::tanh;
+    dx(0) = x(1);
+    dx(1) = (4.0 * k * u(0) - (Fc * tanh(alpha * x(1)) + d * x(1))) / J;
+  }
+};
+
+/// Section III-A: from [0, 0, 1] to s = 10, v = 0 (final mass free); |u| ≤ 1,
+/// -0.5 ≤ v ≤ 1.7, m ≥ 0.
+inline Problem<Rocket> rocket_problem(int intervals = 3, Grid grid = Grid::Dynamic) {
+  Problem<Rocket> p;
+  p.start << 0.0, 0.0, 1.0;
+  p.target << 10.0, 0.0, 0.0;
+  p.target_free = {false, false, true};
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.state_lower << -infinity, -0.5, 0.0;
+  p.state_upper << infinity, 1.7, infinity;
+  p.intervals = intervals;
+  p.grid = grid;
+  p.integrator = Integrator::RK4;
+  p.substeps = 50;
+  p.time_guess = 10.0;
+  return p;
+}
+
+/// Section III-B: from [0, 0] to [1, 0]; |u| ≤ 1, |x'| ≤ 0.8.
+inline Problem<VanDerPol> van_der_pol_problem(int intervals = 4, Grid grid = Grid::Dynamic) {
+  Problem<VanDerPol> p;
+  p.start << 0.0, 0.0;
+  p.target << 1.0, 0.0;
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.state_lower << -infinity, -0.8;
+  p.state_upper << infinity, 0.8;
+  p.intervals = intervals;
+  p.grid = grid;
+  p.integrator = Integrator::RK4;
+  p.substeps = 50;
+  p.time_guess = 2.0;
+  return p;
+}
+
+/// Section III-C: angle `from` to `to` at standstill; |u| ≤ 1, |x'| ≤ 5.
+inline Problem<Servo> servo_problem(double from = 0.0, double to = 1.0, int intervals = 3) {
+  Problem<Servo> p;
+  p.start << from, 0.0;
+  p.target << to, 0.0;
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.state_lower << -infinity, -5.0;
+  p.state_upper << infinity, 5.0;
+  p.intervals = intervals;
+  p.grid = Grid::Dynamic;
+  p.integrator = Integrator::RK5;
+  p.substeps = 20;
+  p.time_guess = std::max(0.1, 2.0 * std::sqrt(std::abs(to - from) * 0.0339 / (4.0 * 0.095)));
+  return p;
+}
+
+}  // namespace mintime::plants

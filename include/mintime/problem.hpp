@@ -1,0 +1,135 @@
+#pragma once
+// mintime/problem.hpp — the description of one time-optimal point-to-point transition.
+//
+//   mintime::Problem<Rocket> problem;
+//   problem.start  << 0, 0, 1;                 // s, v, m
+//   problem.target << 10, 0, 0;
+//   problem.target_free = {false, false, true}; // final mass is whatever it turns out to be
+//   problem.control_lower << -1;  problem.control_upper << 1;
+//   problem.state_lower << -inf, -0.5, 0;  problem.state_upper << inf, 1.7, inf;
+//   problem.intervals = 3;                      // 4 shooting nodes
+//   problem.integrator = mintime::Integrator::RK4;  problem.substeps = 50;
+//   problem.time_guess = 10;                    // T of the initial guess
+//   if (auto error = mintime::validate(problem); !error.empty()) throw std::invalid_argument(error);
+//
+// Counting: the paper's n counts shooting *nodes*; here `intervals` is the number of
+// piecewise-constant controls and `nodes()` = intervals + 1.
+//
+// Common mistake: interior_checks + 1 must divide substeps, because interior check points
+// (the paper's Remark 1) lie on integrator sub-step boundaries.
+
+#include <array>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "grids/grid_kind.hpp"
+#include "integrators/integrator.hpp"
+#include "model.hpp"
+
+namespace mintime {
+
+constexpr double infinity = std::numeric_limits<double>::infinity();
+
+template <class Plant>
+struct Problem {
+  static_assert(check_plant<Plant>());
+  using State = StateOf<Plant>;
+  using Control = ControlOf<Plant>;
+
+  Plant plant{};
+  State start = State::Zero();
+  State target = State::Zero();
+  /// Per state component: true leaves the final value free (not constrained to `target`).
+  std::array<bool, Plant::nx> target_free{};
+
+  State state_lower = State::Constant(-infinity);
+  State state_upper = State::Constant(infinity);
+  Control control_lower = Control::Constant(-infinity);
+  Control control_upper = Control::Constant(infinity);
+
+  /// Bounds on every interval length ΔT_k (dynamic grid) or on the shared ΔT (uniform grid).
+  double interval_min = 0.0;
+  double interval_max = infinity;
+
+  int intervals = 10;  ///< number of shooting intervals = controls; nodes() = intervals + 1
+  Grid grid = Grid::Dynamic;
+  Integrator integrator = Integrator::RK4;
+  int substeps = 1;         ///< integrator steps per interval, h = ΔT_k / substeps
+  int interior_checks = 0;  ///< state-bound check points inside each interval (Remark 1)
+  double time_guess = 1.0;  ///< total time T of the default initial guess
+
+  int nodes() const { return intervals + 1; }
+};
+
+namespace detail {
+template <class Vec>
+bool all_finite(const Vec& v) {
+  for (int i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+}  // namespace detail
+
+/// Checks a problem description; returns an empty string when it is valid, otherwise a
+/// message naming the first offending field. Every solver entry point calls it and reports
+/// `Status::InvalidProblem` with this message.
+template <class Plant>
+std::string validate(const Problem<Plant>& p) {
+  std::ostringstream err;
+  if (p.intervals < 1) err << "intervals must be >= 1 (got " << p.intervals << ")";
+  else if (p.substeps < 1) err << "substeps must be >= 1 (got " << p.substeps << ")";
+  else if (p.interior_checks < 0) err << "interior_checks must be >= 0 (got " << p.interior_checks << ")";
+  else if (p.substeps % (p.interior_checks + 1) != 0)
+    err << "substeps (" << p.substeps << ") must be a multiple of interior_checks + 1 ("
+        << p.interior_checks + 1 << ")";
+  else if (!(p.interval_max > 0.0)) err << "interval_max must be > 0 (got " << p.interval_max << ")";
+  else if (!(p.interval_min >= 0.0) || !std::isfinite(p.interval_min))
+    err << "interval_min must be finite and >= 0 (got " << p.interval_min << ")";
+  else if (p.interval_min > p.interval_max)
+    err << "interval_min (" << p.interval_min << ") > interval_max (" << p.interval_max << ")";
+  else if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
+    err << "time_guess must be finite and > 0 (got " << p.time_guess << ")";
+  if (!err.str().empty()) return err.str();
+
+  for (int i = 0; i < Plant::nx; ++i) {
+    if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i]) {
+      err << "state bound " << i << ": lower (" << p.state_lower[i] << ") > upper (" << p.state_upper[i]
+          << ") or NaN";
+      return err.str();
+    }
+  }
+  for (int i = 0; i < Plant::nu; ++i) {
+    if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) ||
+        p.control_lower[i] > p.control_upper[i]) {
+      err << "control bound " << i << ": lower (" << p.control_lower[i] << ") > upper (" << p.control_upper[i]
+          << ") or NaN";
+      return err.str();
+    }
+  }
+  for (int i = 0; i < Plant::nx; ++i) {
+    if (!std::isfinite(p.start[i])) {
+      err << "start[" << i << "] is not finite (" << p.start[i] << ")";
+      return err.str();
+    }
+    if (p.start[i] < p.state_lower[i] || p.start[i] > p.state_upper[i]) {
+      err << "start[" << i << "] = " << p.start[i] << " lies outside the state bounds [" << p.state_lower[i]
+          << ", " << p.state_upper[i] << "]";
+      return err.str();
+    }
+    if (p.target_free[i]) continue;
+    if (!std::isfinite(p.target[i])) {
+      err << "target[" << i << "] is not finite (" << p.target[i] << "); mark it free with target_free";
+      return err.str();
+    }
+    if (p.target[i] < p.state_lower[i] || p.target[i] > p.state_upper[i]) {
+      err << "target[" << i << "] = " << p.target[i] << " lies outside the state bounds [" << p.state_lower[i]
+          << ", " << p.state_upper[i] << "]";
+      return err.str();
+    }
+  }
+  return {};
+}
+
+}  // namespace mintime

@@ -1,0 +1,73 @@
+#pragma once
+// mintime/simulation/resimulate.hpp — independent check of a returned plan.
+//
+//   auto report = mintime::resimulate(problem, solution);   // fine RK4, 1000 steps/interval
+//   if (report.target_error > 1e-3 || report.bound_violation > 1e-6) reject(solution);
+//
+// The controls u_k are applied for dt_k from the start state with an integrator finer than
+// the NLP's, independent of the shooting nodes the solver returned. The states are checked
+// against the state bounds at every node and at the problem's interior check points, the
+// controls and interval lengths against theirs, and the final state against the fixed
+// target components.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "../integrators/integrator.hpp"
+#include "../problem.hpp"
+#include "../solution.hpp"
+
+namespace mintime {
+
+struct ResimulationReport {
+  double target_error = std::numeric_limits<double>::infinity();     ///< max |x_i(T) - target_i|, fixed i
+  double bound_violation = std::numeric_limits<double>::infinity();  ///< worst state/control/dt bound excess
+  double node_error = std::numeric_limits<double>::infinity();       ///< max |x(t_k) - s_k| over nodes
+  bool finite = false;                                               ///< everything finite
+};
+
+template <class Plant>
+ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plant>& sol,
+                              Integrator method = Integrator::RK4, int min_substeps_per_interval = 1000) {
+  ResimulationReport rep;
+  using State = StateOf<Plant>;
+  const int K = sol.intervals();
+  if (K < 1 || static_cast<int>(sol.dt.size()) != K || sol.nodes() != K + 1) return rep;
+  const int segments = problem.interior_checks + 1;
+  const int substeps = segments * ((min_substeps_per_interval + segments - 1) / segments);
+  double violation = 0.0, node_error = 0.0;
+  auto check_state = [&](const State& x) {
+    for (int i = 0; i < Plant::nx; ++i)
+      violation = std::max({violation, problem.state_lower[i] - x[i], x[i] - problem.state_upper[i]});
+  };
+  bool finite = true;
+  State x = problem.start;
+  for (int k = 0; k < K; ++k) {
+    const auto& u = sol.u[static_cast<std::size_t>(k)];
+    const double dt = sol.dt[static_cast<std::size_t>(k)];
+    finite = finite && u.allFinite() && std::isfinite(dt);
+    for (int i = 0; i < Plant::nu; ++i)
+      violation = std::max({violation, problem.control_lower[i] - u[i], u[i] - problem.control_upper[i]});
+    violation = std::max({violation, problem.interval_min - dt, dt - problem.interval_max});
+    check_state(x);
+    node_error = std::max(node_error, (x - sol.s[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff());
+    x = integrate_interval(problem.plant, method, x, u, dt, substeps, problem.interior_checks,
+                           [&](int, const State& xi) { check_state(xi); });
+    finite = finite && x.allFinite();
+  }
+  check_state(x);
+  node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
+  double target_error = 0.0;
+  for (int i = 0; i < Plant::nx; ++i)
+    if (!problem.target_free[static_cast<std::size_t>(i)]) target_error = std::max(target_error, std::abs(x[i] - problem.target[i]));
+  rep.finite = finite;
+  if (finite) {
+    rep.target_error = target_error;
+    rep.bound_violation = violation;
+    rep.node_error = node_error;
+  }
+  return rep;
+}
+
+}  // namespace mintime

@@ -1,0 +1,52 @@
+#pragma once
+// mintime/solution.hpp — what a solve returns.
+//
+//   auto sol = solver.solve(problem);
+//   if (mintime::is_success(sol.status)) {
+//     std::cout << "T = " << sol.T << " s over " << sol.intervals() << " intervals\n";
+//     apply(sol.u[0]);                       // first control, held for sol.dt[0] seconds
+//   }
+//   auto again = solver.solve(problem, sol);  // primal-dual warm start
+//
+// `s` has nodes() entries, `u` and `dt` have intervals() entries: u[k] is held on
+// [t_k, t_k + dt[k]] and drives s[k] to s[k+1].
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "grids/grid_kind.hpp"
+#include "model.hpp"
+#include "status.hpp"
+
+namespace mintime {
+
+template <class Plant>
+struct Solution {
+  using State = StateOf<Plant>;
+  using Control = ControlOf<Plant>;
+
+  Status status = Status::SolverError;
+  std::string message;  ///< human-readable detail, always set for failures
+
+  double T = std::numeric_limits<double>::quiet_NaN();  ///< total time Σ dt
+  std::vector<double> dt;      ///< interval lengths (uniform grid: all equal)
+  std::vector<Control> u;      ///< piecewise-constant controls, one per interval
+  std::vector<State> s;        ///< shooting nodes, one per node
+  Grid grid = Grid::Dynamic;
+
+  int iterations = 0;          ///< solver iterations
+  double solve_ms = 0.0;       ///< wall time of the solve call, set-up included
+  /// Largest violation of any constraint or bound (continuity, target, state, control and
+  /// interval-length bounds, interior checks) at the returned point, in the problem's units.
+  double max_violation = std::numeric_limits<double>::quiet_NaN();
+
+  /// Decision vector and multipliers in the solver's layout, for primal-dual warm starts.
+  /// Empty when the solve did not reach the solver.
+  std::vector<double> primal, constraint_multipliers, lower_bound_multipliers, upper_bound_multipliers;
+
+  int intervals() const { return static_cast<int>(u.size()); }
+  int nodes() const { return static_cast<int>(s.size()); }
+};
+
+}  // namespace mintime

@@ -1,0 +1,46 @@
+#pragma once
+// mintime/solvers/ipopt/ipopt_options.hpp — the Ipopt adapter's settings.
+//
+//   mintime::IpoptOptions options;          // defaults below are what the benchmarks use
+//   options.max_cpu_seconds = 0.004;        // a 200 Hz loop's budget
+//   options.derivatives = mintime::Derivatives::FiniteDifference;
+//   mintime::IpoptSolver<Rocket> solver(options);
+//
+// The adapter never reads ./ipopt.opt and prints nothing (banner included) unless
+// print_level > 0. `extra_string/integer/numeric` pass any other Ipopt option through.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "../../derivatives/derivative_mode.hpp"
+
+namespace mintime {
+
+struct IpoptOptions {
+  double tolerance = 1e-8;              ///< Ipopt `tol`: overall NLP error
+  double constraint_tolerance = 1e-8;   ///< Ipopt `constr_viol_tol`, in the problem's units
+  double acceptable_tolerance = 1e-6;   ///< Ipopt `acceptable_tol`
+  int max_iterations = 3000;            ///< Ipopt `max_iter`
+  double max_cpu_seconds = 1e6;         ///< Ipopt `max_cpu_time`, per solve
+  int print_level = 0;                  ///< Ipopt `print_level` (0: silent, 5: Ipopt's default)
+  std::string linear_solver = "mumps";  ///< Ipopt `linear_solver` (mumps on Debian; ma57 if you have HSL)
+  std::string mu_strategy = "adaptive"; ///< Ipopt `mu_strategy`: "adaptive" or "monotone"
+  Derivatives derivatives = Derivatives::Exact;  ///< exact, finite-difference or lbfgs Hessian
+
+  /// Use the multipliers of a warm-start Solution (primal-dual warm start) when the layout
+  /// matches; otherwise only its trajectories are used as the primal starting point.
+  bool warm_start_multipliers = true;
+  double warm_start_bound_push = 1e-6;       ///< Ipopt `warm_start_bound_push`
+  double warm_start_bound_frac = 1e-6;       ///< Ipopt `warm_start_bound_frac`
+  double warm_start_mult_bound_push = 1e-6;  ///< Ipopt `warm_start_mult_bound_push`
+  double warm_start_slack_bound_push = 1e-6; ///< Ipopt `warm_start_slack_bound_push`
+  double warm_start_slack_bound_frac = 1e-6; ///< Ipopt `warm_start_slack_bound_frac`
+  double warm_start_mu_init = 1e-6;          ///< Ipopt `mu_init` for warm starts
+
+  std::vector<std::pair<std::string, std::string>> extra_string;
+  std::vector<std::pair<std::string, int>> extra_integer;
+  std::vector<std::pair<std::string, double>> extra_numeric;
+};
+
+}  // namespace mintime

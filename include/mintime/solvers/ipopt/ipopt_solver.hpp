@@ -1,0 +1,201 @@
+#pragma once
+// mintime/solvers/ipopt/ipopt_solver.hpp — solves a Problem with Ipopt.
+//
+//   mintime::IpoptSolver<Rocket> solver;                 // default IpoptOptions
+//   mintime::Solution<Rocket> cold = solver.solve(problem);
+//   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
+//   std::cout << mintime::to_string(warm.status) << " T=" << warm.T << "\n";
+//
+// solve() never throws for bad input or solver failure: it validates the problem, maps
+// Ipopt's return code to mintime::Status and fills Solution::message. A warm start is used
+// primal-dual when its layout matches the problem (same grid, intervals and checks), as a
+// primal guess when only its number of intervals matches, and ignored otherwise (the paper's
+// guess is used instead).
+//
+// One IpoptSolver owns one IpoptApplication: use one solver object per thread.
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <chrono>
+#include <exception>
+#include <string>
+
+#include "../../solution.hpp"
+#include "../../status.hpp"
+#include "ipopt_options.hpp"
+#include "ipopt_tnlp.hpp"
+
+namespace mintime {
+
+/// Maps an Ipopt return code to the library's status; documented in status.hpp.
+inline Status status_from_ipopt(Ipopt::ApplicationReturnStatus code) {
+  switch (code) {
+    case Ipopt::Solve_Succeeded: return Status::Solved;
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Feasible_Point_Found: return Status::AcceptableLevel;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return Status::Infeasible;
+    case Ipopt::Maximum_Iterations_Exceeded: return Status::MaxIterations;
+    case Ipopt::Maximum_CpuTime_Exceeded: return Status::MaxCpuTime;
+    case Ipopt::Invalid_Number_Detected: return Status::EvaluationError;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+    case Ipopt::Diverging_Iterates:
+    case Ipopt::Restoration_Failed:
+    case Ipopt::Error_In_Step_Computation: return Status::NumericalFailure;
+    case Ipopt::Invalid_Problem_Definition: return Status::InvalidProblem;
+    default: return Status::SolverError;
+  }
+}
+
+inline const char* describe_ipopt(Ipopt::ApplicationReturnStatus code) {
+  switch (code) {
+    case Ipopt::Solve_Succeeded: return "Ipopt: optimal solution found";
+    case Ipopt::Solved_To_Acceptable_Level: return "Ipopt: solved to acceptable level";
+    case Ipopt::Feasible_Point_Found: return "Ipopt: feasible point found";
+    case Ipopt::Infeasible_Problem_Detected: return "Ipopt: converged to a point of local infeasibility (target not reachable with these intervals and bounds?)";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Ipopt: not enough degrees of freedom (too few intervals for the fixed target components)";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Ipopt: search direction becomes too small";
+    case Ipopt::Diverging_Iterates: return "Ipopt: iterates diverging";
+    case Ipopt::User_Requested_Stop: return "Ipopt: stopped by user callback";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Ipopt: maximum number of iterations exceeded";
+    case Ipopt::Restoration_Failed: return "Ipopt: restoration phase failed";
+    case Ipopt::Error_In_Step_Computation: return "Ipopt: error in step computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Ipopt: maximum CPU time exceeded";
+    case Ipopt::Invalid_Option: return "Ipopt: invalid option";
+    case Ipopt::Invalid_Number_Detected: return "Ipopt: the plant produced NaN or Inf at the current iterate";
+    case Ipopt::Invalid_Problem_Definition: return "Ipopt: invalid problem definition";
+    case Ipopt::Insufficient_Memory: return "Ipopt: insufficient memory";
+    default: return "Ipopt: internal error or exception";
+  }
+}
+
+template <class Plant>
+class IpoptSolver {
+ public:
+  explicit IpoptSolver(IpoptOptions options = {}) : options_(std::move(options)) {}
+
+  const IpoptOptions& options() const { return options_; }
+
+  Solution<Plant> solve(const Problem<Plant>& problem) { return solve_impl(problem, nullptr); }
+  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
+    return solve_impl(problem, &warm_start);
+  }
+
+ private:
+  Solution<Plant> solve_impl(const Problem<Plant>& problem, const Solution<Plant>* warm) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Solution<Plant> sol;
+    sol.grid = problem.grid;
+    auto finish = [&]() -> Solution<Plant>& {
+      sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      return sol;
+    };
+    if (std::string error = validate(problem); !error.empty()) {
+      sol.status = Status::InvalidProblem;
+      sol.message = "invalid problem: " + error;
+      return finish();
+    }
+    try {
+      ShootingNlp<Plant> nlp(problem, options_.derivatives);
+      IpoptStartPoint start;
+      start.x.resize(static_cast<std::size_t>(nlp.variables()));
+      const bool primal_dual = warm && options_.warm_start_multipliers && warm->grid == problem.grid &&
+                               warm->primal.size() == start.x.size() && warm->intervals() == problem.intervals &&
+                               warm->constraint_multipliers.size() == static_cast<std::size_t>(nlp.constraints());
+      if (primal_dual) {
+        start.x = warm->primal;
+        start.lambda = warm->constraint_multipliers;
+        start.z_lower = warm->lower_bound_multipliers;
+        start.z_upper = warm->upper_bound_multipliers;
+      } else if (warm && warm->intervals() == problem.intervals && warm->nodes() == problem.nodes() &&
+                 static_cast<int>(warm->dt.size()) == problem.intervals) {
+        nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
+      } else {
+        nlp.initial_guess(start.x.data());
+      }
+
+      if (IsNull(app_)) create_application();
+      if (!configure(primal_dual, sol)) return finish();
+
+      Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp = new IpoptTnlp<Plant>(nlp, start);
+      const Ipopt::ApplicationReturnStatus code = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+      sol.status = status_from_ipopt(code);
+      sol.message = describe_ipopt(code);
+      Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
+      if (IsValid(stats)) sol.iterations = stats->IterationCount();
+      if (tnlp->finalized()) {
+        const IpoptStartPoint& fin = tnlp->final_point();
+        sol.primal = fin.x;
+        sol.constraint_multipliers = fin.lambda;
+        sol.lower_bound_multipliers = fin.z_lower;
+        sol.upper_bound_multipliers = fin.z_upper;
+        nlp.to_trajectory(fin.x.data(), sol.s, sol.u, sol.dt);
+        sol.T = 0.0;
+        for (double d : sol.dt) sol.T += d;
+        sol.max_violation = nlp.max_violation(fin.x.data());
+      }
+    } catch (const std::exception& e) {
+      sol.status = Status::SolverError;
+      sol.message = std::string("exception during solve: ") + e.what();
+    } catch (...) {
+      sol.status = Status::SolverError;
+      sol.message = "unknown exception during solve";
+    }
+    return finish();
+  }
+
+  void create_application() {
+    app_ = IpoptApplicationFactory();
+    app_->RethrowNonIpoptException(false);
+    auto& o = *app_->Options();
+    o.SetStringValue("sb", "yes");  // no banner
+    o.SetIntegerValue("print_level", options_.print_level);
+    // Initialize(std::string) with an empty name reads no ipopt.opt from the working directory.
+    initialized_ = app_->Initialize(std::string()) == Ipopt::Solve_Succeeded;
+  }
+
+  bool configure(bool primal_dual, Solution<Plant>& sol) {
+    if (!initialized_) {
+      sol.status = Status::SolverError;
+      sol.message = "Ipopt: initialisation failed";
+      return false;
+    }
+    auto& o = *app_->Options();
+    bool ok = true;
+    ok &= o.SetNumericValue("tol", options_.tolerance);
+    ok &= o.SetNumericValue("constr_viol_tol", options_.constraint_tolerance);
+    ok &= o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
+    ok &= o.SetIntegerValue("max_iter", options_.max_iterations);
+    ok &= o.SetNumericValue("max_cpu_time", options_.max_cpu_seconds);
+    ok &= o.SetIntegerValue("print_level", options_.print_level);
+    ok &= o.SetStringValue("linear_solver", options_.linear_solver);
+    ok &= o.SetStringValue("mu_strategy", options_.mu_strategy);
+    ok &= o.SetStringValue("hessian_approximation",
+                           options_.derivatives == Derivatives::LimitedMemory ? "limited-memory" : "exact");
+    ok &= o.SetStringValue("warm_start_init_point", primal_dual ? "yes" : "no");
+    if (primal_dual) {
+      ok &= o.SetNumericValue("warm_start_bound_push", options_.warm_start_bound_push);
+      ok &= o.SetNumericValue("warm_start_bound_frac", options_.warm_start_bound_frac);
+      ok &= o.SetNumericValue("warm_start_mult_bound_push", options_.warm_start_mult_bound_push);
+      ok &= o.SetNumericValue("warm_start_slack_bound_push", options_.warm_start_slack_bound_push);
+      ok &= o.SetNumericValue("warm_start_slack_bound_frac", options_.warm_start_slack_bound_frac);
+      ok &= o.SetNumericValue("mu_init", options_.warm_start_mu_init);
+    } else {
+      ok &= o.SetNumericValue("mu_init", 0.1);  // Ipopt's default
+    }
+    for (const auto& [k, v] : options_.extra_string) ok &= o.SetStringValue(k, v);
+    for (const auto& [k, v] : options_.extra_integer) ok &= o.SetIntegerValue(k, v);
+    for (const auto& [k, v] : options_.extra_numeric) ok &= o.SetNumericValue(k, v);
+    if (!ok) {
+      sol.status = Status::SolverError;
+      sol.message = "Ipopt: an option was rejected (see IpoptOptions)";
+    }
+    return ok;
+  }
+
+  IpoptOptions options_;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  bool initialized_ = false;
+};
+
+}  // namespace mintime

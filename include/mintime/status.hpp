@@ -1,0 +1,60 @@
+#pragma once
+// mintime/status.hpp — the outcome of a solve.
+//
+//   mintime::Solution<Plant> sol = solver.solve(problem);
+//   if (!mintime::is_success(sol.status))
+//     std::cerr << mintime::to_string(sol.status) << ": " << sol.message << "\n";
+//
+// Common mistake: treating `AcceptableLevel` as a failure, or `MaxIterations` as a success.
+// Only the two success values carry a plan that satisfies the constraints to the tolerance
+// that produced them; every other value means "do not apply this plan blindly".
+
+namespace mintime {
+
+enum class Status {
+  /// The NLP converged to the requested tolerance (Ipopt: Solve_Succeeded).
+  Solved,
+  /// Converged only to Ipopt's "acceptable" tolerances (Ipopt: Solved_To_Acceptable_Level).
+  AcceptableLevel,
+  /// The solver concluded that the constraints cannot be satisfied: the target is not
+  /// reachable with this number of intervals and these bounds (Ipopt: Infeasible_Problem_Detected).
+  Infeasible,
+  /// The iteration limit (`max_iterations`) was reached before convergence.
+  MaxIterations,
+  /// The CPU-time budget (`max_cpu_seconds`) was exhausted before convergence.
+  MaxCpuTime,
+  /// The plant returned NaN or Inf at a point the solver could not step away from
+  /// (Ipopt: Invalid_Number_Detected).
+  EvaluationError,
+  /// The solver stopped on a numerical difficulty: restoration failed, the search direction
+  /// became too small, or the linear solver failed (Ipopt: Restoration_Failed,
+  /// Search_Direction_Becomes_Too_Small, Error_In_Step_Computation, Diverging_Iterates).
+  NumericalFailure,
+  /// The problem description was rejected before solving; `Solution::message` says why.
+  InvalidProblem,
+  /// The solver itself failed (Ipopt: option errors, out of memory, internal errors, exceptions).
+  SolverError,
+};
+
+/// Short stable name of a status, for logs and JSON ("solved", "infeasible", ...).
+inline const char* to_string(Status status) {
+  switch (status) {
+    case Status::Solved: return "solved";
+    case Status::AcceptableLevel: return "acceptable_level";
+    case Status::Infeasible: return "infeasible";
+    case Status::MaxIterations: return "max_iterations";
+    case Status::MaxCpuTime: return "max_cpu_time";
+    case Status::EvaluationError: return "evaluation_error";
+    case Status::NumericalFailure: return "numerical_failure";
+    case Status::InvalidProblem: return "invalid_problem";
+    case Status::SolverError: return "solver_error";
+  }
+  return "unknown";
+}
+
+/// True for the statuses whose plan satisfies the constraints (`Solved`, `AcceptableLevel`).
+inline bool is_success(Status status) {
+  return status == Status::Solved || status == Status::AcceptableLevel;
+}
+
+}  // namespace mintime
