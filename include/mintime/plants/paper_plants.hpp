@@ -102,7 +102,7 @@ inline Problem<Servo> servo_problem(double from = 0.0, double to = 1.0, int inte
   p.intervals = intervals;
   p.grid = Grid::Dynamic;
   p.integrator = Integrator::RK5;
-  p.substeps = 20;
+  p.substeps = 50;
   p.time_guess = std::max(0.1, 2.0 * std::sqrt(std::abs(to - from) * 0.0339 / (4.0 * 0.095)));
   return p;
 }

@@ -1,0 +1,15 @@
+# Unit tests by component. Heavy template instantiations (the NLP with nested dual numbers,
+# the Ipopt adapter) live in few translation units so a 2-core build stays quick.
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+function(mintime_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings Catch2::Catch2WithMain)
+  target_compile_features(${name} PRIVATE cxx_std_17)
+  catch_discover_tests(${name} PROPERTIES LABELS unit)
+endfunction()
+
+mintime_add_test(test_integrators test_integrators.cpp)
+mintime_add_test(test_derivatives test_derivatives.cpp)
+mintime_add_test(test_solve test_solve.cpp)

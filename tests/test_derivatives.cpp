@@ -1,0 +1,212 @@
+// The assembled NLP's Jacobian and Lagrangian Hessian against central finite differences of
+// the assembled constraint values (not the edge code), for every plant and grid, at random
+// points; every non-zero must lie inside the declared pattern.
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cmath>
+#include <mintime/grids/shooting_nlp.hpp>
+#include <mintime/plants/paper_plants.hpp>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace {
+
+using Dense = Eigen::MatrixXd;
+
+template <class Plant>
+struct Checker {
+  mintime::ShootingNlp<Plant> nlp;
+  int n, m;
+  std::vector<double> lo, hi;
+
+  Checker(const mintime::Problem<Plant>& p, mintime::Derivatives mode)
+      : nlp(p, mode), n(nlp.variables()), m(nlp.constraints()), lo(n), hi(n) {
+    nlp.variable_bounds(lo.data(), hi.data());
+  }
+
+  std::vector<double> random_point(std::mt19937& rng) {
+    std::vector<double> x(n);
+    nlp.initial_guess(x.data());
+    std::uniform_real_distribution<double> noise(-0.15, 0.15);
+    for (int i = 0; i < n; ++i) {
+      x[i] += noise(rng);
+      if (std::isfinite(lo[i])) x[i] = std::max(x[i], lo[i] + 0.05);
+      if (std::isfinite(hi[i])) x[i] = std::min(x[i], hi[i] - 0.05);
+    }
+    return x;
+  }
+
+  Eigen::VectorXd g(const std::vector<double>& x) {
+    Eigen::VectorXd out(m);
+    nlp.set_point(x.data());
+    REQUIRE(nlp.constraints(out.data()));
+    return out;
+  }
+
+  Dense jacobian(const std::vector<double>& x) {
+    const auto& p = nlp.jacobian_pattern();
+    std::vector<double> v(p.nonzeros());
+    nlp.set_point(x.data());
+    REQUIRE(nlp.jacobian(v.data()));
+    Dense J = Dense::Zero(m, n);
+    for (int i = 0; i < p.nonzeros(); ++i) J(p.rows[i], p.cols[i]) += v[i];
+    return J;
+  }
+
+  Dense hessian(const std::vector<double>& x, double sigma, const Eigen::VectorXd& lambda) {
+    const auto& p = nlp.hessian_pattern();
+    std::vector<double> v(p.nonzeros());
+    nlp.set_point(x.data());
+    REQUIRE(nlp.hessian(sigma, lambda.data(), v.data()));
+    Dense H = Dense::Zero(n, n);
+    for (int i = 0; i < p.nonzeros(); ++i) {
+      H(p.rows[i], p.cols[i]) += v[i];
+      if (p.rows[i] != p.cols[i]) H(p.cols[i], p.rows[i]) += v[i];
+    }
+    return H;
+  }
+
+  double lagrangian(std::vector<double> x, double sigma, const Eigen::VectorXd& lambda) {
+    nlp.set_point(x.data());
+    return sigma * nlp.objective() + lambda.dot(g(x));
+  }
+};
+
+template <class Plant>
+void check_pattern_shape(const mintime::ShootingNlp<Plant>& nlp) {
+  std::set<std::pair<int, int>> seen;
+  const auto& J = nlp.jacobian_pattern();
+  for (int i = 0; i < J.nonzeros(); ++i) {
+    CHECK(seen.insert({J.rows[i], J.cols[i]}).second);
+    CHECK((J.rows[i] >= 0 && J.rows[i] < nlp.constraints() && J.cols[i] >= 0 && J.cols[i] < nlp.variables()));
+  }
+  seen.clear();
+  const auto& H = nlp.hessian_pattern();
+  for (int i = 0; i < H.nonzeros(); ++i) {
+    CHECK(seen.insert({H.rows[i], H.cols[i]}).second);
+    CHECK(H.rows[i] >= H.cols[i]);  // lower triangle
+  }
+}
+
+template <class Plant>
+void check_against_finite_differences(const mintime::Problem<Plant>& problem, unsigned seed) {
+  Checker<Plant> c(problem, mintime::Derivatives::Exact);
+  check_pattern_shape(c.nlp);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> multiplier(-1.0, 1.0);
+  for (int trial = 0; trial < 2; ++trial) {
+    const std::vector<double> x = c.random_point(rng);
+
+    // Jacobian: central differences of g, step 1e-6.
+    const Dense J = c.jacobian(x);
+    Dense J_fd(c.m, c.n);
+    for (int j = 0; j < c.n; ++j) {
+      std::vector<double> xp = x, xm = x;
+      const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+      xp[j] += h;
+      xm[j] -= h;
+      J_fd.col(j) = (c.g(xp) - c.g(xm)) / (2 * h);
+    }
+    const double jac_error = (J - J_fd).cwiseAbs().maxCoeff();
+    INFO("Jacobian max abs error " << jac_error << " (max |J| " << J.cwiseAbs().maxCoeff() << ")");
+    CHECK(jac_error < 1e-6 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+
+    // Every structurally non-zero derivative must have a slot in the pattern.
+    const auto& pattern = c.nlp.jacobian_pattern();
+    Eigen::MatrixXi declared = Eigen::MatrixXi::Zero(c.m, c.n);
+    for (int i = 0; i < pattern.nonzeros(); ++i) declared(pattern.rows[i], pattern.cols[i]) = 1;
+    int outside = 0;
+    for (int r = 0; r < c.m; ++r)
+      for (int j = 0; j < c.n; ++j)
+        if (std::abs(J_fd(r, j)) > 1e-8 && !declared(r, j)) ++outside;
+    CHECK(outside == 0);
+
+    // Lagrangian Hessian: second-order central differences of σ f + λᵀ g, step 4e-5.
+    Eigen::VectorXd lambda(c.m);
+    for (int r = 0; r < c.m; ++r) lambda(r) = multiplier(rng);
+    const double sigma = 0.7;
+    const Dense H = c.hessian(x, sigma, lambda);
+    Dense H_fd(c.n, c.n);
+    for (int a = 0; a < c.n; ++a)
+      for (int b = 0; b <= a; ++b) {
+        const double ha = 4e-5 * std::max(1.0, std::abs(x[a])), hb = 4e-5 * std::max(1.0, std::abs(x[b]));
+        auto L = [&](double da, double db) {
+          std::vector<double> y = x;
+          y[a] += da;
+          y[b] += db;
+          return c.lagrangian(y, sigma, lambda);
+        };
+        H_fd(a, b) = H_fd(b, a) = (L(ha, hb) - L(ha, -hb) - L(-ha, hb) + L(-ha, -hb)) / (4 * ha * hb);
+      }
+    const double hess_error = (H - H_fd).cwiseAbs().maxCoeff();
+    INFO("Hessian max abs error " << hess_error << " (max |H| " << H.cwiseAbs().maxCoeff() << ")");
+    CHECK(hess_error < 2e-5 * std::max(1.0, H.cwiseAbs().maxCoeff()));
+
+    const auto& hp = c.nlp.hessian_pattern();
+    Eigen::MatrixXi hdeclared = Eigen::MatrixXi::Zero(c.n, c.n);
+    for (int i = 0; i < hp.nonzeros(); ++i) hdeclared(hp.rows[i], hp.cols[i]) = hdeclared(hp.cols[i], hp.rows[i]) = 1;
+    int houtside = 0;
+    for (int a = 0; a < c.n; ++a)
+      for (int b = 0; b < c.n; ++b)
+        if (std::abs(H_fd(a, b)) > 1e-5 && !hdeclared(a, b)) ++houtside;
+    CHECK(houtside == 0);
+
+    // The finite-difference derivative mode approximates the same matrices.
+    Checker<Plant> fd(problem, mintime::Derivatives::FiniteDifference);
+    CHECK((fd.jacobian(x) - J).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, J.cwiseAbs().maxCoeff()));
+    CHECK((fd.hessian(x, sigma, lambda) - H).cwiseAbs().maxCoeff() < 1e-4 * std::max(1.0, H.cwiseAbs().maxCoeff()));
+  }
+}
+
+template <class Plant>
+mintime::Problem<Plant> configured(mintime::Problem<Plant> p, mintime::Grid grid, int intervals,
+                                   mintime::Integrator method, int substeps, int checks) {
+  p.grid = grid;
+  p.intervals = intervals;
+  p.integrator = method;
+  p.substeps = substeps;
+  p.interior_checks = checks;
+  return p;
+}
+
+}  // namespace
+
+using mintime::Grid;
+using mintime::Integrator;
+
+TEST_CASE("rocket: exact derivatives match finite differences on both grids", "[derivatives]") {
+  const auto base = mintime::plants::rocket_problem();
+  check_against_finite_differences(configured(base, Grid::Dynamic, 3, Integrator::RK4, 4, 1), 1u);
+  check_against_finite_differences(configured(base, Grid::Uniform, 4, Integrator::Euler, 1, 0), 2u);
+}
+
+TEST_CASE("Van der Pol: exact derivatives match finite differences on both grids", "[derivatives]") {
+  const auto base = mintime::plants::van_der_pol_problem();
+  check_against_finite_differences(configured(base, Grid::Dynamic, 3, Integrator::RK5, 6, 2), 3u);
+  check_against_finite_differences(configured(base, Grid::Uniform, 5, Integrator::Euler, 1, 0), 4u);
+}
+
+TEST_CASE("servo: exact derivatives match finite differences on both grids", "[derivatives]") {
+  const auto base = mintime::plants::servo_problem(0.0, 2.0);
+  check_against_finite_differences(configured(base, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 5u);
+  check_against_finite_differences(configured(base, Grid::Uniform, 4, Integrator::RK5, 2, 0), 6u);
+}
+
+TEST_CASE("fixed components drop out of the decision vector", "[graph]") {
+  const auto p = configured(mintime::plants::rocket_problem(), Grid::Dynamic, 3, Integrator::Euler, 1, 0);
+  mintime::ShootingNlp<mintime::plants::Rocket> nlp(p, mintime::Derivatives::Exact);
+  // u (3) + dT (3) + s_1, s_2 (6) + free final mass (1); s_0 and the fixed target are dropped.
+  CHECK(nlp.variables() == 13);
+  CHECK(nlp.constraints() == 9);
+  auto q = p;
+  q.grid = Grid::Uniform;
+  mintime::ShootingNlp<mintime::plants::Rocket> uniform(q, mintime::Derivatives::Exact);
+  CHECK(uniform.variables() == 11);
+  // Interior checks only on the bounded state components (v and m, not s).
+  q = p;
+  q.interior_checks = 1;
+  q.substeps = 2;
+  mintime::ShootingNlp<mintime::plants::Rocket> checked(q, mintime::Derivatives::Exact);
+  CHECK(checked.constraints() == 9 + 3 * 2);
+}
