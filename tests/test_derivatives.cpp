@@ -210,3 +210,38 @@ TEST_CASE("fixed components drop out of the decision vector", "[graph]") {
   mintime::ShootingNlp<mintime::plants::Rocket> checked(q, mintime::Derivatives::Exact);
   CHECK(checked.constraints() == 9 + 3 * 2);
 }
+
+TEST_CASE("Jet2 and Eigen's nested AutoDiff give the same second derivatives", "[derivatives]") {
+  using Plant = mintime::plants::Servo;  // tanh exercises the chain rule to second order
+  mintime::IntervalEvaluation<Plant> jet(2), eigen(2);
+  mintime::IntervalEvaluation<Plant>::Z z;
+  z << 0.3, -1.2, 0.8, 0.45;
+  REQUIRE(mintime::second_order_jet(Plant{}, Integrator::RK5, 6, z, jet));
+  REQUIRE(mintime::second_order_eigen_autodiff(Plant{}, Integrator::RK5, 6, z, eigen));
+  for (int p = 0; p <= 2; ++p) {
+    CHECK((jet.point(p).x - eigen.point(p).x).cwiseAbs().maxCoeff() < 1e-14);
+    CHECK((jet.point(p).jac - eigen.point(p).jac).cwiseAbs().maxCoeff() < 1e-12);
+    for (int i = 0; i < Plant::nx; ++i)
+      CHECK((jet.point(p).hess[static_cast<std::size_t>(i)] - eigen.point(p).hess[static_cast<std::size_t>(i)])
+                .cwiseAbs()
+                .maxCoeff() < 1e-10);
+  }
+}
+
+TEST_CASE("Jet2 elementary functions match their closed-form derivatives", "[derivatives]") {
+  using J = mintime::Jet2<2>;
+  const J x = J::variable(0.7, 0), y = J::variable(-0.4, 1);
+  const J f = x * sin(y) + exp(x) / (1.0 + y * y) + sqrt(x) * tanh(y) - log(x) * cos(y);
+  auto F = [](double a, double b) {
+    return a * std::sin(b) + std::exp(a) / (1 + b * b) + std::sqrt(a) * std::tanh(b) - std::log(a) * std::cos(b);
+  };
+  const double h = 1e-4;
+  CHECK(f.v == Approx(F(0.7, -0.4)).epsilon(1e-14));
+  CHECK(f.g(0) == Approx((F(0.7 + h, -0.4) - F(0.7 - h, -0.4)) / (2 * h)).epsilon(1e-7));
+  CHECK(f.g(1) == Approx((F(0.7, -0.4 + h) - F(0.7, -0.4 - h)) / (2 * h)).epsilon(1e-7));
+  CHECK(f.h(0, 0) == Approx((F(0.7 + h, -0.4) - 2 * F(0.7, -0.4) + F(0.7 - h, -0.4)) / (h * h)).epsilon(1e-5));
+  CHECK(f.h(1, 1) == Approx((F(0.7, -0.4 + h) - 2 * F(0.7, -0.4) + F(0.7, -0.4 - h)) / (h * h)).epsilon(1e-5));
+  const double mixed = (F(0.7 + h, -0.4 + h) - F(0.7 + h, -0.4 - h) - F(0.7 - h, -0.4 + h) + F(0.7 - h, -0.4 - h)) / (4 * h * h);
+  CHECK(f.h(0, 1) == Approx(mixed).epsilon(1e-5));
+  CHECK(f.h(1, 0) == f.h(0, 1));
+}

@@ -13,9 +13,9 @@
 // requested order yields values, Jacobian and Hessians together; the NLP caches the result so
 // constraint values, Jacobian and Hessian of the same point never re-integrate.
 //
-// Exact mode uses Eigen's AutoDiffScalar with fixed-size derivative vectors, nested once for
-// second derivatives: a well-kept implementation, allocation-free, and fast enough that one
-// interval with 50 RK4 sub-steps costs microseconds (see benchmarks/).
+// Exact mode: second derivatives with the hand-written Jet2 (value, gradient and Hessian in
+// one forward pass), first derivatives alone with Eigen's AutoDiffScalar; both fixed-size
+// and allocation-free. benchmarks/derivatives compares Jet2 with Eigen's nested AutoDiff.
 
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
@@ -25,6 +25,7 @@
 
 #include "../integrators/integrator.hpp"
 #include "derivative_mode.hpp"
+#include "jet2.hpp"
 
 namespace mintime {
 
@@ -97,6 +98,72 @@ bool finite(const Vec& v) {
 }
 
 }  // namespace detail
+
+/// Exact second order with the hand-written Jet2 (the default; see jet2.hpp for why).
+template <class Plant>
+bool second_order_jet(const Plant& plant, Integrator method, int substeps,
+                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+  using Eval = IntervalEvaluation<Plant>;
+  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz;
+  using J = Jet2<nz>;
+  Eigen::Matrix<J, nx, 1> s;
+  Eigen::Matrix<J, nu, 1> u;
+  for (int j = 0; j < nx; ++j) s(j) = J::variable(z(j), j);
+  for (int j = 0; j < nu; ++j) u(j) = J::variable(z(nx + j), nx + j);
+  const J dt = J::variable(z(nz - 1), nz - 1);
+  bool ok = true;
+  auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<J, nx, 1>& x) {
+    for (int i = 0; i < nx; ++i) {
+      pt.x(i) = x(i).v;
+      pt.jac.row(i) = x(i).g.transpose();
+      pt.hess[static_cast<std::size_t>(i)] = x(i).h;
+      ok = ok && isfinite(x(i));
+    }
+  };
+  const Eigen::Matrix<J, nx, 1> x_end = integrate_interval(
+      plant, method, s, u, dt, substeps, eval.interior_checks(),
+      [&](int p, const Eigen::Matrix<J, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
+  store(eval.end, x_end);
+  return ok;
+}
+
+/// Exact second order with Eigen's AutoDiffScalar nested once (forward over forward). Same
+/// numbers as second_order_jet; kept for comparison in benchmarks/derivatives and the tests.
+template <class Plant>
+bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int substeps,
+                                 const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+  using Eval = IntervalEvaluation<Plant>;
+  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz;
+  using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, nz, 1>>;
+  using D2 = Eigen::AutoDiffScalar<Eigen::Matrix<D1, nz, 1>>;
+  auto seed = [&](int j) {
+    D2 v;
+    v.value() = D1(z(j), nz, j);
+    v.derivatives().setZero();
+    v.derivatives()(j) = D1(1.0);
+    return v;
+  };
+  Eigen::Matrix<D2, nx, 1> s;
+  Eigen::Matrix<D2, nu, 1> u;
+  for (int j = 0; j < nx; ++j) s(j) = seed(j);
+  for (int j = 0; j < nu; ++j) u(j) = seed(nx + j);
+  const D2 dt = seed(nz - 1);
+  bool ok = true;
+  auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<D2, nx, 1>& x) {
+    for (int i = 0; i < nx; ++i) {
+      pt.x(i) = x(i).value().value();
+      pt.jac.row(i) = x(i).value().derivatives().transpose();
+      for (int a = 0; a < nz; ++a) pt.hess[static_cast<std::size_t>(i)].row(a) = x(i).derivatives()(a).derivatives().transpose();
+      ok = ok && detail::finite(pt.hess[static_cast<std::size_t>(i)]);
+    }
+    ok = ok && detail::finite(pt.x) && detail::finite(pt.jac);
+  };
+  const Eigen::Matrix<D2, nx, 1> x_end = integrate_interval(
+      plant, method, s, u, dt, substeps, eval.interior_checks(),
+      [&](int p, const Eigen::Matrix<D2, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
+  store(eval.end, x_end);
+  return ok;
+}
 
 /// Evaluates the interval at z up to `order`; returns false if any value or derivative is
 /// NaN or Inf (the plant left its domain), so the caller can reject the point.
@@ -187,35 +254,7 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
     return ok;
   }
 
-  // Second order, exact: forward-over-forward automatic differentiation.
-  using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, nz, 1>>;
-  using D2 = Eigen::AutoDiffScalar<Eigen::Matrix<D1, nz, 1>>;
-  auto seed = [&](int j) {
-    D2 v;
-    v.value() = D1(z(j), nz, j);
-    v.derivatives().setZero();
-    v.derivatives()(j) = D1(1.0);
-    return v;
-  };
-  Eigen::Matrix<D2, nx, 1> s;
-  Eigen::Matrix<D2, nu, 1> u;
-  for (int j = 0; j < nx; ++j) s(j) = seed(j);
-  for (int j = 0; j < nu; ++j) u(j) = seed(nx + j);
-  const D2 dt = seed(nz - 1);
-  auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<D2, nx, 1>& x) {
-    for (int i = 0; i < nx; ++i) {
-      pt.x(i) = x(i).value().value();
-      pt.jac.row(i) = x(i).value().derivatives().transpose();
-      for (int a = 0; a < nz; ++a) pt.hess[i].row(a) = x(i).derivatives()(a).derivatives().transpose();
-      ok = ok && detail::finite(pt.hess[i]);
-    }
-    ok = ok && detail::finite(pt.x) && detail::finite(pt.jac);
-  };
-  const Eigen::Matrix<D2, nx, 1> x_end = integrate_interval(
-      plant, method, s, u, dt, substeps, checks,
-      [&](int p, const Eigen::Matrix<D2, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
-  store(eval.end, x_end);
-  return ok;
+  return second_order_jet(plant, method, substeps, z, eval);
 }
 
 }  // namespace mintime

@@ -25,7 +25,9 @@ struct IpoptOptions {
   double max_cpu_seconds = 1e6;         ///< Ipopt `max_cpu_time`, per solve
   int print_level = 0;                  ///< Ipopt `print_level` (0: silent, 5: Ipopt's default)
   std::string linear_solver = "mumps";  ///< Ipopt `linear_solver` (mumps on Debian; ma57 if you have HSL)
-  std::string mu_strategy = "adaptive"; ///< Ipopt `mu_strategy`: "adaptive" or "monotone"
+  /// Ipopt `mu_strategy`. "monotone" (Fiacco-McCormick) needs one linear solve per iteration;
+  /// "adaptive" runs extra solves for its quality function and was ~2x slower per solve here.
+  std::string mu_strategy = "monotone";
   Derivatives derivatives = Derivatives::Exact;  ///< exact, finite-difference or lbfgs Hessian
 
   /// Use the multipliers of a warm-start Solution (primal-dual warm start) when the layout

@@ -1,0 +1,23 @@
+# Examples reproducing Sections III-A and III-B of the paper. Each is a single .cpp on top of
+# the shared helpers in common/ (argument parsing, JSON, summaries, gnuplot figures).
+
+function(mintime_add_example name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings)
+  target_compile_features(${name} PRIVATE cxx_std_17)
+  # Pin the language to ISO C++17 (not a newer compiler default, not GNU extensions), and keep
+  # the binaries in build/examples/ even for multi-config generators.
+  set_target_properties(${name} PROPERTIES
+    CXX_STANDARD 17
+    CXX_STANDARD_REQUIRED ON
+    CXX_EXTENSIONS OFF
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    RUNTIME_OUTPUT_DIRECTORY_DEBUG ${CMAKE_CURRENT_BINARY_DIR}
+    RUNTIME_OUTPUT_DIRECTORY_RELEASE ${CMAKE_CURRENT_BINARY_DIR}
+    RUNTIME_OUTPUT_DIRECTORY_RELWITHDEBINFO ${CMAKE_CURRENT_BINARY_DIR}
+    RUNTIME_OUTPUT_DIRECTORY_MINSIZEREL ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+mintime_add_example(rocket)
+mintime_add_example(van_der_pol)

@@ -1,0 +1,168 @@
+#pragma once
+// mintime/derivatives/jet2.hpp — a second-order forward-mode dual number.
+//
+//   using J = mintime::Jet2<2>;
+//   J x = J::variable(1.5, 0), y = J::variable(-0.5, 1);
+//   J f = x * sin(y) + 0.5 * x * x;
+//   // f.v = value, f.g = ∇f (2-vector), f.h = ∇²f (2x2, symmetric)
+//
+// Carries value, gradient and full Hessian with respect to N seeded inputs through every
+// operation (chain rule to second order), so one pass through the integrator yields values,
+// Jacobian rows and Hessians of all outputs. Sizes are compile-time; nothing allocates.
+//
+// Why not Eigen's nested AutoDiffScalar: it computes the same numbers, but its expression
+// templates cost about an order of magnitude more instructions per operation on these small
+// sizes (benchmarks/derivatives measures both). Eigen's AutoDiff is still used for first
+// derivatives, where it is competitive.
+//
+// Common mistake: a plant that calls a math function not provided here (say `std::erf`)
+// fails to compile for Jet2; add it below with its first and second derivative.
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace mintime {
+
+template <int N>
+struct Jet2 {
+  using Vector = Eigen::Matrix<double, N, 1>;
+  using Matrix = Eigen::Matrix<double, N, N>;
+  double v = 0.0;
+  Vector g = Vector::Zero();
+  Matrix h = Matrix::Zero();
+
+  Jet2() = default;
+  Jet2(double value) : v(value) {}  // NOLINT: implicit, constants mix freely with jets
+  Jet2(double value, const Vector& grad, const Matrix& hess) : v(value), g(grad), h(hess) {}
+  /// The i-th independent variable with the given value.
+  static Jet2 variable(double value, int i) {
+    Jet2 j(value);
+    j.g(i) = 1.0;
+    return j;
+  }
+
+  Jet2& operator+=(const Jet2& b) { v += b.v; g += b.g; h += b.h; return *this; }
+  Jet2& operator-=(const Jet2& b) { v -= b.v; g -= b.g; h -= b.h; return *this; }
+  Jet2& operator+=(double b) { v += b; return *this; }
+  Jet2& operator-=(double b) { v -= b; return *this; }
+  Jet2& operator*=(double b) { v *= b; g *= b; h *= b; return *this; }
+  Jet2& operator/=(double b) { return *this *= (1.0 / b); }
+  Jet2& operator*=(const Jet2& b) { return *this = *this * b; }
+  Jet2& operator/=(const Jet2& b) { return *this = *this / b; }
+
+  /// f(a) given f(a.v), f'(a.v), f''(a.v).
+  friend Jet2 chain(const Jet2& a, double f, double df, double d2f) {
+    Jet2 r;
+    r.v = f;
+    r.g.noalias() = df * a.g;
+    r.h.noalias() = df * a.h;
+    r.h.noalias() += (d2f * a.g) * a.g.transpose();
+    return r;
+  }
+
+  friend Jet2 operator-(const Jet2& a) { return Jet2(-a.v, -a.g, -a.h); }
+  friend Jet2 operator+(const Jet2& a) { return a; }
+  friend Jet2 operator+(Jet2 a, const Jet2& b) { return a += b; }
+  friend Jet2 operator-(Jet2 a, const Jet2& b) { return a -= b; }
+  friend Jet2 operator+(Jet2 a, double b) { return a += b; }
+  friend Jet2 operator+(double a, Jet2 b) { return b += a; }
+  friend Jet2 operator-(Jet2 a, double b) { return a -= b; }
+  friend Jet2 operator-(double a, const Jet2& b) { return Jet2(a - b.v, -b.g, -b.h); }
+  friend Jet2 operator*(Jet2 a, double b) { return a *= b; }
+  friend Jet2 operator*(double a, Jet2 b) { return b *= a; }
+  friend Jet2 operator/(Jet2 a, double b) { return a /= b; }
+  friend Jet2 operator*(const Jet2& a, const Jet2& b) {
+    Jet2 r;
+    r.v = a.v * b.v;
+    r.g.noalias() = a.v * b.g + b.v * a.g;
+    r.h.noalias() = a.v * b.h + b.v * a.h;
+    r.h.noalias() += a.g * b.g.transpose();
+    r.h.noalias() += b.g * a.g.transpose();
+    return r;
+  }
+  friend Jet2 reciprocal(const Jet2& b) {
+    const double inv = 1.0 / b.v;
+    return chain(b, inv, -inv * inv, 2.0 * inv * inv * inv);
+  }
+  friend Jet2 operator/(const Jet2& a, const Jet2& b) { return a * reciprocal(b); }
+  friend Jet2 operator/(double a, const Jet2& b) { return a * reciprocal(b); }
+
+  friend bool operator<(const Jet2& a, const Jet2& b) { return a.v < b.v; }
+  friend bool operator>(const Jet2& a, const Jet2& b) { return a.v > b.v; }
+  friend bool operator<=(const Jet2& a, const Jet2& b) { return a.v <= b.v; }
+  friend bool operator>=(const Jet2& a, const Jet2& b) { return a.v >= b.v; }
+  friend bool operator==(const Jet2& a, const Jet2& b) { return a.v == b.v; }
+  friend bool operator!=(const Jet2& a, const Jet2& b) { return a.v != b.v; }
+
+  // Elementary functions, found by argument-dependent lookup from `using std::sin; sin(x)`.
+  friend Jet2 sin(const Jet2& a) { const double s = std::sin(a.v); return chain(a, s, std::cos(a.v), -s); }
+  friend Jet2 cos(const Jet2& a) { const double c = std::cos(a.v); return chain(a, c, -std::sin(a.v), -c); }
+  friend Jet2 tan(const Jet2& a) {
+    const double t = std::tan(a.v), d = 1.0 + t * t;
+    return chain(a, t, d, 2.0 * t * d);
+  }
+  friend Jet2 exp(const Jet2& a) { const double e = std::exp(a.v); return chain(a, e, e, e); }
+  friend Jet2 log(const Jet2& a) { const double i = 1.0 / a.v; return chain(a, std::log(a.v), i, -i * i); }
+  friend Jet2 sqrt(const Jet2& a) {
+    const double s = std::sqrt(a.v);
+    return chain(a, s, 0.5 / s, -0.25 / (s * a.v));
+  }
+  friend Jet2 pow(const Jet2& a, double p) {
+    const double f = std::pow(a.v, p);
+    return chain(a, f, p * std::pow(a.v, p - 1.0), p * (p - 1.0) * std::pow(a.v, p - 2.0));
+  }
+  friend Jet2 tanh(const Jet2& a) {
+    const double t = std::tanh(a.v), d = 1.0 - t * t;
+    return chain(a, t, d, -2.0 * t * d);
+  }
+  friend Jet2 sinh(const Jet2& a) { const double s = std::sinh(a.v); return chain(a, s, std::cosh(a.v), s); }
+  friend Jet2 cosh(const Jet2& a) { const double c = std::cosh(a.v); return chain(a, c, std::sinh(a.v), c); }
+  friend Jet2 atan(const Jet2& a) {
+    const double d = 1.0 / (1.0 + a.v * a.v);
+    return chain(a, std::atan(a.v), d, -2.0 * a.v * d * d);
+  }
+  friend Jet2 asin(const Jet2& a) {
+    const double d = 1.0 / std::sqrt(1.0 - a.v * a.v);
+    return chain(a, std::asin(a.v), d, a.v * d * d * d);
+  }
+  friend Jet2 acos(const Jet2& a) {
+    const double d = 1.0 / std::sqrt(1.0 - a.v * a.v);
+    return chain(a, std::acos(a.v), -d, -a.v * d * d * d);
+  }
+  /// |a| with the derivative of the active branch (not differentiable at 0).
+  friend Jet2 abs(const Jet2& a) { return a.v < 0 ? -a : a; }
+  friend Jet2 abs2(const Jet2& a) { return a * a; }
+  friend Jet2 atan2(const Jet2& y, const Jet2& x) {
+    // atan2(y, x) = atan(y/x) up to a constant branch offset, so derivatives agree.
+    Jet2 r = atan(y / x);
+    r.v = std::atan2(y.v, x.v);
+    return r;
+  }
+  friend bool isfinite(const Jet2& a) { return std::isfinite(a.v) && a.g.allFinite() && a.h.allFinite(); }
+};
+
+}  // namespace mintime
+
+namespace Eigen {
+template <int N>
+struct NumTraits<mintime::Jet2<N>> : GenericNumTraits<double> {
+  using Real = mintime::Jet2<N>;
+  using NonInteger = mintime::Jet2<N>;
+  using Nested = mintime::Jet2<N>;
+  using Literal = mintime::Jet2<N>;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 1 + N + N * N,
+    AddCost = 1 + N + N * N,
+    MulCost = 3 * (1 + N + N * N),
+  };
+  static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static inline Real dummy_precision() { return Real(1e-12); }
+  static inline Real highest() { return Real(std::numeric_limits<double>::max()); }
+  static inline Real lowest() { return Real(std::numeric_limits<double>::lowest()); }
+  static inline int digits10() { return std::numeric_limits<double>::digits10; }
+};
+}  // namespace Eigen
