@@ -9,3 +9,4 @@ function(mintime_add_benchmark name)
 endfunction()
 
 mintime_add_benchmark(table1)
+mintime_add_benchmark(derivatives)

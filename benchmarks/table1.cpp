@@ -1,6 +1,6 @@
 // benchmarks/table1 — the paper's Table I on this machine, plus Van der Pol and scaling.
 //
-//   build/benchmarks/table1 [--repeats N] [--out FILE.json]
+//   build/benchmarks/table1 [--repeats N] [--no-allocator-tuning] [--out FILE.json]
 //
 // For each case: cold solves from the paper's initial guess (each a full solve call: NLP
 // set-up, Ipopt, result extraction), then warm re-solves from the cold solution, for every
@@ -85,16 +85,19 @@ mintime::Problem<Plant> euler(mintime::Problem<Plant> p) {
 
 int main(int argc, char** argv) {
   int repeats = 20;
+  bool tune_allocator = true;
   std::string out;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (!std::strcmp(argv[i], "--no-allocator-tuning")) tune_allocator = false;
     else {
-      std::fprintf(stderr, "usage: %s [--repeats N] [--out FILE.json]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--repeats N] [--no-allocator-tuning] [--out FILE.json]\n", argv[0]);
       return 2;
     }
   }
   if (repeats < 1) repeats = 1;
+  const bool allocator_tuned = tune_allocator && mintime::tune_allocator_for_solver();
 
   examples::JsonObject cases;
   cases.object("rocket_dynamic_4_nodes", all_modes("rocket, dynamic grid, 4 nodes (RK4 x50)",
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
                             false, 0.0));
   }
   examples::JsonObject root;
-  root.string("benchmark", "table1").integer("repeats", repeats).object("cases", cases).object("scaling_uniform", scaling);
+  root.string("benchmark", "table1").integer("repeats", repeats).boolean("allocator_tuned", allocator_tuned).object("cases", cases).object("scaling_uniform", scaling);
   const std::string text = root.str();
   if (out.empty()) std::cout << text << "\n";
   else std::ofstream(out) << text << "\n";

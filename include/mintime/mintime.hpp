@@ -22,5 +22,6 @@
 #include "solution.hpp"
 #include "grids/shooting_nlp.hpp"
 #include "simulation/resimulate.hpp"
+#include "solvers/ipopt/allocator_tuning.hpp"
 #include "solvers/ipopt/ipopt_options.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"

@@ -29,6 +29,11 @@ struct IpoptOptions {
   /// "adaptive" runs extra solves for its quality function and was ~2x slower per solve here.
   std::string mu_strategy = "monotone";
   Derivatives derivatives = Derivatives::Exact;  ///< exact, finite-difference or lbfgs Hessian
+  /// Divide the objective by its value at the starting point (Ipopt `obj_scaling_factor`), so
+  /// Ipopt sees T / T_start ~ 1 whatever the time scale of the plant. Without it the first
+  /// Newton steps of a uniform grid (objective K·ΔT) collapse ΔT and Ipopt spends many
+  /// iterations in restoration (rocket, 76 nodes: 39 -> 16 iterations).
+  bool normalize_objective = true;
 
   /// Use the multipliers of a warm-start Solution (primal-dual warm start) when the layout
   /// matches; otherwise only its trajectories are used as the primal starting point.

@@ -17,6 +17,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <string>
 
@@ -115,7 +116,13 @@ class IpoptSolver {
       }
 
       if (IsNull(app_)) create_application();
-      if (!configure(primal_dual, sol)) return finish();
+      double objective_scale = 1.0;
+      if (options_.normalize_objective) {
+        nlp.set_point(start.x.data());
+        const double start_objective = nlp.objective();
+        if (std::isfinite(start_objective) && start_objective > 0.0) objective_scale = 1.0 / start_objective;
+      }
+      if (!configure(primal_dual, objective_scale, sol)) return finish();
 
       Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp = new IpoptTnlp<Plant>(nlp, start);
       const Ipopt::ApplicationReturnStatus code = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
@@ -154,7 +161,7 @@ class IpoptSolver {
     initialized_ = app_->Initialize(std::string()) == Ipopt::Solve_Succeeded;
   }
 
-  bool configure(bool primal_dual, Solution<Plant>& sol) {
+  bool configure(bool primal_dual, double objective_scale, Solution<Plant>& sol) {
     if (!initialized_) {
       sol.status = Status::SolverError;
       sol.message = "Ipopt: initialisation failed";
@@ -172,6 +179,7 @@ class IpoptSolver {
     ok &= o.SetStringValue("mu_strategy", options_.mu_strategy);
     ok &= o.SetStringValue("hessian_approximation",
                            options_.derivatives == Derivatives::LimitedMemory ? "limited-memory" : "exact");
+    ok &= o.SetNumericValue("obj_scaling_factor", objective_scale);
     ok &= o.SetStringValue("warm_start_init_point", primal_dual ? "yes" : "no");
     if (primal_dual) {
       ok &= o.SetNumericValue("warm_start_bound_push", options_.warm_start_bound_push);

@@ -1,0 +1,90 @@
+// benchmarks/derivatives — cost of one interval's values, Jacobian and Hessians.
+//
+//   build/benchmarks/derivatives [--repeats N] [--out FILE.json]
+//
+// Compares the second-order backends on the paper's plants: the hand-written Jet2 (the
+// library's default), Eigen's nested AutoDiffScalar and central finite differences; first
+// order (Eigen AutoDiff) and plain values for scale. Medians of batches, in microseconds.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+#include <string>
+
+#include "bench_stats.hpp"
+
+namespace {
+
+template <class F>
+bench::Samples time_us(F&& f, int repeats) {
+  bench::Samples s;
+  constexpr int batch = 20;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < batch; ++i) f();
+    s.add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / batch);
+  }
+  return s;
+}
+
+template <class Plant>
+examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+  using Eval = mintime::IntervalEvaluation<Plant>;
+  Eval eval(p.interior_checks);
+  typename Eval::Z z;
+  z.template head<Plant::nx>() = p.start + 0.1 * (p.target - p.start);
+  z.template segment<Plant::nu>(Plant::nx).setConstant(0.3);
+  z(Eval::nz - 1) = p.time_guess / p.intervals;
+  bool ok = true;
+  auto run = [&](auto&& f) { return time_us([&] { ok = f() && ok; }, repeats); };
+  using mintime::DerivativeOrder;
+  using mintime::Derivatives;
+  const auto values = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Values, Derivatives::Exact, eval); });
+  const auto first = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::First, Derivatives::Exact, eval); });
+  const auto jet = run([&] { return mintime::second_order_jet(p.plant, p.integrator, p.substeps, z, eval); });
+  const auto eigen = run([&] { return mintime::second_order_eigen_autodiff(p.plant, p.integrator, p.substeps, z, eval); });
+  const auto fd = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Second, Derivatives::FiniteDifference, eval); });
+  std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
+               name, values.median(), first.median(), jet.median(), eigen.median(), eigen.median() / jet.median(), fd.median());
+  examples::JsonObject o;
+  o.boolean("all_finite", ok).string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
+  o.integer("interior_checks", p.interior_checks);
+  o.object("values_us", values.json()).object("first_order_eigen_autodiff_us", first.json());
+  o.object("second_order_jet2_us", jet.json()).object("second_order_eigen_nested_autodiff_us", eigen.json());
+  o.object("second_order_finite_difference_us", fd.json());
+  o.number("eigen_over_jet2", eigen.median() / jet.median());
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 200;
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--repeats N] [--out FILE.json]\n", argv[0]);
+      return 2;
+    }
+  }
+  auto vdp = mintime::plants::van_der_pol_problem(4);
+  vdp.interior_checks = 9;
+  auto rocket_euler = mintime::plants::rocket_problem(75, mintime::Grid::Uniform);
+  rocket_euler.integrator = mintime::Integrator::Euler;
+  rocket_euler.substeps = 1;
+  examples::JsonObject cases;
+  cases.object("rocket_rk4_50", compare("rocket, RK4 x50", mintime::plants::rocket_problem(), repeats));
+  cases.object("rocket_euler_1", compare("rocket, Euler x1", rocket_euler, repeats));
+  cases.object("van_der_pol_rk4_50_checks_9", compare("Van der Pol, RK4 x50, 9 checks", vdp, repeats));
+  cases.object("servo_rk5_50", compare("servo, RK5 x50", mintime::plants::servo_problem(0, 2), repeats));
+  examples::JsonObject root;
+  root.string("benchmark", "derivatives").string("unit", "microseconds per interval evaluation").object("cases", cases);
+  if (out.empty()) std::cout << root.str() << "\n";
+  else std::ofstream(out) << root.str() << "\n";
+  return 0;
+}
