@@ -74,7 +74,7 @@ TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity
     const auto warm = solver.solve(p, cold);
     REQUIRE(warm.status == Status::Solved);
     CHECK(warm.iterations <= 3);
-    CHECK(warm.T == Approx(cold.T).epsilon(1e-9));
+    CHECK(warm.T == Approx(cold.T).epsilon(1e-7));  // within the solver tolerance
   }
   SECTION("finite differences and the limited-memory Hessian reach the same T") {
     for (auto mode : {Derivatives::FiniteDifference, Derivatives::LimitedMemory}) {
@@ -189,8 +189,11 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
   }
   SECTION("an unreachable target is reported as infeasible") {
     // One constant thrust cannot bring the rocket from rest to rest at s = 10.
+    // With ΔT unbounded the iterates may instead run off to ever longer intervals
+    // (Status::NumericalFailure, "iterates diverging"); a finite ΔT_max rules that out.
     auto q = p;
     q.intervals = 1;
+    q.interval_max = 20.0;
     const auto sol = solve(q);
     INFO(sol.message);
     CHECK(sol.status == Status::Infeasible);
