@@ -174,7 +174,14 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
   SECTION("CPU-time budget") {
     mintime::IpoptOptions o;
     o.max_cpu_seconds = 1e-9;
-    CHECK(solve(p, o).status == Status::MaxCpuTime);
+    CHECK(solve(p, o).status == Status::TimeLimit);
+  }
+  SECTION("wall-clock budget") {
+    mintime::IpoptOptions o;
+    o.max_wall_seconds = 1e-9;
+    const auto sol = solve(p, o);
+    CHECK(sol.status == Status::TimeLimit);
+    CHECK(sol.iterations <= 1);
   }
   SECTION("a plant that returns NaN stops cleanly") {
     mintime::Problem<BrokenPlant> q;

@@ -60,6 +60,12 @@ struct Problem {
   int interior_checks = 0;  ///< state-bound check points inside each interval (Remark 1)
   double time_guess = 1.0;  ///< total time T of the default initial guess
 
+  /// Optional objective term Σ_k Σ_i control_weight_i (u_k,i - control_reference_i)², added to
+  /// the time cost. Zero by default (pure time-optimal); the closed-loop controller fades it
+  /// in near the target so the plant settles instead of chattering.
+  Control control_weight = Control::Zero();
+  Control control_reference = Control::Zero();
+
   int nodes() const { return intervals + 1; }
 };
 
@@ -91,6 +97,9 @@ std::string validate(const Problem<Plant>& p) {
     err << "interval_min (" << p.interval_min << ") > interval_max (" << p.interval_max << ")";
   else if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
     err << "time_guess must be finite and > 0 (got " << p.time_guess << ")";
+  else if (!detail::all_finite(p.control_weight) || (p.control_weight.array() < 0.0).any() ||
+           !detail::all_finite(p.control_reference))
+    err << "control_weight must be finite and >= 0, control_reference finite";
   if (!err.str().empty()) return err.str();
 
   for (int i = 0; i < Plant::nx; ++i) {

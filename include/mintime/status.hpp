@@ -21,8 +21,9 @@ enum class Status {
   Infeasible,
   /// The iteration limit (`max_iterations`) was reached before convergence.
   MaxIterations,
-  /// The CPU-time budget (`max_cpu_seconds`) was exhausted before convergence.
-  MaxCpuTime,
+  /// A time budget was exhausted before convergence: `max_cpu_seconds` (Ipopt's CPU clock)
+  /// or `max_wall_seconds` (checked by the adapter after every iteration).
+  TimeLimit,
   /// The plant returned NaN or Inf at a point the solver could not step away from
   /// (Ipopt: Invalid_Number_Detected).
   EvaluationError,
@@ -43,7 +44,7 @@ inline const char* to_string(Status status) {
     case Status::AcceptableLevel: return "acceptable_level";
     case Status::Infeasible: return "infeasible";
     case Status::MaxIterations: return "max_iterations";
-    case Status::MaxCpuTime: return "max_cpu_time";
+    case Status::TimeLimit: return "time_limit";
     case Status::EvaluationError: return "evaluation_error";
     case Status::NumericalFailure: return "numerical_failure";
     case Status::InvalidProblem: return "invalid_problem";

@@ -27,6 +27,7 @@
 #include <cmath>
 #include <vector>
 
+#include "../graph/control_cost_edge.hpp"
 #include "../graph/interval_edge.hpp"
 #include "../graph/time_cost_edge.hpp"
 #include "../problem.hpp"
@@ -124,12 +125,14 @@ class ShootingNlp {
   double objective() const {
     double f = 0.0;
     for (const auto& c : costs_) f += c.value();
+    if (regularized()) for (const auto& c : control_costs_) f += c.value();
     return f;
   }
 
   void objective_gradient(double* grad) const {
     std::fill(grad, grad + variables_, 0.0);
     for (const auto& c : costs_) c.add_gradient(grad);
+    if (regularized()) for (const auto& c : control_costs_) c.add_gradient(grad);
   }
 
   /// Constraint values at the current point; false if the plant produced NaN/Inf.
@@ -146,13 +149,38 @@ class ShootingNlp {
     return true;
   }
 
-  /// Lower-triangle Lagrangian Hessian σ∇²f + Σ λ_r ∇²g_r in hessian_pattern() order. The
-  /// objective is linear in the lengths, so σ does not contribute. False on NaN/Inf.
-  bool hessian(double /*objective_factor*/, const double* lambda, double* values) {
+  /// Lower-triangle Lagrangian Hessian σ∇²f + Σ λ_r ∇²g_r in hessian_pattern() order (the
+  /// time cost is linear; only the control regularisation contributes to ∇²f). False on NaN/Inf.
+  bool hessian(double objective_factor, const double* lambda, double* values) {
     if (!ensure(DerivativeOrder::Second)) return false;
     std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
     for (const auto& e : edges_) e.add_hessian(lambda, values);
+    for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);
     return true;
+  }
+
+  /// True if `p` has this NLP's structure (same grid, intervals, checks, free target
+  /// components and set of bounded states), so update(p) can replace the problem in place.
+  bool same_structure(const Problem<Plant>& p) const {
+    if (p.intervals != problem_.intervals || p.grid != problem_.grid || p.interior_checks != problem_.interior_checks ||
+        p.target_free != problem_.target_free)
+      return false;
+    for (int i = 0; i < nx; ++i) {
+      const bool bounded = std::isfinite(p.state_lower[i]) || std::isfinite(p.state_upper[i]);
+      if (bounded != (std::find(checked_.begin(), checked_.end(), i) != checked_.end())) return false;
+    }
+    return true;
+  }
+
+  /// Replaces the problem's values (start, target, bounds, plant, integrator, weights) keeping
+  /// the structure and the sparsity patterns. Requires same_structure(p). Does not allocate.
+  void update(const Problem<Plant>& p) {
+    problem_ = p;
+    states_[0].value = problem_.start;
+    auto& last = states_[idx(problem_.intervals)];
+    for (int i = 0; i < nx; ++i)
+      if (!problem_.target_free[idx(i)]) last.value[i] = problem_.target[i];
+    computed_ = -1;
   }
 
   /// Largest violation of any constraint or variable bound at x, in the problem's units.
@@ -240,8 +268,15 @@ class ShootingNlp {
     else
       costs_.emplace_back(&lengths_[0], double(K));
 
+    control_costs_.clear();
+    for (int k = 0; k < K; ++k)
+      control_costs_.emplace_back(&controls_[idx(k)], &problem_.control_weight, &problem_.control_reference);
+
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
+    for (auto& c : control_costs_) c.declare(hessian_);
   }
+
+  bool regularized() const { return (problem_.control_weight.array() > 0.0).any(); }
 
   bool ensure(DerivativeOrder order) {
     // With second derivatives in use, a Jacobian request is followed by a Hessian request at
@@ -263,6 +298,7 @@ class ShootingNlp {
   std::vector<int> checked_;
   std::vector<IntervalEdge<Plant>> edges_;
   std::vector<TimeCostEdge> costs_;
+  std::vector<ControlCostEdge<nu>> control_costs_;
   SparsityBuilder jacobian_, hessian_;
   int variables_ = 0, constraints_ = 0;
   int computed_ = -1;  ///< highest DerivativeOrder available at the current point, -1: none

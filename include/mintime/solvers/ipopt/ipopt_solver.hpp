@@ -12,13 +12,17 @@
 // primal guess when only its number of intervals matches, and ignored otherwise (the paper's
 // guess is used instead).
 //
-// One IpoptSolver owns one IpoptApplication: use one solver object per thread.
+// One IpoptSolver owns one IpoptApplication and keeps the NLP of its last solve: repeated
+// solves of problems with the same structure (grid, intervals, checks, free target
+// components, bounded states) reuse the sparsity patterns and Ipopt's algorithm objects.
+// Use one solver object per thread.
 
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <memory>
 #include <string>
 
 #include "../../solution.hpp"
@@ -37,7 +41,7 @@ inline Status status_from_ipopt(Ipopt::ApplicationReturnStatus code) {
     case Ipopt::Infeasible_Problem_Detected:
     case Ipopt::Not_Enough_Degrees_Of_Freedom: return Status::Infeasible;
     case Ipopt::Maximum_Iterations_Exceeded: return Status::MaxIterations;
-    case Ipopt::Maximum_CpuTime_Exceeded: return Status::MaxCpuTime;
+    case Ipopt::Maximum_CpuTime_Exceeded: return Status::TimeLimit;
     case Ipopt::Invalid_Number_Detected: return Status::EvaluationError;
     case Ipopt::Search_Direction_Becomes_Too_Small:
     case Ipopt::Diverging_Iterates:
@@ -97,8 +101,18 @@ class IpoptSolver {
       return finish();
     }
     try {
-      ShootingNlp<Plant> nlp(problem, options_.derivatives);
-      IpoptStartPoint start;
+      // Reuse the NLP, its patterns and Ipopt's algorithm objects while the structure stays
+      // the same (the closed-loop case): only values change, and Ipopt re-optimises.
+      const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && nlp_->same_structure(problem);
+      if (reuse) {
+        nlp_->update(problem);
+      } else {
+        tnlp_ = nullptr;
+        nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
+        tnlp_ = new IpoptTnlp<Plant>(*nlp_);
+      }
+      ShootingNlp<Plant>& nlp = *nlp_;
+      IpoptStartPoint& start = tnlp_->start_point();
       start.x.resize(static_cast<std::size_t>(nlp.variables()));
       const bool primal_dual = warm && options_.warm_start_multipliers && warm->grid == problem.grid &&
                                warm->primal.size() == start.x.size() && warm->intervals() == problem.intervals &&
@@ -124,14 +138,25 @@ class IpoptSolver {
       }
       if (!configure(primal_dual, objective_scale, sol)) return finish();
 
-      Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp = new IpoptTnlp<Plant>(nlp, start);
-      const Ipopt::ApplicationReturnStatus code = app_->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
-      sol.status = status_from_ipopt(code);
-      sol.message = describe_ipopt(code);
+      tnlp_->begin(std::isfinite(options_.max_wall_seconds)
+                       ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(std::max(0.0, options_.max_wall_seconds)))
+                       : std::chrono::steady_clock::time_point::max());
+      const Ipopt::SmartPtr<Ipopt::TNLP> as_tnlp(GetRawPtr(tnlp_));
+      const Ipopt::ApplicationReturnStatus code =
+          (reuse && optimized_once_) ? app_->ReOptimizeTNLP(as_tnlp) : app_->OptimizeTNLP(as_tnlp);
+      optimized_once_ = true;
+      if (code == Ipopt::User_Requested_Stop && tnlp_->deadline_hit()) {
+        sol.status = Status::TimeLimit;
+        sol.message = "wall-clock budget max_wall_seconds exhausted";
+      } else {
+        sol.status = status_from_ipopt(code);
+        sol.message = describe_ipopt(code);
+      }
       Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
       if (IsValid(stats)) sol.iterations = stats->IterationCount();
-      if (tnlp->finalized()) {
-        const IpoptStartPoint& fin = tnlp->final_point();
+      if (tnlp_->finalized()) {
+        const IpoptStartPoint& fin = tnlp_->final_point();
         sol.primal = fin.x;
         sol.constraint_multipliers = fin.lambda;
         sol.lower_bound_multipliers = fin.z_lower;
@@ -144,11 +169,19 @@ class IpoptSolver {
     } catch (const std::exception& e) {
       sol.status = Status::SolverError;
       sol.message = std::string("exception during solve: ") + e.what();
+      drop_cache();
     } catch (...) {
       sol.status = Status::SolverError;
       sol.message = "unknown exception during solve";
+      drop_cache();
     }
     return finish();
+  }
+
+  void drop_cache() {
+    tnlp_ = nullptr;
+    nlp_.reset();
+    optimized_once_ = false;
   }
 
   void create_application() {
@@ -203,7 +236,10 @@ class IpoptSolver {
 
   IpoptOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
+  Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp_;
   bool initialized_ = false;
+  bool optimized_once_ = false;
 };
 
 }  // namespace mintime

@@ -1,8 +1,9 @@
 #pragma once
 // mintime/solvers/ipopt/ipopt_tnlp.hpp — Ipopt's TNLP interface over a ShootingNlp.
 //
-//   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new mintime::IpoptTnlp<Rocket>(nlp, start_point);
-//   app->OptimizeTNLP(tnlp);
+//   Ipopt::SmartPtr<mintime::IpoptTnlp<Rocket>> tnlp = new mintime::IpoptTnlp<Rocket>(nlp);
+//   tnlp->start_point().x = x0;  tnlp->begin(deadline);
+//   app->OptimizeTNLP(GetRawPtr(tnlp));
 //
 // Internal to the Ipopt adapter: it forwards Ipopt's callbacks to the NLP (which caches one
 // integration per point) and keeps the final primal-dual point for warm starts. Infinite
@@ -10,6 +11,7 @@
 
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -29,7 +31,23 @@ class IpoptTnlp final : public Ipopt::TNLP {
   using Index = Ipopt::Index;
   using Number = Ipopt::Number;
 
-  IpoptTnlp(ShootingNlp<Plant>& nlp, const IpoptStartPoint& start) : nlp_(nlp), start_(start) {}
+  explicit IpoptTnlp(ShootingNlp<Plant>& nlp) : nlp_(nlp) {}
+
+  /// Prepares the next solve: its starting point and its wall-clock deadline.
+  IpoptStartPoint& start_point() { return start_; }
+  void begin(std::chrono::steady_clock::time_point deadline) {
+    deadline_ = deadline;
+    finalized_ = false;
+    deadline_hit_ = false;
+  }
+  bool deadline_hit() const { return deadline_hit_; }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
+                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (std::chrono::steady_clock::now() < deadline_) return true;
+    deadline_hit_ = true;
+    return false;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = nlp_.variables();
@@ -103,6 +121,7 @@ class IpoptTnlp final : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L, const Number* z_U,
                          Index m, const Number*, const Number* lambda, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
+    // assign() reuses the capacity of earlier solves of the same structure.
     final_.x.assign(x, x + n);
     final_.z_lower.assign(z_L, z_L + n);
     final_.z_upper.assign(z_U, z_U + n);
@@ -125,9 +144,11 @@ class IpoptTnlp final : public Ipopt::TNLP {
   }
 
   ShootingNlp<Plant>& nlp_;
-  const IpoptStartPoint& start_;
+  IpoptStartPoint start_;
   IpoptStartPoint final_;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool finalized_ = false;
+  bool deadline_hit_ = false;
 };
 
 }  // namespace mintime
