@@ -53,7 +53,7 @@ target_include_directories(mintime INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(mintime INTERFACE cxx_std_17)
-target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt Threads::Threads)
+target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt Threads::Threads ${CMAKE_DL_LIBS})
 
 # Warning flags for the project's own targets (tests, examples, benchmarks).
 # Not linked into `mintime` itself and never installed/exported.

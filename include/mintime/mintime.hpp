@@ -25,3 +25,6 @@
 #include "solvers/ipopt/allocator_tuning.hpp"
 #include "solvers/ipopt/ipopt_options.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"
+#include "solvers/ipopt/mumps_serialization.hpp"
+#include "grids/resize.hpp"
+#include "multistage/multi_stage.hpp"

@@ -48,6 +48,10 @@ struct IpoptOptions {
   double warm_start_slack_bound_push = 1e-6; ///< Ipopt `warm_start_slack_bound_push`
   double warm_start_slack_bound_frac = 1e-6; ///< Ipopt `warm_start_slack_bound_frac`
   double warm_start_mu_init = 1e-6;          ///< Ipopt `mu_init` for warm starts
+  /// Ipopt `bound_push` and `bound_frac` when starting from trajectories without multipliers
+  /// (a resized or shifted plan); 1e-2 (Ipopt's default) for the paper's initial guess.
+  double trajectory_bound_push = 1e-4;
+  double trajectory_mu_init = 1e-3;  ///< Ipopt `mu_init` when starting from trajectories
 
   std::vector<std::pair<std::string, std::string>> extra_string;
   std::vector<std::pair<std::string, int>> extra_integer;

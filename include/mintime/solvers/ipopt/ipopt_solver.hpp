@@ -113,6 +113,7 @@ class IpoptSolver {
       }
       ShootingNlp<Plant>& nlp = *nlp_;
       IpoptStartPoint& start = tnlp_->start_point();
+      bool primal_only = false;
       start.x.resize(static_cast<std::size_t>(nlp.variables()));
       const bool primal_dual = warm && options_.warm_start_multipliers && warm->grid == problem.grid &&
                                warm->primal.size() == start.x.size() && warm->intervals() == problem.intervals &&
@@ -125,6 +126,7 @@ class IpoptSolver {
       } else if (warm && warm->intervals() == problem.intervals && warm->nodes() == problem.nodes() &&
                  static_cast<int>(warm->dt.size()) == problem.intervals) {
         nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
+        primal_only = true;
       } else {
         nlp.initial_guess(start.x.data());
       }
@@ -136,7 +138,7 @@ class IpoptSolver {
         const double start_objective = nlp.objective();
         if (std::isfinite(start_objective) && start_objective > 0.0) objective_scale = 1.0 / start_objective;
       }
-      if (!configure(primal_dual, objective_scale, sol)) return finish();
+      if (!configure(primal_dual, primal_only, objective_scale, sol)) return finish();
 
       tnlp_->begin(std::isfinite(options_.max_wall_seconds)
                        ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -194,7 +196,7 @@ class IpoptSolver {
     initialized_ = app_->Initialize(std::string()) == Ipopt::Solve_Succeeded;
   }
 
-  bool configure(bool primal_dual, double objective_scale, Solution<Plant>& sol) {
+  bool configure(bool primal_dual, bool primal_only, double objective_scale, Solution<Plant>& sol) {
     if (!initialized_) {
       sol.status = Status::SolverError;
       sol.message = "Ipopt: initialisation failed";
@@ -222,8 +224,15 @@ class IpoptSolver {
       ok &= o.SetNumericValue("warm_start_slack_bound_frac", options_.warm_start_slack_bound_frac);
       ok &= o.SetNumericValue("mu_init", options_.warm_start_mu_init);
     } else {
-      ok &= o.SetNumericValue("mu_init", 0.1);  // Ipopt's default
+      // Ipopt's default 0.1 for the paper's guess; a trajectory guess is near a solution,
+      // and a large barrier would first push it away from its active bounds.
+      ok &= o.SetNumericValue("mu_init", primal_only ? options_.trajectory_mu_init : 0.1);
     }
+    // A trajectory guess (a resized or shifted plan) is kept close: Ipopt's default push of
+    // 1e-2 off the bounds would move zero-length intervals and saturated controls far enough
+    // to land in another local minimum.
+    ok &= o.SetNumericValue("bound_push", primal_only ? options_.trajectory_bound_push : 1e-2);
+    ok &= o.SetNumericValue("bound_frac", primal_only ? options_.trajectory_bound_push : 1e-2);
     for (const auto& [k, v] : options_.extra_string) ok &= o.SetStringValue(k, v);
     for (const auto& [k, v] : options_.extra_integer) ok &= o.SetIntegerValue(k, v);
     for (const auto& [k, v] : options_.extra_numeric) ok &= o.SetNumericValue(k, v);

@@ -1,0 +1,256 @@
+#pragma once
+// mintime/multistage/multi_stage.hpp — the minimal number of control interventions.
+//
+//   mintime::MultiStageSolver<Rocket> solver;                  // Ipopt + MultiStageOptions{}
+//   auto problem = mintime::plants::rocket_problem(19);        // start with 20 nodes
+//   mintime::MultiStageResult<Rocket> r = solver.solve(problem);
+//   // r.solution: the plan on the final grid (4 nodes for the rocket), r.stages: n per stage
+//
+// step() is the paper's MULTISTAGESTEP: solve n; if feasible, solve n-1 (grid shrunk by
+// merging the least different pair of intervals, see resize.hpp) and return it if
+// V(n-1) <= V(n); otherwise solve n+1 (longest interval split) and return it if
+// V(n+1) < V(n); otherwise keep n. solve() repeats step() until n stops changing.
+// "Feasible" means a successful solve; comparisons allow a relative `value_tolerance`,
+// since on an oversized grid V(n-1) equals V(n) only up to the solver tolerance.
+//
+// Infeasible n (too few intervals to reach the target, the paper's n < n_crit): the
+// number of intervals is doubled (capped at max_intervals) and the grid restarted from the
+// paper's initial guess; doubling reaches a feasible size in O(log n) solves, after which
+// the n-1 steps walk back down to n*.
+//
+// With `parallel`, the n-1 and n+1 solves of a step run at the same time on two threads,
+// each with its own IpoptSolver; sequential mode gives the same result (the n+1 solve is
+// simply skipped when n-1 is accepted).
+//
+// reduce_at_once() goes beyond the paper (its "ongoing research"): after one solve it merges
+// every redundant interval at once (length ~0, or control equal to its neighbour's within a
+// tolerance) and verifies the reduced grid with one more solve.
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "../grids/resize.hpp"
+#include "../solvers/ipopt/ipopt_solver.hpp"
+#include "../solvers/ipopt/mumps_serialization.hpp"
+
+namespace mintime {
+
+struct MultiStageOptions {
+  bool parallel = true;            ///< solve n-1 and n+1 of a step on two threads
+  int max_stages = 40;             ///< cap on MULTISTAGESTEP calls in solve()
+  double max_wall_seconds = 60.0;  ///< cap on the whole solve(); checked between stages
+  int max_intervals = 128;         ///< growth cap when n is infeasible
+  /// Relative T an intervention must buy to be kept: n-1 is accepted if
+  /// V(n-1) <= V_best·(1 + value_tolerance), n+1 only if V(n+1) < V(n)·(1 - value_tolerance),
+  /// where V_best is the smallest V seen so far (so accepted losses cannot add up). Needed
+  /// because extra intervals can buy tiny gains (the rocket's concave fuel term rewards
+  /// chattering by ~3e-5·T) that are not worth a control intervention.
+  double value_tolerance = 1e-4;
+  /// When starting from the paper's guess, solve the uniform grid of the same size first and
+  /// start the dynamic grid from it: one well-conditioned time variable instead of K (rocket,
+  /// 20 nodes: 14 instead of 101 Ipopt iterations; Van der Pol: avoids the 1.837 s minimum).
+  bool uniform_initialization = true;
+  /// reduce_at_once(): an interval is redundant if ΔT_k < length_tolerance · T, or if its
+  /// control differs from the next one's by less than control_tolerance · range.
+  double length_tolerance = 1e-4;
+  double control_tolerance = 1e-3;
+};
+
+/// One NLP solve inside the multi-stage procedure.
+struct StageSolve {
+  int nodes = 0;
+  double T = 0.0;
+  Status status = Status::SolverError;
+  int iterations = 0;
+  double solve_ms = 0.0;
+  const char* role = "";  ///< "uniform", "n", "n-1", "n+1", "grow", "reduced"
+};
+
+template <class Plant>
+struct MultiStageResult {
+  Solution<Plant> solution;          ///< the plan on the final grid
+  std::vector<int> nodes_per_stage;  ///< nodes after each stage
+  std::vector<StageSolve> solves;    ///< every NLP solve, in order
+  bool converged = false;            ///< n stopped changing within the caps
+  double wall_ms = 0.0;
+  std::string message;
+  int nlp_solves() const { return static_cast<int>(solves.size()); }
+};
+
+template <class Plant>
+class MultiStageSolver {
+ public:
+  explicit MultiStageSolver(IpoptOptions ipopt = {}, MultiStageOptions options = {})
+      : options_(options), center_(ipopt), fewer_(ipopt), more_(ipopt), uniform_(ipopt) {}
+
+  const MultiStageOptions& options() const { return options_; }
+
+  /// From the paper's initial guess with problem.intervals intervals.
+  MultiStageResult<Plant> solve(const Problem<Plant>& problem) { return run(problem, nullptr); }
+  /// From a plan (solved or not) whose number of intervals sets the starting n.
+  MultiStageResult<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& plan) {
+    return run(problem, &plan);
+  }
+
+  /// One MULTISTAGESTEP. `plan` with status success and matching size is taken as V(n)
+  /// without re-solving; otherwise n is solved first (warm-started from the plan).
+  Solution<Plant> step(const Problem<Plant>& problem, const Solution<Plant>& plan, std::vector<StageSolve>* log = nullptr,
+                       double best_value = std::numeric_limits<double>::infinity()) {
+    Problem<Plant> p = problem;
+    p.intervals = plan.intervals() > 0 ? plan.intervals() : problem.intervals;
+    Solution<Plant> current = plan;
+    const bool solved = is_success(plan.status) && !plan.primal.empty() && plan.intervals() == p.intervals;
+    if (!solved) current = record(log, "n", center_.solve(p, plan));
+    if (!is_success(current.status)) return current;
+
+    const ControlOf<Plant> range = control_range(p.control_lower, p.control_upper);
+    Problem<Plant> p_fewer = p, p_more = p;
+    p_fewer.intervals = p.intervals - 1;
+    p_more.intervals = p.intervals + 1;
+    const bool try_fewer = p.intervals > 1;
+    const bool try_more = p.intervals < options_.max_intervals;
+    Solution<Plant> fewer, more;
+    bool more_done = false;
+    if (options_.parallel && try_fewer && try_more && mumps_calls_serialized()) {
+      std::thread worker([&] { more = more_.solve(p_more, grow(current)); });
+      fewer = fewer_.solve(p_fewer, shrink(current, range));
+      worker.join();
+      more_done = true;
+      record(log, "n-1", fewer);
+    } else if (try_fewer) {
+      fewer = record(log, "n-1", fewer_.solve(p_fewer, shrink(current, range)));
+    }
+    const double reference = std::min(best_value, current.T);
+    if (try_fewer && is_success(fewer.status) && fewer.T <= reference * (1.0 + options_.value_tolerance)) {
+      if (more_done) record(log, "n+1", more);
+      return fewer;
+    }
+    if (try_more) {
+      if (!more_done) more = more_.solve(p_more, grow(current));
+      record(log, "n+1", more);
+      if (is_success(more.status) && more.T < current.T * (1.0 - options_.value_tolerance)) return more;
+    }
+    return current;
+  }
+
+  /// Single-stage reduction: solve once, merge every redundant interval, verify with one solve.
+  MultiStageResult<Plant> reduce_at_once(const Problem<Plant>& problem) {
+    const auto t0 = std::chrono::steady_clock::now();
+    MultiStageResult<Plant> r;
+    if (std::string error = validate(problem); !error.empty()) {
+      r.solution.status = Status::InvalidProblem;
+      r.solution.message = r.message = "invalid problem: " + error;
+      return r;
+    }
+    Solution<Plant> first = record(&r.solves, "n", center_.solve(problem, uniform_start(problem, r.solves)));
+    r.solution = first;
+    r.nodes_per_stage.push_back(first.nodes());
+    if (is_success(first.status)) {
+      const ControlOf<Plant> range = control_range(problem.control_lower, problem.control_upper);
+      Solution<Plant> reduced = detail::trajectory_only(first);
+      for (std::size_t k = 0; k + 1 < reduced.u.size();) {
+        const bool short_here = reduced.dt[k] < options_.length_tolerance * first.T;
+        const bool short_next = reduced.dt[k + 1] < options_.length_tolerance * first.T;
+        const bool same = ((reduced.u[k] - reduced.u[k + 1]).array().abs() <= options_.control_tolerance * range.array()).all();
+        if (short_here || short_next || same) merge_intervals(reduced, k);
+        else ++k;
+      }
+      if (reduced.intervals() < first.intervals()) {
+        Problem<Plant> p = problem;
+        p.intervals = reduced.intervals();
+        Solution<Plant> verified = record(&r.solves, "reduced", fewer_.solve(p, reduced));
+        if (is_success(verified.status) && verified.T <= first.T * (1.0 + options_.value_tolerance)) {
+          r.solution = verified;
+          r.nodes_per_stage.push_back(verified.nodes());
+        }
+      }
+      r.converged = true;
+    } else {
+      r.message = "the first solve failed: " + first.message;
+    }
+    r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  }
+
+ private:
+  static Solution<Plant> record(std::vector<StageSolve>* log, const char* role, Solution<Plant> s) {
+    if (log) log->push_back(StageSolve{s.nodes() > 0 ? s.nodes() : 0, s.T, s.status, s.iterations, s.solve_ms, role});
+    return s;
+  }
+
+  MultiStageResult<Plant> run(const Problem<Plant>& problem, const Solution<Plant>* initial) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    MultiStageResult<Plant> r;
+    if (std::string error = validate(problem); !error.empty()) {
+      r.solution.status = Status::InvalidProblem;
+      r.solution.message = r.message = "invalid problem: " + error;
+      return r;
+    }
+    Problem<Plant> p = problem;
+    Solution<Plant> plan;
+    if (initial && initial->intervals() > 0) {
+      plan = *initial;
+      p.intervals = initial->intervals();
+    } else {
+      plan = uniform_start(p, r.solves);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (int stage = 0; stage < options_.max_stages; ++stage) {
+      if (elapsed() > options_.max_wall_seconds) {
+        r.message = "stopped: max_wall_seconds reached";
+        break;
+      }
+      Solution<Plant> next = step(p, plan, &r.solves, best);
+      if (!is_success(next.status)) {
+        // n infeasible (or the solve failed): double the grid and restart from the paper's guess.
+        if (p.intervals >= options_.max_intervals) {
+          r.solution = next;
+          r.message = "no feasible grid up to max_intervals = " + std::to_string(options_.max_intervals);
+          break;
+        }
+        p.intervals = std::min(2 * p.intervals, options_.max_intervals);
+        plan = uniform_start(p, r.solves);
+        r.solves.back().role = "grow";
+        r.nodes_per_stage.push_back(p.nodes());
+        continue;
+      }
+      const bool unchanged = next.intervals() == plan.intervals() && is_success(plan.status) && !plan.primal.empty();
+      plan = next;
+      best = std::min(best, plan.T);
+      p.intervals = plan.intervals();
+      r.nodes_per_stage.push_back(plan.nodes());
+      r.solution = plan;
+      if (unchanged) {
+        r.converged = true;
+        break;
+      }
+    }
+    if (!r.converged && r.message.empty()) r.message = "stopped: max_stages reached";
+    r.wall_ms = elapsed() * 1e3;
+    return r;
+  }
+
+  /// The starting plan for a grid of p.intervals: the uniform-grid solution if enabled and
+  /// successful (as trajectories only), else empty (the solver then uses the paper's guess).
+  Solution<Plant> uniform_start(const Problem<Plant>& p, std::vector<StageSolve>& log) {
+    if (!options_.uniform_initialization || p.grid != Grid::Dynamic) return {};
+    Problem<Plant> uniform = p;
+    uniform.grid = Grid::Uniform;
+    Solution<Plant> u = record(&log, "uniform", uniform_.solve(uniform));
+    if (!is_success(u.status)) return {};
+    Solution<Plant> start = detail::trajectory_only(u);
+    start.grid = Grid::Dynamic;
+    start.status = Status::SolverError;  // not yet a solution of the dynamic grid
+    return start;
+  }
+
+  MultiStageOptions options_;
+  IpoptSolver<Plant> center_, fewer_, more_, uniform_;
+};
+
+}  // namespace mintime

@@ -1,0 +1,151 @@
+// Grid resizing and the multi-stage search for the minimal number of control interventions.
+#include <catch2/catch.hpp>
+#include <mintime/mintime.hpp>
+#include <mintime/multistage/multi_stage.hpp>
+#include <mintime/plants/paper_plants.hpp>
+
+using mintime::Grid;
+using mintime::Status;
+using mintime::plants::Rocket;
+using mintime::plants::VanDerPol;
+
+namespace {
+
+mintime::Problem<Rocket> rocket(int intervals) {
+  auto p = mintime::plants::rocket_problem(intervals, Grid::Dynamic);
+  p.substeps = 20;        // RK4 x20 per interval: T agrees with x50 to 1e-7 on these grids
+  p.interval_max = 20.0;  // finite ΔT_max so an unreachable target cannot diverge
+  return p;
+}
+
+mintime::Solution<Rocket> toy_plan() {
+  mintime::Solution<Rocket> plan;
+  for (int k = 0; k < 4; ++k) plan.s.push_back(Eigen::Vector3d(k, 0.5 * k, 1.0));
+  plan.u = {Eigen::Matrix<double, 1, 1>(1.0), Eigen::Matrix<double, 1, 1>(0.2), Eigen::Matrix<double, 1, 1>(0.2)};
+  plan.dt = {1.0, 3.0, 2.0};
+  plan.T = 6.0;
+  return plan;
+}
+
+}  // namespace
+
+TEST_CASE("grow splits the longest interval: first-order hold for node and length, zero-order for control", "[resize]") {
+  const auto grown = mintime::grow(toy_plan());
+  REQUIRE(grown.intervals() == 4);
+  REQUIRE(grown.nodes() == 5);
+  CHECK(grown.dt == std::vector<double>{1.0, 1.5, 1.5, 2.0});
+  CHECK(grown.u[1](0) == 0.2);
+  CHECK(grown.u[2](0) == 0.2);
+  CHECK(grown.s[2].isApprox(Eigen::Vector3d(1.5, 0.75, 1.0)));
+  CHECK(grown.primal.empty());  // multipliers are re-initialised, never carried in a wrong layout
+}
+
+TEST_CASE("shrink merges the pair whose merge changes the control signal least", "[resize]") {
+  const Eigen::Matrix<double, 1, 1> range(2.0);
+  // Intervals 1 and 2 hold the same control: merging them is exact.
+  const auto merged = mintime::shrink(toy_plan(), range);
+  REQUIRE(merged.intervals() == 2);
+  CHECK(merged.dt == std::vector<double>{1.0, 5.0});
+  CHECK(merged.u[1](0) == Approx(0.2));
+  CHECK(merged.s.size() == 3);
+  // A zero-length interval costs nothing to merge, whatever its control.
+  auto plan = toy_plan();
+  plan.u[2](0) = -1.0;
+  plan.dt[0] = 0.0;
+  const auto dropped = mintime::shrink(plan, range);
+  CHECK(dropped.dt == std::vector<double>{3.0, 2.0});
+  CHECK(dropped.u[0](0) == Approx(0.2));  // the zero-length interval's control carries no weight
+}
+
+TEST_CASE("resizing n -> n+1 -> n and re-solving gives the solution of n from scratch", "[resize][solve]") {
+  const auto p = rocket(3);
+  mintime::IpoptSolver<Rocket> solver;
+  const auto direct = solver.solve(p);
+  REQUIRE(direct.status == Status::Solved);
+  auto p4 = p;
+  p4.intervals = 4;
+  const auto up = mintime::IpoptSolver<Rocket>().solve(p4, mintime::grow(direct));
+  REQUIRE(mintime::is_success(up.status));
+  const auto down = mintime::IpoptSolver<Rocket>().solve(p, mintime::shrink(up, Eigen::Matrix<double, 1, 1>(2.0)));
+  REQUIRE(down.status == Status::Solved);
+  CHECK(down.T == Approx(direct.T).epsilon(1e-7));
+  for (int k = 0; k < 3; ++k) {
+    CHECK(down.dt[k] == Approx(direct.dt[k]).margin(1e-5));
+    CHECK(down.u[k](0) == Approx(direct.u[k](0)).margin(1e-5));
+  }
+}
+
+TEST_CASE("rocket: the multi-stage step converges to 4 nodes from above, from below and from infeasible",
+          "[multistage][rocket]") {
+  mintime::IpoptSolver<Rocket> reference_solver;
+  const auto reference = reference_solver.solve(rocket(3));
+  REQUIRE(reference.status == Status::Solved);
+  for (int start_nodes : {20, 3, 2}) {
+    INFO("starting from " << start_nodes << " nodes");
+    mintime::MultiStageSolver<Rocket> solver;
+    const auto r = solver.solve(rocket(start_nodes - 1));
+    CHECK(r.converged);
+    REQUIRE(r.solution.status == Status::Solved);
+    CHECK(r.solution.nodes() == 4);
+    CHECK(r.solution.T == Approx(reference.T).epsilon(1e-6));
+    if (start_nodes == 2) {
+      // 2 nodes (one constant thrust) cannot stop at s = 10: the grid must have grown.
+      CHECK(r.solves.front().status != Status::Solved);
+      CHECK(r.nodes_per_stage.front() == 3);
+    }
+  }
+}
+
+TEST_CASE("parallel and sequential multi-stage steps give identical results", "[multistage][parallel]") {
+  REQUIRE(mintime::mumps_calls_serialized());
+  mintime::MultiStageOptions sequential, parallel;
+  sequential.parallel = false;
+  parallel.parallel = true;
+  const auto a = mintime::MultiStageSolver<Rocket>({}, sequential).solve(rocket(6));
+  const auto b = mintime::MultiStageSolver<Rocket>({}, parallel).solve(rocket(6));
+  REQUIRE(a.solution.status == Status::Solved);
+  CHECK(a.nodes_per_stage == b.nodes_per_stage);
+  CHECK(a.solution.T == b.solution.T);  // bit-identical
+  CHECK(a.solution.dt == b.solution.dt);
+  CHECK(b.nlp_solves() >= a.nlp_solves());  // parallel also solves n+1 when n-1 is accepted
+}
+
+TEST_CASE("single-stage reduction removes all redundant intervals after one solve", "[multistage][rocket]") {
+  const auto r = mintime::MultiStageSolver<Rocket>().reduce_at_once(rocket(19));
+  REQUIRE(r.solution.status == Status::Solved);
+  CHECK(r.solution.nodes() == 4);
+  CHECK(r.nlp_solves() == 3);  // uniform initialisation, the 20-node solve, the verification
+  CHECK(r.solution.T == Approx(7.5541).margin(5e-4));
+}
+
+TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5 nodes", "[multistage][vdp]") {
+  // |x'| <= 0.8 checked at 9 interior points, RK4 with 10 sub-steps per interval.
+  auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
+  p.interior_checks = 9;
+  p.substeps = 10;
+  // On the state-constrained arc the optimal control is linear in x (Section III-B), which
+  // piecewise-constant controls only approximate: every interval removed there costs a
+  // little T (6 nodes: 1.79096 s, 5 nodes: 1.79585 s, 4 nodes: 1.8365 s). With the default
+  // value_tolerance (1e-4) the procedure stops at 6 nodes; accepting 0.5% of T per removed
+  // intervention reproduces the paper's 5 nodes, and the 4-node solution (+2.5%) is refused.
+  mintime::MultiStageOptions options;
+  options.value_tolerance = 5e-3;
+  options.parallel = false;
+  const auto r = mintime::MultiStageSolver<VanDerPol>({}, options).solve(p);
+  CHECK(r.converged);
+  REQUIRE(mintime::is_success(r.solution.status));
+  CHECK(r.solution.nodes() == 5);
+  CHECK(r.solution.T == Approx(1.7959).margin(2e-3));
+  const auto report = mintime::resimulate(p, r.solution);
+  CHECK(report.target_error < 1e-3);
+  CHECK(report.bound_violation < 1e-6);
+}
+
+TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage][validation]") {
+  auto p = rocket(3);
+  p.interval_max = -1.0;
+  const auto r = mintime::MultiStageSolver<Rocket>().solve(p);
+  CHECK(r.solution.status == Status::InvalidProblem);
+  CHECK_FALSE(r.converged);
+  CHECK(r.message.find("interval_max") != std::string::npos);
+}
