@@ -28,3 +28,6 @@
 #include "solvers/ipopt/mumps_serialization.hpp"
 #include "grids/resize.hpp"
 #include "multistage/multi_stage.hpp"
+#include "control/plan_shift.hpp"
+#include "control/controller.hpp"
+#include "simulation/closed_loop.hpp"

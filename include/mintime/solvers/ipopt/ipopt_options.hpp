@@ -24,8 +24,9 @@ struct IpoptOptions {
   double acceptable_tolerance = 1e-6;   ///< Ipopt `acceptable_tol`
   int max_iterations = 3000;            ///< Ipopt `max_iter`
   double max_cpu_seconds = 1e6;         ///< Ipopt `max_cpu_time`, per solve
-  /// Wall-clock budget per solve, checked after every Ipopt iteration (a real-time loop
-  /// cares about wall time, which includes preemption); infinite by default.
+  /// Wall-clock budget per solve, checked after every Ipopt iteration, so a solve can
+  /// overrun it by one iteration (a real-time loop cares about wall time, which includes
+  /// preemption); infinite by default.
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   int print_level = 0;                  ///< Ipopt `print_level` (0: silent, 5: Ipopt's default)
   std::string linear_solver = "mumps";  ///< Ipopt `linear_solver` (mumps on Debian; ma57 if you have HSL)

@@ -80,6 +80,8 @@ class IpoptSolver {
   explicit IpoptSolver(IpoptOptions options = {}) : options_(std::move(options)) {}
 
   const IpoptOptions& options() const { return options_; }
+  /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode changes.
+  void set_options(const IpoptOptions& options) { options_ = options; }
 
   Solution<Plant> solve(const Problem<Plant>& problem) { return solve_impl(problem, nullptr); }
   Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
@@ -117,9 +119,12 @@ class IpoptSolver {
       start.x.resize(static_cast<std::size_t>(nlp.variables()));
       const bool primal_dual = warm && options_.warm_start_multipliers && warm->grid == problem.grid &&
                                warm->primal.size() == start.x.size() && warm->intervals() == problem.intervals &&
+                               warm->nodes() == problem.nodes() && static_cast<int>(warm->dt.size()) == problem.intervals &&
                                warm->constraint_multipliers.size() == static_cast<std::size_t>(nlp.constraints());
       if (primal_dual) {
-        start.x = warm->primal;
+        // The primal point comes from the trajectories, so a shifted plan (the controller's
+        // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
+        nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
         start.lambda = warm->constraint_multipliers;
         start.z_lower = warm->lower_bound_multipliers;
         start.z_upper = warm->upper_bound_multipliers;

@@ -1,0 +1,286 @@
+#pragma once
+// mintime/control/controller.hpp — time-optimal feedback (the paper's FEEDBACKCONTROLSTEP).
+//
+//   auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);   // bounds, model, 4 nodes
+//   mintime::Controller<Servo> controller(problem);                 // ControllerOptions{}
+//   for (double t = 0; ; t += 0.005) {                              // 200 Hz
+//     auto step = controller.step(measure(), target, t);
+//     apply(step.u);                         // always finite and within the control bounds
+//   }
+//
+// Each step: (1) the previous plan is shifted by the time elapsed since the last step
+// (expired intervals dropped, the first one shortened); in fixed-grid mode the grid is
+// grown back to its size by splitting the longest interval. (2) s_0 and s_n are replaced by
+// the measured state and the current target. (3) the NLP is solved warm-started, within the
+// step's wall-clock budget (optionally a multi-stage step every k-th sample). (4) u_0 of the
+// new plan is returned.
+//
+// Near the target the time-optimal problem degenerates (T -> 0 leaves the controls free).
+// The controller therefore fades in a quadratic control cost (the paper's Section II-C) as
+// the scaled distance to the target falls below `regulation_radius`, so the plant settles
+// at the target control instead of chattering.
+//
+// Re-initialisation policy: after `reinit_after_failures` consecutive failed steps the plan is
+// discarded and the next step starts from the paper's initial guess (a cold solve).
+//
+// Common mistake: calling step() with `now` going backwards; the step is then refused
+// (StepStatus::InvalidInput) and the previous control is returned.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "../grids/resize.hpp"
+#include "../multistage/multi_stage.hpp"
+#include "../solvers/ipopt/ipopt_solver.hpp"
+#include "plan_shift.hpp"
+
+namespace mintime {
+
+/// Outcome of one controller step.
+enum class StepStatus {
+  Optimal,          ///< the warm-started solve succeeded; u is the first control of the new plan
+  EarlyTerminated,  ///< the step budget ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
+  Fallback,         ///< the solve failed (infeasible, numerical trouble); u from the previous shifted plan
+  NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
+  InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
+};
+
+inline const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::Optimal: return "optimal";
+    case StepStatus::EarlyTerminated: return "early_terminated";
+    case StepStatus::Fallback: return "fallback";
+    case StepStatus::NoPlan: return "no_plan";
+    case StepStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+template <class Plant>
+struct ControllerOptions {
+  using Control = ControlOf<Plant>;
+  using State = StateOf<Plant>;
+  IpoptOptions ipopt = realtime_ipopt();  ///< solver settings of every step (see realtime_ipopt)
+  /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
+  /// here), so 3.5 ms keeps a 5 ms sampling period.
+  double step_budget_seconds = 3.5e-3;
+  /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
+  /// the controller waits for one (call step() once before the loop starts to pay it early).
+  double cold_budget_seconds = 1.0;
+  int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
+  MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
+  int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
+  /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
+  /// so they are allowed to run much longer than failures).
+  int reinit_after_early_terminations = 200;
+  /// Largest constraint violation (problem units) of an interrupted iterate whose control is
+  /// still applied; otherwise the previous plan, shifted, supplies the control (Fallback).
+  double early_termination_max_violation = 1e-2;
+  /// Quadratic control cost near the target: weight · β · |u - target_control|², with
+  /// β = smoothstep(1 - d / regulation_radius) and d = max_i |x_i - target_i| / state_scale_i
+  /// over the fixed target components.
+  Control regulation_weight = Control::Constant(1.0);
+  Control target_control = Control::Zero();
+  State state_scale = State::Constant(1.0);
+  double regulation_radius = 0.05;
+  /// Near the target the interval lengths get a floor of β · regulation_min_interval, so
+  /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
+  /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
+  double regulation_min_interval = 0.02;
+
+  static IpoptOptions realtime_ipopt() {
+    IpoptOptions o;
+    o.max_iterations = 100;
+    o.tolerance = 1e-6;
+    o.constraint_tolerance = 1e-6;
+    return o;
+  }
+};
+
+template <class Plant>
+struct ControlStep {
+  ControlOf<Plant> u = ControlOf<Plant>::Zero();
+  StepStatus status = StepStatus::NoPlan;
+  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve
+  int iterations = 0;
+  int nodes = 0;                    ///< nodes of the plan after this step
+  double T = 0.0;                   ///< remaining time of the plan after this step
+  double step_ms = 0.0;             ///< wall time of the whole step
+};
+
+template <class Plant>
+class Controller {
+ public:
+  using State = StateOf<Plant>;
+  using Control = ControlOf<Plant>;
+
+  /// `problem` gives the model, bounds, integrator and the grid size; its start and target
+  /// are replaced at every step.
+  explicit Controller(Problem<Plant> problem, ControllerOptions<Plant> options = {})
+      : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
+        multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
+        base_interval_min_(problem_.interval_min) {
+    log_.reserve(1 << 12);
+  }
+
+  const Solution<Plant>& plan() const { return plan_; }
+  const Problem<Plant>& problem() const { return problem_; }
+  /// Every step so far (n, T, status, timing).
+  const std::vector<ControlStep<Plant>>& log() const { return log_; }
+
+  /// Forgets the plan: the next step solves from the paper's initial guess.
+  void reset() {
+    plan_ = warm_ = Solution<Plant>{};
+    has_plan_ = false;
+    failures_ = early_ = 0;
+  }
+
+  ControlStep<Plant> step(const State& measured, const State& target, double now) {
+    const auto t0 = std::chrono::steady_clock::now();
+    ControlStep<Plant> out;
+    out.u = last_u_;
+    auto finish = [&](StepStatus status) {
+      out.status = status;
+      if (!out.u.allFinite()) out.u = safe_target_control();
+      out.u = out.u.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+      last_u_ = out.u;
+      out.nodes = has_plan_ ? plan_.nodes() : 0;
+      out.T = has_plan_ ? plan_.T : 0.0;
+      out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      log_.push_back(out);
+      return out;
+    };
+
+    bool target_ok = true;
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)] && !std::isfinite(target[i])) target_ok = false;
+    if (!measured.allFinite() || !target_ok || !std::isfinite(now) || (started_ && now < last_time_)) {
+      if (!started_) out.u = safe_target_control();
+      return finish(StepStatus::InvalidInput);
+    }
+    const double elapsed = started_ ? now - last_time_ : 0.0;
+    started_ = true;
+    last_time_ = now;
+
+    // (1) shift the previous plan and the warm start, (2) new start and target.
+    auto shift = [&](Solution<Plant>& plan) {
+      shift_plan(plan, elapsed);
+      plan.s.front() = measured;
+      for (int i = 0; i < Plant::nx; ++i)
+        if (!problem_.target_free[static_cast<std::size_t>(i)]) plan.s.back()[i] = target[i];
+      if (options_.multi_stage_every == 0)
+        while (plan.intervals() < intervals_) plan = grow(plan);
+    };
+    Solution<Plant> shifted = plan_;
+    if (has_plan_) {
+      shift(shifted);
+      shift(warm_);
+    }
+    problem_.start = measured.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
+    problem_.target = target;
+    problem_.intervals = has_plan_ ? warm_.intervals() : intervals_;
+    update_regulation(measured, target);
+
+    // (3) solve.
+    ++steps_;
+    Solution<Plant> sol;
+    const bool multi = options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
+    if (multi) {
+      sol = multi_stage_.step(problem_, warm_);
+    } else if (has_plan_) {
+      sol = solver_.solve(problem_, warm_);
+    } else {
+      IpoptOptions cold = solver_.options();
+      cold.max_wall_seconds = options_.cold_budget_seconds;
+      solver_.set_options(cold);
+      sol = solver_.solve(problem_);
+      solver_.set_options(with_budget(options_));
+    }
+    out.solver_status = sol.status;
+    out.iterations = sol.iterations;
+
+    // (4) the control to apply.
+    if (is_success(sol.status) && !sol.u.empty() && sol.u.front().allFinite()) {
+      plan_ = std::move(sol);
+      warm_ = plan_;
+      has_plan_ = true;
+      failures_ = early_ = 0;
+      out.u = plan_.u.front();
+      return finish(StepStatus::Optimal);
+    }
+    if (sol.status == Status::TimeLimit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
+        sol.intervals() == problem_.intervals && (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
+      // The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so
+      // the solve continues where it stopped. Its control is applied only if it nearly
+      // satisfies the dynamics: interior-point iterates far from feasibility can ask for full
+      // thrust the wrong way. Otherwise the previous plan, shifted, keeps supplying it.
+      ++early_;
+      const bool usable = sol.max_violation <= options_.early_termination_max_violation;
+      if (usable || !has_plan_) {
+        plan_ = sol;
+      } else {
+        plan_ = std::move(shifted);
+      }
+      warm_ = std::move(sol);
+      has_plan_ = true;
+      out.u = plan_.u.front();
+      if (early_ >= options_.reinit_after_early_terminations) reset();
+      return finish(StepStatus::EarlyTerminated);
+    }
+    ++failures_;
+    if (has_plan_) {
+      plan_ = std::move(shifted);  // keep following the previous plan
+      warm_ = plan_;
+      out.u = plan_.u.front();
+    } else {
+      out.u = safe_target_control();
+    }
+    const StepStatus status = has_plan_ ? StepStatus::Fallback : StepStatus::NoPlan;
+    if (failures_ >= options_.reinit_after_failures) reset();
+    return finish(status);
+  }
+
+ private:
+  static IpoptOptions with_budget(const ControllerOptions<Plant>& o) {
+    IpoptOptions ipopt = o.ipopt;
+    ipopt.max_wall_seconds = std::min(ipopt.max_wall_seconds, o.step_budget_seconds);
+    return ipopt;
+  }
+
+  Control safe_target_control() const {
+    return options_.target_control.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+  }
+
+  void update_regulation(const State& x, const State& target) {
+    double d = 0.0;
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)])
+        d = std::max(d, std::abs(x[i] - target[i]) / options_.state_scale[i]);
+    const double s = std::clamp(1.0 - d / options_.regulation_radius, 0.0, 1.0);
+    const double beta = s * s * (3.0 - 2.0 * s);  // smoothstep: the switch is C1 in the state
+    problem_.control_weight = beta * options_.regulation_weight;
+    problem_.control_reference = options_.target_control;
+    problem_.interval_min = std::min(std::max(base_interval_min_, beta * options_.regulation_min_interval), problem_.interval_max);
+  }
+
+  Problem<Plant> problem_;
+  ControllerOptions<Plant> options_;
+  IpoptSolver<Plant> solver_;
+  MultiStageSolver<Plant> multi_stage_;
+  int intervals_;
+  double base_interval_min_;
+  Solution<Plant> plan_;  ///< the plan whose first control is applied (shifted every step)
+  Solution<Plant> warm_;  ///< the next warm start: the plan, or an interrupted iterate
+  bool has_plan_ = false;
+  bool started_ = false;
+  double last_time_ = 0.0;
+  Control last_u_ = Control::Zero();
+  int failures_ = 0;
+  int early_ = 0;
+  long steps_ = 0;
+  std::vector<ControlStep<Plant>> log_;
+};
+
+}  // namespace mintime
