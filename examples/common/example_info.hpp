@@ -34,6 +34,12 @@ struct ExampleInfo {
   GridDefaults uniform_defaults;
   std::vector<Channel> states;    ///< Plant::nx entries
   std::vector<Channel> controls;  ///< Plant::nu entries
+  /// --nodes default on the dynamic grid for --multi-stage and --single-stage (0: the
+  /// grid's default): the reduction wants an oversized grid to start from.
+  int multi_stage_nodes = 0;
+  /// One line describing the fixed --closed-loop setup for the usage text (empty: the
+  /// example has no closed-loop mode).
+  std::string closed_loop_setup;
 };
 
 }  // namespace examples

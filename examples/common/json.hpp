@@ -4,6 +4,7 @@
 //
 //   examples::JsonObject json;
 //   json.string("status", "solved").number("T", 7.6).numbers("dT", {1.7, 4.2, 1.7});
+//   json.objects("solves", {a, b});  // an array of (one-line) objects
 //   std::cout << json.str() << "\n";
 //
 // Numbers keep full precision (they round-trip), non-finite numbers become null (JSON has
@@ -62,6 +63,12 @@ inline std::string array(const std::vector<double>& values) {
   return out + "]";
 }
 
+inline std::string booleans(const std::vector<bool>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) out += std::string(i ? ", " : "") + (values[i] ? "true" : "false");
+  return out + "]";
+}
+
 inline std::string array(const std::vector<std::vector<double>>& rows) {
   std::string out = "[";
   for (std::size_t i = 0; i < rows.size(); ++i) out += (i ? ", " : "") + array(rows[i]);
@@ -82,7 +89,14 @@ class JsonObject {
   JsonObject& rows(std::string_view key, const std::vector<std::vector<double>>& values) {
     return raw(key, json::array(values));
   }
+  JsonObject& booleans(std::string_view key, const std::vector<bool>& values) { return raw(key, json::booleans(values)); }
   JsonObject& object(std::string_view key, const JsonObject& value) { return raw(key, value.str(false)); }
+  /// An array of objects, each rendered on one line.
+  JsonObject& objects(std::string_view key, const std::vector<JsonObject>& values) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + values[i].str(false);
+    return raw(key, out + "]");
+  }
 
   /// One member per line when `multiline`, otherwise everything on one line.
   std::string str(bool multiline = true) const {

@@ -114,12 +114,15 @@ void print_table(std::ostream& out, const ExampleInfo& info, const mintime::Solu
 
 }  // namespace detail
 
+/// `with_title = false` leaves out the example's title line (for a summary that follows
+/// other output of the same run).
 template <class Plant>
 void print_summary(std::ostream& out, const ExampleInfo& info, const Settings& settings,
                    const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution,
-                   const mintime::ResimulationReport& check) {
+                   const mintime::ResimulationReport& check, bool with_title = true) {
   using detail::format;
-  out << info.title << "\n" << describe_setup(settings, problem) << "\n\n";
+  if (with_title) out << info.title << "\n";
+  out << describe_setup(settings, problem) << "\n\n";
   out << "status         " << mintime::to_string(solution.status);
   if (!solution.message.empty()) out << " (" << solution.message << ")";
   out << "\n";

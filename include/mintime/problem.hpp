@@ -52,6 +52,10 @@ struct Problem {
   /// Bounds on every interval length ΔT_k (dynamic grid) or on the shared ΔT (uniform grid).
   double interval_min = 0.0;
   double interval_max = infinity;
+  /// Extra lower bound on the first interval ΔT_0 (clamped to interval_max). A sampled
+  /// controller applies u_0 for a whole sampling period whatever ΔT_0 says, so it sets this
+  /// to its period and the plan accounts for that hold.
+  double first_interval_min = 0.0;
 
   int intervals = 10;  ///< number of shooting intervals = controls; nodes() = intervals + 1
   Grid grid = Grid::Dynamic;
@@ -93,6 +97,8 @@ std::string validate(const Problem<Plant>& p) {
   else if (!(p.interval_max > 0.0)) err << "interval_max must be > 0 (got " << p.interval_max << ")";
   else if (!(p.interval_min >= 0.0) || !std::isfinite(p.interval_min))
     err << "interval_min must be finite and >= 0 (got " << p.interval_min << ")";
+  else if (!(p.first_interval_min >= 0.0) || !std::isfinite(p.first_interval_min))
+    err << "first_interval_min must be finite and >= 0 (got " << p.first_interval_min << ")";
   else if (p.interval_min > p.interval_max)
     err << "interval_min (" << p.interval_min << ") > interval_max (" << p.interval_max << ")";
   else if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))

@@ -41,7 +41,7 @@ namespace mintime {
 /// Outcome of one controller step.
 enum class StepStatus {
   Optimal,          ///< the warm-started solve succeeded; u is the first control of the new plan
-  EarlyTerminated,  ///< the step budget ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
+  EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
   Fallback,         ///< the solve failed (infeasible, numerical trouble); u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
@@ -69,15 +69,21 @@ struct ControllerOptions {
   /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
   /// the controller waits for one (call step() once before the loop starts to pay it early).
   double cold_budget_seconds = 1.0;
+  int cold_max_iterations = 3000;  ///< iteration cap of a cold solve
   int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
   MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
+  /// Sampling period. u_0 is held for one period whatever the plan says, so the first
+  /// interval is bounded below by it (Problem::first_interval_min): without that, a switch
+  /// inside the period overshoots state bounds (rocket: v = 1.78 instead of 1.7). 0: use the
+  /// time elapsed since the previous step.
+  double sample_time = 0.0;
   int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
   /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
   /// so they are allowed to run much longer than failures).
   int reinit_after_early_terminations = 200;
   /// Largest constraint violation (problem units) of an interrupted iterate whose control is
   /// still applied; otherwise the previous plan, shifted, supplies the control (Fallback).
-  double early_termination_max_violation = 1e-2;
+  double early_termination_max_violation = 1e-3;
   /// Quadratic control cost near the target: weight · β · |u - target_control|², with
   /// β = smoothstep(1 - d / regulation_radius) and d = max_i |x_i - target_i| / state_scale_i
   /// over the fixed target components.
@@ -181,6 +187,7 @@ class Controller {
     problem_.start = measured.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
     problem_.target = target;
     problem_.intervals = has_plan_ ? warm_.intervals() : intervals_;
+    problem_.first_interval_min = options_.sample_time > 0.0 ? options_.sample_time : elapsed;
     update_regulation(measured, target);
 
     // (3) solve.
@@ -194,6 +201,7 @@ class Controller {
     } else {
       IpoptOptions cold = solver_.options();
       cold.max_wall_seconds = options_.cold_budget_seconds;
+      cold.max_iterations = options_.cold_max_iterations;
       solver_.set_options(cold);
       sol = solver_.solve(problem_);
       solver_.set_options(with_budget(options_));
@@ -210,7 +218,8 @@ class Controller {
       out.u = plan_.u.front();
       return finish(StepStatus::Optimal);
     }
-    if (sol.status == Status::TimeLimit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
+    const bool budget_hit = sol.status == Status::TimeLimit || sol.status == Status::MaxIterations;
+    if (budget_hit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
         sol.intervals() == problem_.intervals && (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
       // The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so
       // the solve continues where it stopped. Its control is applied only if it nearly

@@ -61,6 +61,9 @@ class ShootingNlp {
     for (const auto& u : controls_) write_bounds(u, problem_.control_lower, problem_.control_upper, lo, hi);
     const Eigen::Matrix<double, 1, 1> dlo(problem_.interval_min), dhi(problem_.interval_max);
     for (const auto& d : lengths_) write_bounds(d, dlo, dhi, lo, hi);
+    const Eigen::Matrix<double, 1, 1> first_lo(
+        std::min(std::max(problem_.interval_min, problem_.first_interval_min), problem_.interval_max));
+    write_bounds(lengths_[0], first_lo, dhi, lo, hi);
   }
 
   void constraint_bounds(double* lo, double* hi) const {

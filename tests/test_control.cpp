@@ -1,0 +1,139 @@
+// The closed-loop controller: plan shifting, the servo of Section III-C with model mismatch and
+// target changes, the rocket in closed loop, and bad input during the loop.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+
+using mintime::StepStatus;
+using mintime::plants::Rocket;
+using mintime::plants::Servo;
+
+namespace {
+
+// Budgets by iterations, not wall time, so these runs are deterministic on a loaded machine.
+template <class Plant>
+mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant> o, int iterations_per_step) {
+  o.step_budget_seconds = 10.0;
+  o.cold_budget_seconds = 10.0;
+  o.ipopt.max_iterations = iterations_per_step;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[control]") {
+  mintime::Solution<Rocket> plan;
+  for (int k = 0; k < 4; ++k) plan.s.push_back(Eigen::Vector3d(k, 0, 1));
+  plan.u = {Eigen::Matrix<double, 1, 1>(1), Eigen::Matrix<double, 1, 1>(0.5), Eigen::Matrix<double, 1, 1>(-1)};
+  plan.dt = {0.3, 1.0, 0.5};
+  auto p = plan;
+  CHECK(mintime::shift_plan(p, 0.1) == 0);
+  CHECK(p.dt[0] == Approx(0.2));
+  CHECK(p.T == Approx(1.7));
+  p = plan;
+  CHECK(mintime::shift_plan(p, 0.5) == 1);  // the first interval expired
+  REQUIRE(p.intervals() == 2);
+  CHECK(p.dt[0] == Approx(0.8));
+  CHECK(p.u[0](0) == 0.5);
+  CHECK(p.s[0](0) == 1.0);
+  p = plan;
+  mintime::shift_plan(p, 10.0);  // beyond the horizon: one interval of zero length is kept
+  REQUIRE(p.intervals() == 1);
+  CHECK(p.dt[0] == 0.0);
+}
+
+TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence and stands still",
+          "[control][servo]") {
+  auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);  // 4 nodes, RK5
+  problem.substeps = 10;
+  problem.interval_max = 2.0;
+  mintime::ControllerOptions<Servo> options;
+  options.state_scale << 1.0, 5.0;
+  mintime::Controller<Servo> controller(problem, deterministic(options, 8));  // ~5 ms of Ipopt here
+
+  Servo truth;  // the "real" drive: 15% more inertia, 15% less Coulomb friction than the model
+  truth.J *= 1.15;
+  truth.Fc *= 0.85;
+  mintime::ClosedLoopOptions<Servo> sim;
+  sim.sample_time = 0.005;
+  sim.duration = 10.0;
+  sim.substeps = 5;  // the plant is integrated with RK5 at 1 ms
+  const std::vector<double> targets = {2.0, -1.0, 3.0, 0.5};
+  std::vector<mintime::TargetCommand<Servo>> commands;
+  for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
+  const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
+  REQUIRE(log.size() == 2000);
+
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    // The last sample before the next target is commanded (or the end of the run).
+    const auto& before = log[(i + 1) * 500 - 1];
+    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+  double max_speed = 0.0;
+  for (const auto& s : log) {
+    REQUIRE(s.u.allFinite());
+    CHECK(std::abs(s.u(0)) <= 1.0);
+    max_speed = std::max(max_speed, std::abs(s.x(1)));
+    CHECK(s.step.status != StepStatus::NoPlan);
+    CHECK(s.step.status != StepStatus::InvalidInput);
+  }
+  // |x'| <= 5 holds for the model; the real drive has 15% less friction and may exceed it a little.
+  CHECK(max_speed < 5.0 * 1.05);
+}
+
+TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within the velocity bound",
+          "[control][rocket]") {
+  auto problem = mintime::plants::rocket_problem(3);
+  problem.substeps = 20;
+  problem.interval_max = 20.0;
+  mintime::ControllerOptions<Rocket> options;
+  options.state_scale << 10.0, 1.7, 1.0;
+  mintime::Controller<Rocket> controller(problem, deterministic(options, 40));  // 0.1 s leaves room
+  mintime::ClosedLoopOptions<Rocket> sim;
+  sim.sample_time = 0.1;
+  sim.duration = 9.0;
+  sim.substeps = 20;
+  const auto log = mintime::simulate_closed_loop(Rocket{}, controller, Eigen::Vector3d(0, 0, 1),
+                                                 {{0.0, Eigen::Vector3d(10.0, 0.0, 0.0)}}, sim);
+  double v_max = 0.0;
+  for (const auto& s : log) {
+    REQUIRE(s.u.allFinite());
+    v_max = std::max(v_max, s.x(1));
+  }
+  const auto x_end = mintime::integrate_interval(Rocket{}, mintime::Integrator::RK5, log.back().x, log.back().u, 0.1, 20);
+  INFO("final state " << x_end.transpose() << ", max v " << v_max);
+  CHECK(std::abs(x_end(0) - 10.0) < 1e-2);
+  CHECK(std::abs(x_end(1)) < 1e-2);
+  CHECK(v_max <= 1.7 + 1e-3);
+}
+
+TEST_CASE("bad input during the loop returns a status and a finite control, never throws", "[control][validation]") {
+  auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);
+  problem.substeps = 10;
+  mintime::Controller<Servo> controller(problem, deterministic(mintime::ControllerOptions<Servo>{}, 60));
+  const Eigen::Vector2d target(1.0, 0.0);
+  const auto first = controller.step(Eigen::Vector2d(0, 0), target, 0.0);
+  CHECK(first.status == StepStatus::Optimal);
+  CHECK(first.u(0) == Approx(1.0).margin(1e-6));  // full current towards the target
+
+  const auto nan_state = controller.step(Eigen::Vector2d(std::nan(""), 0), target, 0.005);
+  CHECK(nan_state.status == StepStatus::InvalidInput);
+  CHECK(nan_state.u.allFinite());
+  CHECK(nan_state.u(0) == first.u(0));  // the previous control is repeated
+
+  const auto nan_target = controller.step(Eigen::Vector2d(0, 0), Eigen::Vector2d(mintime::infinity, 0), 0.005);
+  CHECK(nan_target.status == StepStatus::InvalidInput);
+
+  const auto backwards = controller.step(Eigen::Vector2d(0, 0), target, -1.0);
+  CHECK(backwards.status == StepStatus::InvalidInput);
+
+  const auto resumed = controller.step(Eigen::Vector2d(0.0001, 0.02), target, 0.005);
+  INFO(mintime::to_string(resumed.solver_status));
+  CHECK((resumed.status == StepStatus::Optimal || resumed.status == StepStatus::EarlyTerminated));
+  CHECK(resumed.u.allFinite());
+  CHECK(controller.log().size() == 5);
+}
