@@ -10,3 +10,5 @@ endfunction()
 
 mintime_add_benchmark(table1)
 mintime_add_benchmark(derivatives)
+mintime_add_benchmark(closed_loop)
+mintime_add_benchmark(multi_stage)

@@ -136,4 +136,9 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
   CHECK((resumed.status == StepStatus::Optimal || resumed.status == StepStatus::EarlyTerminated));
   CHECK(resumed.u.allFinite());
   CHECK(controller.log().size() == 5);
+  const auto timing = controller.timing();
+  CHECK(timing.steps == 5);
+  CHECK(timing.max_ms >= timing.p99_ms);
+  CHECK(timing.p99_ms >= timing.median_ms);
+  CHECK(timing.median_ms > 0.0);
 }

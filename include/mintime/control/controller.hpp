@@ -116,6 +116,12 @@ struct ControlStep {
   double step_ms = 0.0;             ///< wall time of the whole step
 };
 
+/// Step-time statistics over a controller's log (milliseconds).
+struct StepTiming {
+  int steps = 0;
+  double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+};
+
 template <class Plant>
 class Controller {
  public:
@@ -135,6 +141,22 @@ class Controller {
   const Problem<Plant>& problem() const { return problem_; }
   /// Every step so far (n, T, status, timing).
   const std::vector<ControlStep<Plant>>& log() const { return log_; }
+
+  /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
+  StepTiming timing(std::size_t skip = 0) const {
+    StepTiming t;
+    if (log_.size() <= skip) return t;
+    std::vector<double> ms;
+    ms.reserve(log_.size() - skip);
+    for (std::size_t i = skip; i < log_.size(); ++i) ms.push_back(log_[i].step_ms);
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
+    t.steps = static_cast<int>(ms.size());
+    t.median_ms = at(0.5);
+    t.p99_ms = at(0.99);
+    t.max_ms = ms.back();
+    return t;
+  }
 
   /// Forgets the plan: the next step solves from the paper's initial guess.
   void reset() {

@@ -1,0 +1,80 @@
+// benchmarks/multi_stage — reaching the minimal grid from 20 nodes.
+//
+//   build/benchmarks/multi_stage [--repeats N] [--out FILE.json]
+//
+// The paper's MULTISTAGESTEP iterated until n stops changing, sequential and with the n-1 and
+// n+1 solves on two threads, against the single-stage reduction (one solve, merge every
+// redundant interval, one verification solve). Reported: final nodes and T, NLP solves,
+// wall time (median over repeats).
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+#include <string>
+
+#include "bench_stats.hpp"
+
+namespace {
+
+enum class Mode { Sequential, Parallel, SingleStage };
+
+template <class Plant>
+examples::JsonObject run(const char* name, const mintime::Problem<Plant>& p, mintime::MultiStageOptions base, Mode mode,
+                         int repeats) {
+  bench::Samples wall;
+  mintime::MultiStageResult<Plant> r;
+  base.parallel = mode == Mode::Parallel;
+  for (int i = 0; i < repeats; ++i) {
+    mintime::MultiStageSolver<Plant> solver({}, base);
+    r = mode == Mode::SingleStage ? solver.reduce_at_once(p) : solver.solve(p);
+    wall.add(r.wall_ms);
+  }
+  const char* label = mode == Mode::Sequential ? "sequential" : mode == Mode::Parallel ? "parallel" : "single-stage";
+  std::fprintf(stderr, "%-30s %-12s nodes %2d  T %.5f  NLP solves %3d  wall median %8.1f ms\n", name, label,
+               r.solution.nodes(), r.solution.T, r.nlp_solves(), wall.median());
+  examples::JsonObject o;
+  o.string("mode", label).boolean("converged", r.converged).integer("nodes", r.solution.nodes()).number("T", r.solution.T);
+  o.integer("nlp_solves", r.nlp_solves()).object("wall_ms", wall.json());
+  std::vector<double> stages(r.nodes_per_stage.begin(), r.nodes_per_stage.end());
+  o.numbers("nodes_per_stage", stages);
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 3;
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
+    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: %s [--repeats N] [--out FILE.json]\n", argv[0]);
+      return 2;
+    }
+  }
+  mintime::tune_allocator_for_solver();
+  auto rocket = mintime::plants::rocket_problem(19);
+  rocket.substeps = 20;
+  rocket.interval_max = 20.0;
+  auto vdp = mintime::plants::van_der_pol_problem(19);
+  vdp.interior_checks = 9;
+  vdp.substeps = 10;
+  mintime::MultiStageOptions rocket_options, vdp_options;
+  vdp_options.value_tolerance = 5e-3;  // see tests/test_multistage.cpp: 0.5% per removed intervention
+
+  examples::JsonObject rocket_json, vdp_json;
+  for (Mode m : {Mode::Sequential, Mode::Parallel, Mode::SingleStage}) {
+    const char* key = m == Mode::Sequential ? "sequential" : m == Mode::Parallel ? "parallel" : "single_stage";
+    rocket_json.object(key, run("rocket from 20 nodes", rocket, rocket_options, m, repeats));
+    vdp_json.object(key, run("Van der Pol from 20 nodes", vdp, vdp_options, m, repeats));
+  }
+  examples::JsonObject root;
+  root.string("benchmark", "multi_stage").integer("repeats", repeats);
+  root.object("rocket_from_20_nodes", rocket_json).object("van_der_pol_from_20_nodes", vdp_json);
+  if (out.empty()) std::cout << root.str() << "\n";
+  else std::ofstream(out) << root.str() << "\n";
+  return 0;
+}
