@@ -1,4 +1,4 @@
-# Examples reproducing Sections III-A and III-B of the paper. Each is a single .cpp on top of
+# Examples reproducing Sections III-A, III-B and III-C of the paper. Each is a single .cpp on top of
 # the shared helpers in common/ (argument parsing, JSON, summaries, gnuplot figures).
 
 function(mintime_add_example name)
@@ -21,3 +21,4 @@ endfunction()
 
 mintime_add_example(rocket)
 mintime_add_example(van_der_pol)
+mintime_add_example(servo)

@@ -120,7 +120,8 @@ inline std::string usage(const ExampleInfo& info) {
   if (info.multi_stage_nodes > 0)
     out << "  --multi-stage/--single-stage on the dynamic grid start from " << info.multi_stage_nodes << " nodes\n";
   out << "\nexit status: 0 solved" << (info.closed_loop_setup.empty() ? "" : " (closed loop: target reached)")
-      << ", 1 not solved or plot failed, 2 bad arguments\n";
+      << ", 1 not solved or a file\n"
+      << "could not be written, 2 bad arguments\n";
   return out.str();
 }
 

@@ -8,10 +8,15 @@
 // state (what the plant would really do), with the solver's shooting nodes as points on
 // top, so any mismatch between the two is visible. Needs `gnuplot` with the pngcairo
 // terminal on PATH (Debian: gnuplot-nox).
+//
+// plot_closed_loop() draws a closed-loop log the same way (the paper's Figure 4): the true
+// state per sample with the commanded target as a dashed step, the applied controls as
+// steps, the bounds dashed.
 
 #include <mintime/mintime.hpp>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -209,6 +214,39 @@ std::string figure_title(const ExampleInfo& info, const mintime::Problem<Plant>&
          " nodes, T = " + time + " s";
 }
 
+namespace detail {
+
+/// Checks for gnuplot, writes the data and the script (from the data file's path) to
+/// temporary files and runs it. On failure prints why to stderr (keeping the files when
+/// gnuplot itself failed) and returns false.
+inline bool render(const ExampleInfo& info, const std::function<void(std::ostream&)>& write_data_to,
+                   const std::function<std::string(const std::string& data_file)>& script_for) {
+  const auto fail = [&](const std::string& why) {
+    std::cerr << info.program << ": error: cannot plot: " << why << "\n";
+    return false;
+  };
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
+    return fail("gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)");
+
+  const std::filesystem::path data = unique_temp_path(info.program, ".dat");
+  const std::filesystem::path gp = unique_temp_path(info.program, ".gp");
+  {
+    std::ofstream data_out(data), gp_out(gp);
+    if (!data_out || !gp_out) return fail("cannot create temporary files in " + data.parent_path().string());
+    write_data_to(data_out);
+    gp_out << script_for(data.string());
+  }
+  // gnuplot's stdout goes to stderr so that --json output stays a single clean object.
+  const int rc = std::system(("gnuplot " + shell_quote(gp.string()) + " 1>&2").c_str());
+  if (rc != 0) return fail("gnuplot failed (script kept at " + gp.string() + ", data at " + data.string() + ")");
+  std::error_code ignored;
+  std::filesystem::remove(data, ignored);
+  std::filesystem::remove(gp, ignored);
+  return true;
+}
+
+}  // namespace detail
+
 /// Writes `png`; on failure prints why to stderr and returns false.
 template <class Plant>
 bool plot_solution(const std::string& png, const ExampleInfo& info, const std::string& title,
@@ -219,25 +257,113 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
   };
   if (solution.intervals() < 1 || !std::isfinite(solution.T)) return fail("the solution has no trajectory");
   if (!(node_times(solution).back() > 0.0)) return fail("the solution has zero duration (T = 0)");
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    return fail("gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)");
+  const Trajectory<Plant> fine = fine_trajectory(problem, solution);
+  return detail::render(
+      info, [&](std::ostream& out) { detail::write_data(out, fine, solution); },
+      [&](const std::string& data) { return detail::script(png, title, info, problem, solution, fine, data); });
+}
 
-  const std::filesystem::path data = detail::unique_temp_path(info.program, ".dat");
-  const std::filesystem::path gp = detail::unique_temp_path(info.program, ".gp");
-  {
-    std::ofstream data_out(data), gp_out(gp);
-    if (!data_out || !gp_out) return fail("cannot create temporary files in " + data.parent_path().string());
-    const Trajectory<Plant> fine = fine_trajectory(problem, solution);
-    detail::write_data(data_out, fine, solution);
-    gp_out << detail::script(png, title, info, problem, solution, fine, data.string());
+namespace detail {
+
+inline const std::string kTargetStyle = "dt (8, 5) lw 1.5 lc rgb '#ff7f0e'";
+
+/// One row per sample: t, true state..., commanded target..., applied control...; then a
+/// row at the end of the last sampling period repeating the last target and control (the
+/// state there is not logged: NaN), so that their steps are drawn to the end.
+template <class Plant>
+void write_log_data(std::ostream& out, const mintime::ClosedLoopLog<Plant>& log, double sample_time) {
+  out.precision(12);
+  out << "# t x... target... u...  (closed loop, one row per sample)\n";
+  const auto write_row = [&](double t, const auto& x, bool state_known, const auto& target, const auto& u) {
+    out << t;
+    for (int i = 0; i < x.size(); ++i) {
+      out << ' ';
+      if (state_known) out << x[i];
+      else out << "NaN";
+    }
+    for (int i = 0; i < target.size(); ++i) out << ' ' << target[i];
+    for (int i = 0; i < u.size(); ++i) out << ' ' << u[i];
+    out << '\n';
+  };
+  for (const auto& s : log) write_row(s.t, s.x, true, s.target, s.u);
+  if (!log.empty()) write_row(log.back().t + sample_time, log.back().x, false, log.back().target, log.back().u);
+}
+
+template <class Plant>
+std::string closed_loop_script(const std::string& png, const std::string& title, const ExampleInfo& info,
+                               const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log,
+                               double t_end, const std::string& data_file) {
+  const std::string data = gnuplot_quote(data_file);
+  std::vector<Panel> all;
+  for (int i = 0; i < Plant::nx; ++i) {
+    Range range;
+    for (const auto& s : log) {
+      range.lo = std::min(range.lo, s.x[i]);
+      range.hi = std::max(range.hi, s.x[i]);
+    }
+    const bool fixed = !problem.target_free[static_cast<std::size_t>(i)];
+    std::string series = data + " using 1:" + std::to_string(2 + i) + " with lines " + kStateStyle + " notitle";
+    if (fixed) {
+      series += ", " + data + " using 1:" + std::to_string(2 + Plant::nx + i) + " with steps " + kTargetStyle + " notitle";
+      for (const auto& s : log) {
+        range.lo = std::min(range.lo, s.target[i]);
+        range.hi = std::max(range.hi, s.target[i]);
+      }
+    }
+    all.push_back({&info.states[static_cast<std::size_t>(i)],
+                   series + bound_lines(problem.state_lower[i], problem.state_upper[i], range.lo, range.hi)});
   }
-  // gnuplot's stdout goes to stderr so that --json output stays a single clean object.
-  const int rc = std::system(("gnuplot " + detail::shell_quote(gp.string()) + " 1>&2").c_str());
-  if (rc != 0) return fail("gnuplot failed (script kept at " + gp.string() + ", data at " + data.string() + ")");
-  std::error_code ignored;
-  std::filesystem::remove(data, ignored);
-  std::filesystem::remove(gp, ignored);
-  return true;
+  for (int j = 0; j < Plant::nu; ++j) {
+    Range range;
+    for (const auto& s : log) {
+      range.lo = std::min(range.lo, s.u[j]);
+      range.hi = std::max(range.hi, s.u[j]);
+    }
+    all.push_back({&info.controls[static_cast<std::size_t>(j)],
+                   data + " using 1:" + std::to_string(2 + 2 * Plant::nx + j) + " with steps " + kControlStyle +
+                       " notitle" + bound_lines(problem.control_lower[j], problem.control_upper[j], range.lo, range.hi)});
+  }
+  const std::string legend = ", NaN with lines " + kStateStyle + " title 'plant state'" + ", NaN with steps " +
+                             kTargetStyle + " title 'commanded target'" + ", NaN with steps " + kControlStyle +
+                             " title 'applied control'" + ", NaN with lines " + kBoundStyle + " title 'bound'";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\n"
+     << "set output " << gnuplot_quote(png) << "\n"
+     << "set multiplot layout " << all.size() << ",1 title " << gnuplot_quote(title)
+     << " font 'Sans,11' margins 0.1, 0.97, 0.07, 0.86 spacing 0, 0.085\n"
+     << "set xrange [0:" << json::number(t_end) << "]\n"
+     << "set offsets 0, 0, graph 0.1, graph 0.1\n"
+     << "set grid\n"
+     << "set key horizontal reverse Left center at screen 0.5, 0.935 font 'Sans,9' samplen 3\n";
+  for (std::size_t p = 0; p < all.size(); ++p) {
+    gp << "set title " << gnuplot_quote(all[p].channel->title) << "\n"
+       << "set ylabel " << gnuplot_quote(all[p].channel->axis) << "\n"
+       << (p + 1 == all.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
+       << "plot " << all[p].series << (p == 0 ? legend : "") << "\n"
+       << (p == 0 ? "unset key\n" : "");
+  }
+  gp << "unset multiplot\n";
+  return gp.str();
+}
+
+}  // namespace detail
+
+/// Draws a closed-loop log over [0, last sample + sample_time]: one panel per state (true
+/// state, commanded target dashed for the fixed components, bounds) and one per control
+/// (zero-order hold steps, bounds). `problem` is the controller's (bounds, target_free).
+/// Writes `png`; on failure prints why to stderr and returns false.
+template <class Plant>
+bool plot_closed_loop(const std::string& png, const ExampleInfo& info, const std::string& title,
+                      const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log,
+                      double sample_time) {
+  if (log.empty()) {
+    std::cerr << info.program << ": error: cannot plot: the closed-loop log is empty\n";
+    return false;
+  }
+  const double t_end = log.back().t + sample_time;
+  return detail::render(
+      info, [&](std::ostream& out) { detail::write_log_data(out, log, sample_time); },
+      [&](const std::string& data) { return detail::closed_loop_script(png, title, info, problem, log, t_end, data); });
 }
 
 }  // namespace examples
