@@ -209,7 +209,9 @@ class Controller {
     problem_.start = measured.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
     problem_.target = target;
     problem_.intervals = has_plan_ ? warm_.intervals() : intervals_;
-    problem_.first_interval_min = options_.sample_time > 0.0 ? options_.sample_time : elapsed;
+    // The floor applies to warm steps only: a cold solve from the paper's guess with a long
+    // first interval lands in poor local minima (Van der Pol: T = 6.3 s instead of 1.8 s).
+    problem_.first_interval_min = !has_plan_ ? 0.0 : options_.sample_time > 0.0 ? options_.sample_time : elapsed;
     update_regulation(measured, target);
 
     // (3) solve.
@@ -256,7 +258,7 @@ class Controller {
       }
       warm_ = std::move(sol);
       has_plan_ = true;
-      out.u = plan_.u.front();
+      out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
       if (early_ >= options_.reinit_after_early_terminations) reset();
       return finish(StepStatus::EarlyTerminated);
     }
@@ -264,7 +266,8 @@ class Controller {
     if (has_plan_) {
       plan_ = std::move(shifted);  // keep following the previous plan
       warm_ = plan_;
-      out.u = plan_.u.front();
+      // A plan that has run out says nothing about what to do now: hold the target control.
+      out.u = plan_.T > 0.0 ? plan_.u.front() : safe_target_control();
     } else {
       out.u = safe_target_control();
     }

@@ -1,0 +1,63 @@
+#pragma once
+// mintime/simulation/verification.hpp — the independent check every solve passes before success.
+//
+//   mintime::VerificationOptions check;           // defaults: RK4, 4x the NLP's sub-steps
+//   mintime::Verification v = mintime::verify(problem, solution, check);
+//   if (!v.passed) std::cerr << v.describe() << "\n";
+//
+// The controls are re-simulated from the start state with a finer integrator than the NLP's
+// (independent of the returned nodes), and the plan is checked for finiteness, the target
+// error, and bound violations at every node and interior check point, of the controls and of
+// the interval lengths. The solvers run this after a converged solve and report
+// Status::SolvedInaccurate instead of success when it fails: a plan integrated too coarsely
+// (forward Euler with one step per interval, say) then cannot pass as a solution.
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "resimulate.hpp"
+
+namespace mintime {
+
+struct VerificationOptions {
+  bool enabled = true;
+  Integrator integrator = Integrator::RK4;
+  int substeps_factor = 4;   ///< verification sub-steps = max(min_substeps, factor · problem.substeps)
+  int min_substeps = 40;
+  double target_tolerance = 1e-3;  ///< max |x_i(T) - target_i| over fixed components, problem units
+  double bound_tolerance = 1e-4;   ///< max bound excess (states, controls, ΔT), problem units
+};
+
+struct Verification {
+  bool performed = false;
+  bool passed = false;
+  double target_error = 0.0;
+  double bound_violation = 0.0;
+  double node_error = 0.0;  ///< max |x(t_k) - s_k|: how far the NLP's nodes are from the re-simulation
+  double ms = 0.0;          ///< cost of the check
+
+  std::string describe() const {
+    char text[200];
+    std::snprintf(text, sizeof text, "re-simulation: target error %.3g, bound violation %.3g, node error %.3g", target_error,
+                  bound_violation, node_error);
+    return text;
+  }
+};
+
+template <class Plant>
+Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol, const VerificationOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Verification v;
+  v.performed = true;
+  const ResimulationReport r =
+      resimulate(problem, sol, options.integrator, std::max(options.min_substeps, options.substeps_factor * problem.substeps));
+  v.target_error = r.target_error;
+  v.bound_violation = r.bound_violation;
+  v.node_error = r.node_error;
+  v.passed = r.finite && r.target_error <= options.target_tolerance && r.bound_violation <= options.bound_tolerance;
+  v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return v;
+}
+
+}  // namespace mintime
