@@ -87,7 +87,10 @@ struct ControllerOptions {
   /// Quadratic control cost near the target: weight · β · |u - target_control|², with
   /// β = smoothstep(1 - d / regulation_radius) and d = max_i |x_i - target_i| / state_scale_i
   /// over the fixed target components.
-  Control regulation_weight = Control::Constant(1.0);
+  /// Small on purpose: it only has to pick u among plans of (almost) equal T. A large weight
+  /// makes a slow creep with tiny u cheaper than finishing, and the receding horizon then
+  /// creeps forever (servo: 0.03 rad short with weight 1).
+  Control regulation_weight = Control::Constant(0.01);
   Control target_control = Control::Zero();
   State state_scale = State::Constant(1.0);
   double regulation_radius = 0.05;
