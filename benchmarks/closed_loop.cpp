@@ -1,6 +1,6 @@
 // benchmarks/closed_loop — controller step latency in closed loop.
 //
-//   build/benchmarks/closed_loop [--runs N] [--out FILE.json]
+//   build/benchmarks/closed_loop [--runs N] [--servo-budget-ms MS] [--out FILE.json]
 //
 // The servo of Section III-C at 200 Hz (4 nodes, model mismatch, four targets) and the rocket
 // with 0.1 s sampling (4 nodes), each with the controller's real-time settings (wall-clock
@@ -54,12 +54,14 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
 
 int main(int argc, char** argv) {
   int runs = 3;
+  double budget = 3.0e-3;
   std::string out;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+    else if (!std::strcmp(argv[i], "--servo-budget-ms") && i + 1 < argc) budget = std::atof(argv[++i]) * 1e-3;
     else {
-      std::fprintf(stderr, "usage: %s [--runs N] [--out FILE.json]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--runs N] [--servo-budget-ms MS] [--out FILE.json]\n", argv[0]);
       return 2;
     }
   }
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     mintime::ControllerOptions<Servo> options;
     options.state_scale << 1.0, 5.0;
     options.sample_time = 0.005;
+    options.step_budget_seconds = budget;
     mintime::Controller<Servo> controller(problem, options);
     Servo truth;
     truth.J *= 1.15;
@@ -122,7 +125,7 @@ int main(int argc, char** argv) {
   }
 
   examples::JsonObject root;
-  root.string("benchmark", "closed_loop").integer("runs", runs);
+  root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget * 1e3);
   root.object("servo_200hz_4_nodes", summarize("servo, 200 Hz, 4 nodes", servo_runs, servo_reached));
   root.object("rocket_10hz_4_nodes", summarize("rocket, 10 Hz, 4 nodes", rocket_runs, rocket_reached));
   if (out.empty()) std::cout << root.str() << "\n";

@@ -5,7 +5,7 @@
 // 2.0 rad at t = 0, -1.0 rad at 2.5 s, 3.0 rad at 5 s and 0.5 rad at 7.5 s. The simulated
 // plant deliberately differs from the controller's model (inertia J x1.15, Coulomb friction
 // Fc x0.85 by default), is integrated with RK5 at ~1 ms and is sampled at 200 Hz; every
-// sample the controller gets 3.5 ms (70% of the period) to re-solve the warm-started NLP.
+// sample the controller gets 3 ms (60% of the period) to re-solve the warm-started NLP.
 //
 //   build/examples/servo                        # 200 Hz, J x1.15, Fc x0.85
 //   build/examples/servo --plot /tmp/servo.png --csv /tmp/servo.csv
@@ -51,7 +51,7 @@ std::string usage() {
          "(2.0, -1.0, 3.0, 0.5 rad at t = 0, 2.5, 5, 7.5 s; 10 s in all).\n\n"
          "options:\n"
          "  --rate HZ         sampling rate of the controller (default 200); the step budget is\n"
-         "                    70% of the period, the plant is integrated with RK5 at ~1 ms\n"
+         "                    60% of the period, the plant is integrated with RK5 at ~1 ms\n"
          "  --mismatch F      model mismatch of the simulated plant, 0 < F < 2: inertia J x F,\n"
          "                    Coulomb friction Fc x (2 - F) (default 1.15; 1: exact model)\n"
          "  --noise           measurement noise, standard deviation 1e-4 rad and 1e-3 rad/s\n"
@@ -121,8 +121,9 @@ int main(int argc, char** argv) {
   setup.controller.state_scale << 1.0, 5.0;  // 1 rad, the velocity bound
   const double sample_time = 1.0 / settings.rate_hz;
   setup.controller.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
-  // 70% of the sampling period: the library's default 3.5 ms at 200 Hz.
-  setup.controller.step_budget_seconds = 3.5e-3 * (200.0 / settings.rate_hz);
+  // 60% of the sampling period: the library's default 3 ms at 200 Hz (one Ipopt iteration
+  // of ~1 ms may run past the budget, and the max step must stay under the period).
+  setup.controller.step_budget_seconds = 3.0e-3 * (200.0 / settings.rate_hz);
 
   // The plant: the same structure with the deliberately wrong parameters.
   setup.plant.J *= settings.mismatch;

@@ -64,8 +64,8 @@ struct ControllerOptions {
   using State = StateOf<Plant>;
   IpoptOptions ipopt = realtime_ipopt();  ///< solver settings of every step (see realtime_ipopt)
   /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
-  /// here), so 3.5 ms keeps a 5 ms sampling period.
-  double step_budget_seconds = 3.5e-3;
+  /// here and a step may overrun by one), so 3 ms keeps the max step under a 5 ms period.
+  double step_budget_seconds = 3.0e-3;
   /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
   /// the controller waits for one (call step() once before the loop starts to pay it early).
   double cold_budget_seconds = 1.0;
