@@ -46,7 +46,12 @@ mintime::Problem<Plant> euler(mintime::Problem<Plant> p) {
 TEST_CASE("rocket, uniform grid with 76 nodes and forward Euler: the paper's reference T", "[solve][rocket]") {
   const auto p = euler(mintime::plants::rocket_problem(75, Grid::Uniform));
   const auto sol = solve(p);
-  REQUIRE(sol.status == Status::Solved);
+  // Ipopt converges, but forward Euler with 0.1 s steps misses the target by ~8e-3 when the
+  // controls are re-simulated accurately: the built-in verification must flag that.
+  REQUIRE(sol.status == Status::SolvedInaccurate);
+  CHECK(sol.verification.performed);
+  CHECK(sol.verification.target_error > 1e-3);
+  CHECK(sol.message.find("re-simulation") != std::string::npos);
   CHECK(sol.nodes() == 76);
   CHECK(sol.intervals() == 75);
   CHECK(sol.T == Approx(7.5537).margin(5e-4));
@@ -66,6 +71,9 @@ TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity
   CHECK(sol.s[1](1) == Approx(1.7).margin(1e-6));  // cruise starts on the bound
   CHECK(sol.s[3](0) == Approx(10.0).margin(1e-8));
   CHECK(sol.s[3](2) < 1.0);  // the free final mass was burnt
+  CHECK(sol.verification.performed);
+  CHECK(sol.verification.passed);
+  CHECK(sol.verification.target_error < 1e-6);
   check_resimulation(p, sol);
 
   SECTION("a primal-dual warm start converges at once to the same plan") {
@@ -95,10 +103,19 @@ TEST_CASE("rocket, uniform grid with 4 nodes is feasible but slower than the dyn
 }
 
 TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper's T = 1.8087 s", "[solve][vdp]") {
-  const auto sol = solve(euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)));
-  REQUIRE(sol.status == Status::Solved);
+  auto p = euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform));
+  const auto sol = solve(p);
+  REQUIRE(sol.status == Status::SolvedInaccurate);  // Euler x1 again: flagged by the re-simulation
   CHECK(sol.nodes() == 20);
   CHECK(sol.T == Approx(1.8087).margin(5e-4));
+  SECTION("with the check switched off the same plan is a plain success") {
+    mintime::IpoptOptions o;
+    o.verification.enabled = false;
+    const auto unchecked = solve(p, o);
+    CHECK(unchecked.status == Status::Solved);
+    CHECK_FALSE(unchecked.verification.performed);
+    CHECK(unchecked.T == Approx(sol.T).epsilon(1e-12));
+  }
 }
 
 TEST_CASE("accurate integration: returned controls survive an independent fine re-simulation", "[solve][resimulation]") {

@@ -22,6 +22,7 @@
 #include "solution.hpp"
 #include "grids/shooting_nlp.hpp"
 #include "simulation/resimulate.hpp"
+#include "simulation/verification.hpp"
 #include "solvers/ipopt/allocator_tuning.hpp"
 #include "solvers/ipopt/ipopt_options.hpp"
 #include "solvers/ipopt/ipopt_solver.hpp"

@@ -18,6 +18,7 @@
 #include "grids/grid_kind.hpp"
 #include "model.hpp"
 #include "status.hpp"
+#include "simulation/verification_result.hpp"
 
 namespace mintime {
 
@@ -40,6 +41,8 @@ struct Solution {
   /// Largest violation of any constraint or bound (continuity, target, state, control and
   /// interval-length bounds, interior checks) at the returned point, in the problem's units.
   double max_violation = std::numeric_limits<double>::quiet_NaN();
+  /// The independent re-simulation run after a converged solve (see VerificationOptions).
+  Verification verification;
 
   /// Decision vector and multipliers in the solver's layout, for primal-dual warm starts.
   /// Empty when the solve did not reach the solver.

@@ -5,9 +5,10 @@
 //   if (!mintime::is_success(sol.status))
 //     std::cerr << mintime::to_string(sol.status) << ": " << sol.message << "\n";
 //
-// Common mistake: treating `AcceptableLevel` as a failure, or `MaxIterations` as a success.
-// Only the two success values carry a plan that satisfies the constraints to the tolerance
-// that produced them; every other value means "do not apply this plan blindly".
+// Common mistake: treating `AcceptableLevel` as a failure, or `MaxIterations` or
+// `SolvedInaccurate` as a success. Only the two success values carry a plan that satisfies
+// the constraints and survived the independent re-simulation; every other value means "do not
+// apply this plan blindly".
 
 namespace mintime {
 
@@ -16,6 +17,11 @@ enum class Status {
   Solved,
   /// Converged only to Ipopt's "acceptable" tolerances (Ipopt: Solved_To_Acceptable_Level).
   AcceptableLevel,
+  /// The NLP converged, but the independent re-simulation of the returned controls (finer
+  /// integrator, see VerificationOptions) misses the target or breaks a bound by more than
+  /// the verification tolerances: the NLP's integration is too coarse for this plan.
+  /// `Solution::verification` has the measured errors. Not a success.
+  SolvedInaccurate,
   /// The solver concluded that the constraints cannot be satisfied: the target is not
   /// reachable with this number of intervals and these bounds (Ipopt: Infeasible_Problem_Detected).
   Infeasible,
@@ -42,6 +48,7 @@ inline const char* to_string(Status status) {
   switch (status) {
     case Status::Solved: return "solved";
     case Status::AcceptableLevel: return "acceptable_level";
+    case Status::SolvedInaccurate: return "solved_inaccurate";
     case Status::Infeasible: return "infeasible";
     case Status::MaxIterations: return "max_iterations";
     case Status::TimeLimit: return "time_limit";
@@ -53,7 +60,8 @@ inline const char* to_string(Status status) {
   return "unknown";
 }
 
-/// True for the statuses whose plan satisfies the constraints (`Solved`, `AcceptableLevel`).
+/// True for the statuses whose plan satisfies the constraints and passed the independent
+/// re-simulation (`Solved`, `AcceptableLevel`).
 inline bool is_success(Status status) {
   return status == Status::Solved || status == Status::AcceptableLevel;
 }

@@ -13,10 +13,10 @@
 // (forward Euler with one step per interval, say) then cannot pass as a solution.
 
 #include <chrono>
-#include <cstdio>
-#include <string>
+#include <algorithm>
 
 #include "resimulate.hpp"
+#include "verification_result.hpp"
 
 namespace mintime {
 
@@ -27,22 +27,6 @@ struct VerificationOptions {
   int min_substeps = 40;
   double target_tolerance = 1e-3;  ///< max |x_i(T) - target_i| over fixed components, problem units
   double bound_tolerance = 1e-4;   ///< max bound excess (states, controls, ΔT), problem units
-};
-
-struct Verification {
-  bool performed = false;
-  bool passed = false;
-  double target_error = 0.0;
-  double bound_violation = 0.0;
-  double node_error = 0.0;  ///< max |x(t_k) - s_k|: how far the NLP's nodes are from the re-simulation
-  double ms = 0.0;          ///< cost of the check
-
-  std::string describe() const {
-    char text[200];
-    std::snprintf(text, sizeof text, "re-simulation: target error %.3g, bound violation %.3g, node error %.3g", target_error,
-                  bound_violation, node_error);
-    return text;
-  }
 };
 
 template <class Plant>

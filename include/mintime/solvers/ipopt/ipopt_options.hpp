@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "../../derivatives/derivative_mode.hpp"
+#include "../../simulation/verification.hpp"
 
 namespace mintime {
 
@@ -53,6 +54,10 @@ struct IpoptOptions {
   /// (a resized or shifted plan); 1e-2 (Ipopt's default) for the paper's initial guess.
   double trajectory_bound_push = 1e-4;
   double trajectory_mu_init = 1e-3;  ///< Ipopt `mu_init` when starting from trajectories
+
+  /// The independent re-simulation after every converged solve; a plan that fails it is
+  /// reported as Status::SolvedInaccurate. `verification.enabled = false` skips it.
+  VerificationOptions verification{};
 
   std::vector<std::pair<std::string, std::string>> extra_string;
   std::vector<std::pair<std::string, int>> extra_integer;

@@ -172,6 +172,13 @@ class IpoptSolver {
         sol.T = 0.0;
         for (double d : sol.dt) sol.T += d;
         sol.max_violation = nlp.max_violation(fin.x.data());
+        if (is_success(sol.status) && options_.verification.enabled) {
+          sol.verification = verify(problem, sol, options_.verification);
+          if (!sol.verification.passed) {
+            sol.status = Status::SolvedInaccurate;
+            sol.message = "converged, but the independent " + sol.verification.describe() + " exceeds the verification tolerances";
+          }
+        }
       }
     } catch (const std::exception& e) {
       sol.status = Status::SolverError;
