@@ -142,3 +142,25 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
   CHECK(timing.p99_ms >= timing.median_ms);
   CHECK(timing.median_ms > 0.0);
 }
+
+TEST_CASE("closed loop is deterministic: the same inputs give bit-identical controls", "[control][determinism]") {
+  auto run = [] {
+    auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);
+    problem.substeps = 10;
+    problem.interval_max = 2.0;
+    mintime::ControllerOptions<Servo> options;
+    options.state_scale << 1.0, 5.0;
+    options.sample_time = 0.005;
+    mintime::Controller<Servo> controller(problem, deterministic(options, 8));
+    mintime::ClosedLoopOptions<Servo> sim;
+    sim.duration = 1.0;
+    sim.measurement_noise << 1e-4, 1e-3;  // seeded: the same noise every run
+    return mintime::simulate_closed_loop(Servo{}, controller, Eigen::Vector2d(0, 0),
+                                         {{0.0, Eigen::Vector2d(1.0, 0.0)}}, sim);
+  };
+  const auto a = run(), b = run();
+  REQUIRE(a.size() == b.size());
+  int differences = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differences += (a[i].u != b[i].u) || (a[i].x != b[i].x);
+  CHECK(differences == 0);
+}
