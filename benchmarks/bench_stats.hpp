@@ -39,3 +39,58 @@ class Samples {
 };
 
 }  // namespace bench
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+namespace bench {
+
+/// One command-line option of a benchmark: `--name VALUE` into an int or a double, or a flag.
+struct Option {
+  const char* name;
+  int* integer = nullptr;
+  double* number = nullptr;
+  bool* flag = nullptr;  ///< set to `flag_value` when present
+  bool flag_value = true;
+};
+
+/// Parses the options plus `--out FILE.json`; prints the usage and returns false on anything else.
+inline bool parse(int argc, char** argv, std::initializer_list<Option> options, std::string& out) {
+  for (int i = 1; i < argc; ++i) {
+    bool known = false;
+    if (!std::strcmp(argv[i], "--out") && i + 1 < argc) {
+      out = argv[++i];
+      known = true;
+    }
+    for (const Option& o : options) {
+      if (known || std::strcmp(argv[i], o.name) != 0) continue;
+      if (o.flag) {
+        *o.flag = o.flag_value;
+        known = true;
+      } else if (i + 1 < argc) {
+        if (o.integer) *o.integer = std::atoi(argv[++i]);
+        if (o.number) *o.number = std::atof(argv[++i]);
+        known = true;
+      }
+    }
+    if (!known) {
+      std::fprintf(stderr, "usage: %s", argv[0]);
+      for (const Option& o : options) std::fprintf(stderr, o.flag ? " [%s]" : " [%s N]", o.name);
+      std::fprintf(stderr, " [--out FILE.json]\n");
+      return false;
+    }
+  }
+  return true;
+}
+
+/// Writes the result to `out`, or to stdout when no file was given.
+inline void emit(const examples::JsonObject& root, const std::string& out) {
+  if (out.empty()) std::cout << root.str() << "\n";
+  else std::ofstream(out) << root.str() << "\n";
+}
+
+}  // namespace bench

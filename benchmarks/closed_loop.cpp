@@ -54,17 +54,11 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
 
 int main(int argc, char** argv) {
   int runs = 3;
-  double budget = 3.0e-3;
+  double budget_ms = 3.0;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--runs") && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else if (!std::strcmp(argv[i], "--servo-budget-ms") && i + 1 < argc) budget = std::atof(argv[++i]) * 1e-3;
-    else {
-      std::fprintf(stderr, "usage: %s [--runs N] [--servo-budget-ms MS] [--out FILE.json]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!bench::parse(argc, argv, {{"--runs", &runs}, {"--servo-budget-ms", nullptr, &budget_ms}}, out)) return 2;
+  runs = std::max(1, runs);
+  const double budget = budget_ms * 1e-3;
   mintime::tune_allocator_for_solver();
   using mintime::plants::Rocket;
   using mintime::plants::Servo;
@@ -128,7 +122,6 @@ int main(int argc, char** argv) {
   root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget * 1e3);
   root.object("servo_200hz_4_nodes", summarize("servo, 200 Hz, 4 nodes", servo_runs, servo_reached));
   root.object("rocket_10hz_4_nodes", summarize("rocket, 10 Hz, 4 nodes", rocket_runs, rocket_reached));
-  if (out.empty()) std::cout << root.str() << "\n";
-  else std::ofstream(out) << root.str() << "\n";
+  bench::emit(root, out);
   return 0;
 }

@@ -64,14 +64,8 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
 int main(int argc, char** argv) {
   int repeats = 200;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--repeats N] [--out FILE.json]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!bench::parse(argc, argv, {{"--repeats", &repeats}}, out)) return 2;
+  repeats = std::max(1, repeats);
   auto vdp = mintime::plants::van_der_pol_problem(4);
   vdp.interior_checks = 9;
   auto rocket_euler = mintime::plants::rocket_problem(75, mintime::Grid::Uniform);
@@ -84,7 +78,6 @@ int main(int argc, char** argv) {
   cases.object("servo_rk5_50", compare("servo, RK5 x50", mintime::plants::servo_problem(0, 2), repeats));
   examples::JsonObject root;
   root.string("benchmark", "derivatives").string("unit", "microseconds per interval evaluation").object("cases", cases);
-  if (out.empty()) std::cout << root.str() << "\n";
-  else std::ofstream(out) << root.str() << "\n";
+  bench::emit(root, out);
   return 0;
 }

@@ -47,14 +47,8 @@ examples::JsonObject run(const char* name, const mintime::Problem<Plant>& p, min
 int main(int argc, char** argv) {
   int repeats = 3;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--repeats N] [--out FILE.json]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!bench::parse(argc, argv, {{"--repeats", &repeats}}, out)) return 2;
+  repeats = std::max(1, repeats);
   mintime::tune_allocator_for_solver();
   auto rocket = mintime::plants::rocket_problem(19);
   rocket.substeps = 20;
@@ -74,7 +68,6 @@ int main(int argc, char** argv) {
   examples::JsonObject root;
   root.string("benchmark", "multi_stage").integer("repeats", repeats);
   root.object("rocket_from_20_nodes", rocket_json).object("van_der_pol_from_20_nodes", vdp_json);
-  if (out.empty()) std::cout << root.str() << "\n";
-  else std::ofstream(out) << root.str() << "\n";
+  bench::emit(root, out);
   return 0;
 }

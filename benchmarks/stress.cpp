@@ -145,20 +145,14 @@ void print(const char* name, const Tally& t) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int cases = 300, cl_runs = 50, ms_cases = 20;
-  unsigned seed = 2026;
+  int cases = 300, cl_runs = 50, ms_cases = 20, seed_option = 2026;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--cases") && i + 1 < argc) cases = std::max(1, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--closed-loop-runs") && i + 1 < argc) cl_runs = std::max(0, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--multi-stage-cases") && i + 1 < argc) ms_cases = std::max(0, std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else {
-      std::fprintf(stderr, "usage: %s [--cases N] [--multi-stage-cases N] [--closed-loop-runs N] [--seed S] [--out FILE.json]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!bench::parse(argc, argv,
+                    {{"--cases", &cases}, {"--multi-stage-cases", &ms_cases}, {"--closed-loop-runs", &cl_runs}, {"--seed", &seed_option}},
+                    out))
+    return 2;
+  cases = std::max(1, cases);
+  const unsigned seed = static_cast<unsigned>(seed_option);
   mintime::tune_allocator_for_solver();
   std::mt19937 rng(seed);
   using namespace mintime::plants;
@@ -259,7 +253,6 @@ int main(int argc, char** argv) {
   }, cl_runs, rng));
   root.object("closed_loop", cl);
 
-  if (out.empty()) std::cout << root.str() << "\n";
-  else std::ofstream(out) << root.str() << "\n";
+  bench::emit(root, out);
   return 0;
 }

@@ -87,15 +87,8 @@ int main(int argc, char** argv) {
   int repeats = 20;
   bool tune_allocator = true;
   std::string out;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--repeats") && i + 1 < argc) repeats = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else if (!std::strcmp(argv[i], "--no-allocator-tuning")) tune_allocator = false;
-    else {
-      std::fprintf(stderr, "usage: %s [--repeats N] [--no-allocator-tuning] [--out FILE.json]\n", argv[0]);
-      return 2;
-    }
-  }
+  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--no-allocator-tuning", nullptr, nullptr, &tune_allocator, false}}, out))
+    return 2;
   if (repeats < 1) repeats = 1;
   const bool allocator_tuned = tune_allocator && mintime::tune_allocator_for_solver();
 
@@ -124,8 +117,6 @@ int main(int argc, char** argv) {
   }
   examples::JsonObject root;
   root.string("benchmark", "table1").integer("repeats", repeats).boolean("allocator_tuned", allocator_tuned).object("cases", cases).object("scaling_uniform", scaling);
-  const std::string text = root.str();
-  if (out.empty()) std::cout << text << "\n";
-  else std::ofstream(out) << text << "\n";
+  bench::emit(root, out);
   return 0;
 }
