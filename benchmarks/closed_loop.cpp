@@ -66,11 +66,9 @@ int main(int argc, char** argv) {
   // Servo, 200 Hz, 4 nodes, the plant with 15% more inertia and 15% less friction.
   std::vector<mintime::ClosedLoopLog<Servo>> servo_runs;
   std::vector<bool> servo_reached;
-  const std::vector<double> targets = {2.0, -1.0, 3.0, 0.5};
+  const auto targets = mintime::plants::servo_set_points();
   for (int r = 0; r < runs; ++r) {
-    auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);
-    problem.substeps = 10;
-    problem.interval_max = 2.0;
+    const auto problem = mintime::plants::servo_controller_problem();
     mintime::ControllerOptions<Servo> options;
     options.state_scale << 1.0, 5.0;
     options.sample_time = 0.005;

@@ -219,9 +219,7 @@ int main(int argc, char** argv) {
 
   examples::JsonObject cl;
   cl.object("servo", closed_loop<Servo>("servo", [](std::mt19937& g) {
-    ClosedLoopSetup<Servo> s{servo_problem(0, 1, 3), {}, Servo{}, {}, mintime::StateOf<Servo>::Zero(), {}, 0.01};
-    s.problem.substeps = 10;
-    s.problem.interval_max = 2.0;
+    ClosedLoopSetup<Servo> s{servo_controller_problem(), {}, Servo{}, {}, mintime::StateOf<Servo>::Zero(), {}, 0.01};
     s.options.state_scale << 1.0, 5.0;
     s.options.sample_time = 0.005;
     s.truth.J *= uniform(g, 0.9, 1.2);

@@ -115,9 +115,7 @@ int main(int argc, char** argv) {
 
   examples::ClosedLoopSetup<Servo, Servo> setup;
   // The controller's model: 4 nodes (3 interventions: accelerate, cruise or not, brake).
-  setup.problem = mintime::plants::servo_problem(0.0, 1.0, 3);  // start and target are replaced every step
-  setup.problem.substeps = 10;       // RK5 x 10 per interval: accurate enough, ~1 ms per Ipopt iteration
-  setup.problem.interval_max = 2.0;  // keeps dT bounded when a shifted plan cannot reach the target
+  setup.problem = mintime::plants::servo_controller_problem();
   setup.controller.state_scale << 1.0, 5.0;  // 1 rad, the velocity bound
   const double sample_time = 1.0 / settings.rate_hz;
   setup.controller.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
@@ -130,7 +128,9 @@ int main(int argc, char** argv) {
   setup.plant.Fc *= 2.0 - settings.mismatch;
   setup.start << 0.0, 0.0;
   const auto at_rest = [](double angle) { return mintime::StateOf<Servo>(angle, 0.0); };
-  setup.targets = {{0.0, at_rest(2.0)}, {2.5, at_rest(-1.0)}, {5.0, at_rest(3.0)}, {7.5, at_rest(0.5)}};
+  const auto set_points = mintime::plants::servo_set_points();
+  setup.targets.clear();
+  for (std::size_t i = 0; i < set_points.size(); ++i) setup.targets.push_back({2.5 * i, at_rest(set_points[i])});
   setup.target_component = 0;  // the JSON lists the set-point angles
   setup.simulation.sample_time = sample_time;
   setup.simulation.duration = 10.0;

@@ -46,9 +46,7 @@ TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[c
 
 TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence and stands still",
           "[control][servo]") {
-  auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);  // 4 nodes, RK5
-  problem.substeps = 10;
-  problem.interval_max = 2.0;
+  const auto problem = mintime::plants::servo_controller_problem();  // 4 nodes, RK5
   mintime::ControllerOptions<Servo> options;
   options.state_scale << 1.0, 5.0;
   mintime::Controller<Servo> controller(problem, deterministic(options, 8));  // ~5 ms of Ipopt here
@@ -60,7 +58,7 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
   sim.sample_time = 0.005;
   sim.duration = 10.0;
   sim.substeps = 5;  // the plant is integrated with RK5 at 1 ms
-  const std::vector<double> targets = {2.0, -1.0, 3.0, 0.5};
+  const auto targets = mintime::plants::servo_set_points();
   std::vector<mintime::TargetCommand<Servo>> commands;
   for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
   const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
@@ -112,9 +110,8 @@ TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within t
 }
 
 TEST_CASE("bad input during the loop returns a status and a finite control, never throws", "[control][validation]") {
-  auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);
-  problem.substeps = 10;
-  mintime::Controller<Servo> controller(problem, deterministic(mintime::ControllerOptions<Servo>{}, 60));
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(),
+                                        deterministic(mintime::ControllerOptions<Servo>{}, 60));
   const Eigen::Vector2d target(1.0, 0.0);
   const auto first = controller.step(Eigen::Vector2d(0, 0), target, 0.0);
   CHECK(first.status == StepStatus::Optimal);
@@ -145,9 +142,7 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
 
 TEST_CASE("closed loop is deterministic: the same inputs give bit-identical controls", "[control][determinism]") {
   auto run = [] {
-    auto problem = mintime::plants::servo_problem(0.0, 1.0, 3);
-    problem.substeps = 10;
-    problem.interval_max = 2.0;
+    const auto problem = mintime::plants::servo_controller_problem();
     mintime::ControllerOptions<Servo> options;
     options.state_scale << 1.0, 5.0;
     options.sample_time = 0.005;

@@ -174,20 +174,16 @@ std::vector<Panel> panels(const ExampleInfo& info, const mintime::Problem<Plant>
   return out;
 }
 
-template <class Plant>
-std::string script(const std::string& png, const std::string& title, const ExampleInfo& info,
-                   const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution,
-                   const Trajectory<Plant>& fine, const std::string& data_file) {
-  const std::vector<Panel> all = panels(info, problem, fine, solution, gnuplot_quote(data_file));
+/// The gnuplot script of stacked panels over [0, t_end], the legend drawn with the first one.
+inline std::string multiplot_script(const std::string& png, const std::string& title, double t_end,
+                                    const std::vector<Panel>& all, const std::string& legend) {
   std::ostringstream gp;
   gp << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\n"
      << "set output " << gnuplot_quote(png) << "\n"
      // Fixed screen margins keep the time axes aligned and leave room for title and legend.
      << "set multiplot layout " << all.size() << ",1 title " << gnuplot_quote(title)
      << " font 'Sans,11' margins 0.1, 0.97, 0.07, 0.86 spacing 0, 0.085\n"
-     // The summed interval lengths, not solution.T: they may differ in the last ulp, and the
-     // final node must not fall just outside the range and be clipped.
-     << "set xrange [0:" << json::number(node_times(solution).back()) << "]\n"
+     << "set xrange [0:" << json::number(t_end) << "]\n"
      << "set offsets 0, 0, graph 0.1, graph 0.1\n"  // keep curves on a bound off the frame
      << "set grid\n"
      << "set key horizontal reverse Left center at screen 0.5, 0.935 font 'Sans,9' samplen 3\n";
@@ -195,11 +191,21 @@ std::string script(const std::string& png, const std::string& title, const Examp
     gp << "set title " << gnuplot_quote(all[p].channel->title) << "\n"
        << "set ylabel " << gnuplot_quote(all[p].channel->axis) << "\n"
        << (p + 1 == all.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-       << "plot " << all[p].series << (p == 0 ? legend_entries() : "") << "\n"
+       << "plot " << all[p].series << (p == 0 ? legend : "") << "\n"
        << (p == 0 ? "unset key\n" : "");
   }
   gp << "unset multiplot\n";
   return gp.str();
+}
+
+template <class Plant>
+std::string script(const std::string& png, const std::string& title, const ExampleInfo& info,
+                   const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution,
+                   const Trajectory<Plant>& fine, const std::string& data_file) {
+  const std::vector<Panel> all = panels(info, problem, fine, solution, gnuplot_quote(data_file));
+  // The summed interval lengths, not solution.T: they may differ in the last ulp, and the
+  // final node must not fall just outside the range and be clipped.
+  return multiplot_script(png, title, node_times(solution).back(), all, legend_entries());
 }
 
 }  // namespace detail
@@ -326,24 +332,7 @@ std::string closed_loop_script(const std::string& png, const std::string& title,
   const std::string legend = ", NaN with lines " + kStateStyle + " title 'plant state'" + ", NaN with steps " +
                              kTargetStyle + " title 'commanded target'" + ", NaN with steps " + kControlStyle +
                              " title 'applied control'" + ", NaN with lines " + kBoundStyle + " title 'bound'";
-  std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\n"
-     << "set output " << gnuplot_quote(png) << "\n"
-     << "set multiplot layout " << all.size() << ",1 title " << gnuplot_quote(title)
-     << " font 'Sans,11' margins 0.1, 0.97, 0.07, 0.86 spacing 0, 0.085\n"
-     << "set xrange [0:" << json::number(t_end) << "]\n"
-     << "set offsets 0, 0, graph 0.1, graph 0.1\n"
-     << "set grid\n"
-     << "set key horizontal reverse Left center at screen 0.5, 0.935 font 'Sans,9' samplen 3\n";
-  for (std::size_t p = 0; p < all.size(); ++p) {
-    gp << "set title " << gnuplot_quote(all[p].channel->title) << "\n"
-       << "set ylabel " << gnuplot_quote(all[p].channel->axis) << "\n"
-       << (p + 1 == all.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-       << "plot " << all[p].series << (p == 0 ? legend : "") << "\n"
-       << (p == 0 ? "unset key\n" : "");
-  }
-  gp << "unset multiplot\n";
-  return gp.str();
+  return multiplot_script(png, title, t_end, all, legend);
 }
 
 }  // namespace detail

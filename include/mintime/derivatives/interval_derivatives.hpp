@@ -92,11 +92,6 @@ void stacked_values(const Plant& plant, Integrator method, int substeps, int che
                                                });
 }
 
-template <class Vec>
-bool finite(const Vec& v) {
-  return v.allFinite();
-}
-
 }  // namespace detail
 
 /// Exact second order with the hand-written Jet2 (the default; see jet2.hpp for why).
@@ -154,9 +149,9 @@ bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int subs
       pt.x(i) = x(i).value().value();
       pt.jac.row(i) = x(i).value().derivatives().transpose();
       for (int a = 0; a < nz; ++a) pt.hess[static_cast<std::size_t>(i)].row(a) = x(i).derivatives()(a).derivatives().transpose();
-      ok = ok && detail::finite(pt.hess[static_cast<std::size_t>(i)]);
+      ok = ok && pt.hess[static_cast<std::size_t>(i)].allFinite();
     }
-    ok = ok && detail::finite(pt.x) && detail::finite(pt.jac);
+    ok = ok && pt.x.allFinite() && pt.jac.allFinite();
   };
   const Eigen::Matrix<D2, nx, 1> x_end = integrate_interval(
       plant, method, s, u, dt, substeps, eval.interior_checks(),
@@ -182,14 +177,14 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
   if (order == DerivativeOrder::Values) {
     detail::stacked_values(plant, method, substeps, checks, z, eval.fd_base);
     for (int p = 0; p < points; ++p) eval.point(p).x = eval.fd_base.template segment<nx>(nx * p);
-    return detail::finite(eval.fd_base);
+    return eval.fd_base.allFinite();
   }
 
   if (mode == Derivatives::FiniteDifference) {
     // Central differences; steps balance truncation and rounding error for each order.
     detail::stacked_values(plant, method, substeps, checks, z, eval.fd_base);
     for (int p = 0; p < points; ++p) eval.point(p).x = eval.fd_base.template segment<nx>(nx * p);
-    ok = detail::finite(eval.fd_base);
+    ok = eval.fd_base.allFinite();
     for (int j = 0; j < nz; ++j) {
       const double h = 6e-6 * std::max(1.0, std::abs(z(j)));
       typename Eval::Z zp = z, zm = z;
@@ -227,8 +222,8 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
       }
     }
     for (int p = 0; p < points && ok; ++p) {
-      ok = detail::finite(eval.point(p).jac);
-      for (int i = 0; i < nx && ok && order == DerivativeOrder::Second; ++i) ok = detail::finite(eval.point(p).hess[i]);
+      ok = eval.point(p).jac.allFinite();
+      for (int i = 0; i < nx && ok && order == DerivativeOrder::Second; ++i) ok = eval.point(p).hess[i].allFinite();
     }
     return ok;
   }
@@ -245,7 +240,7 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
         pt.x(i) = x(i).value();
         pt.jac.row(i) = x(i).derivatives().transpose();
       }
-      ok = ok && detail::finite(pt.x) && detail::finite(pt.jac);
+      ok = ok && pt.x.allFinite() && pt.jac.allFinite();
     };
     const Eigen::Matrix<D1, nx, 1> x_end = integrate_interval(
         plant, method, s, u, dt, substeps, checks,

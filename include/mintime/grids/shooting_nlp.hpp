@@ -189,8 +189,12 @@ class ShootingNlp {
   /// Largest violation of any constraint or variable bound at x, in the problem's units.
   double max_violation(const double* x) {
     set_point(x);
-    std::vector<double> g(idx(constraints_)), glo(idx(constraints_)), ghi(idx(constraints_));
-    std::vector<double> xlo(idx(variables_)), xhi(idx(variables_));
+    // Scratch sized once in build(): this runs after every solve.
+    std::vector<double>& g = scratch_g_;
+    std::vector<double>& glo = scratch_glo_;
+    std::vector<double>& ghi = scratch_ghi_;
+    std::vector<double>& xlo = scratch_xlo_;
+    std::vector<double>& xhi = scratch_xhi_;
     if (!constraints(g.data())) return std::numeric_limits<double>::infinity();
     constraint_bounds(glo.data(), ghi.data());
     variable_bounds(xlo.data(), xhi.data());
@@ -277,6 +281,9 @@ class ShootingNlp {
 
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
     for (auto& c : control_costs_) c.declare(hessian_);
+
+    for (auto* v : {&scratch_g_, &scratch_glo_, &scratch_ghi_}) v->assign(idx(constraints_), 0.0);
+    for (auto* v : {&scratch_xlo_, &scratch_xhi_}) v->assign(idx(variables_), 0.0);
   }
 
   bool regularized() const { return (problem_.control_weight.array() > 0.0).any(); }
@@ -303,6 +310,7 @@ class ShootingNlp {
   std::vector<TimeCostEdge> costs_;
   std::vector<ControlCostEdge<nu>> control_costs_;
   SparsityBuilder jacobian_, hessian_;
+  std::vector<double> scratch_g_, scratch_glo_, scratch_ghi_, scratch_xlo_, scratch_xhi_;
   int variables_ = 0, constraints_ = 0;
   int computed_ = -1;  ///< highest DerivativeOrder available at the current point, -1: none
   bool finite_ = true;

@@ -107,4 +107,18 @@ inline Problem<Servo> servo_problem(double from = 0.0, double to = 1.0, int inte
   return p;
 }
 
+/// The closed loop of Section III-C as the controller sees it: 4 nodes, RK5 with 10 sub-steps
+/// per interval (accurate enough at ~1 ms per Ipopt iteration), ΔT_max = 2 s so a shifted plan
+/// that cannot reach the target keeps bounded intervals. Start and target are replaced at
+/// every controller step.
+inline Problem<Servo> servo_controller_problem() {
+  Problem<Servo> p = servo_problem(0.0, 1.0, 3);
+  p.substeps = 10;
+  p.interval_max = 2.0;
+  return p;
+}
+
+/// The four set points at standstill of Section III-C (rad), commanded every 2.5 s.
+inline std::array<double, 4> servo_set_points() { return {2.0, -1.0, 3.0, 0.5}; }
+
 }  // namespace mintime::plants
