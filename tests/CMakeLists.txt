@@ -16,3 +16,5 @@ mintime_add_test(test_solve test_solve.cpp)
 mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
 mintime_add_test(test_stress test_stress.cpp)
+# Replaces the global operator new to count allocations: its own executable.
+mintime_add_test(test_realtime test_realtime.cpp)

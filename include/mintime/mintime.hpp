@@ -8,6 +8,7 @@
 // plant concept -> integrators -> hypergraph (vertices, edges, sparsity, derivatives)
 // -> grids (dynamic, uniform) -> solver adapters.
 
+#include "support/foreign_code.hpp"
 #include "model.hpp"
 #include "status.hpp"
 #include "integrators/integrator.hpp"

@@ -87,62 +87,48 @@ bool all_finite(const Vec& v) {
 /// `Status::InvalidProblem` with this message.
 template <class Plant>
 std::string validate(const Problem<Plant>& p) {
-  std::ostringstream err;
-  if (p.intervals < 1) err << "intervals must be >= 1 (got " << p.intervals << ")";
-  else if (p.substeps < 1) err << "substeps must be >= 1 (got " << p.substeps << ")";
-  else if (p.interior_checks < 0) err << "interior_checks must be >= 0 (got " << p.interior_checks << ")";
-  else if (p.substeps % (p.interior_checks + 1) != 0)
-    err << "substeps (" << p.substeps << ") must be a multiple of interior_checks + 1 ("
-        << p.interior_checks + 1 << ")";
-  else if (!(p.interval_max > 0.0)) err << "interval_max must be > 0 (got " << p.interval_max << ")";
-  else if (!(p.interval_min >= 0.0) || !std::isfinite(p.interval_min))
-    err << "interval_min must be finite and >= 0 (got " << p.interval_min << ")";
-  else if (!(p.first_interval_min >= 0.0) || !std::isfinite(p.first_interval_min))
-    err << "first_interval_min must be finite and >= 0 (got " << p.first_interval_min << ")";
-  else if (p.interval_min > p.interval_max)
-    err << "interval_min (" << p.interval_min << ") > interval_max (" << p.interval_max << ")";
-  else if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
-    err << "time_guess must be finite and > 0 (got " << p.time_guess << ")";
-  else if (!detail::all_finite(p.control_weight) || (p.control_weight.array() < 0.0).any() ||
-           !detail::all_finite(p.control_reference))
-    err << "control_weight must be finite and >= 0, control_reference finite";
-  if (!err.str().empty()) return err.str();
+  // The message is built only on failure: a valid problem costs no allocation, since the
+  // controller validates at every step.
+  auto fail = [](const auto&... parts) {
+    std::ostringstream err;
+    (err << ... << parts);
+    return err.str();
+  };
+  if (p.intervals < 1) return fail("intervals must be >= 1 (got ", p.intervals, ")");
+  if (p.substeps < 1) return fail("substeps must be >= 1 (got ", p.substeps, ")");
+  if (p.interior_checks < 0) return fail("interior_checks must be >= 0 (got ", p.interior_checks, ")");
+  if (p.substeps % (p.interior_checks + 1) != 0)
+    return fail("substeps (", p.substeps, ") must be a multiple of interior_checks + 1 (", p.interior_checks + 1, ")");
+  if (!(p.interval_max > 0.0)) return fail("interval_max must be > 0 (got ", p.interval_max, ")");
+  if (!(p.interval_min >= 0.0) || !std::isfinite(p.interval_min))
+    return fail("interval_min must be finite and >= 0 (got ", p.interval_min, ")");
+  if (!(p.first_interval_min >= 0.0) || !std::isfinite(p.first_interval_min))
+    return fail("first_interval_min must be finite and >= 0 (got ", p.first_interval_min, ")");
+  if (p.interval_min > p.interval_max)
+    return fail("interval_min (", p.interval_min, ") > interval_max (", p.interval_max, ")");
+  if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
+    return fail("time_guess must be finite and > 0 (got ", p.time_guess, ")");
+  if (!detail::all_finite(p.control_weight) || (p.control_weight.array() < 0.0).any() ||
+      !detail::all_finite(p.control_reference))
+    return fail("control_weight must be finite and >= 0, control_reference finite");
 
+  for (int i = 0; i < Plant::nx; ++i)
+    if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i])
+      return fail("state bound ", i, ": lower (", p.state_lower[i], ") > upper (", p.state_upper[i], ") or NaN");
+  for (int i = 0; i < Plant::nu; ++i)
+    if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) || p.control_lower[i] > p.control_upper[i])
+      return fail("control bound ", i, ": lower (", p.control_lower[i], ") > upper (", p.control_upper[i], ") or NaN");
   for (int i = 0; i < Plant::nx; ++i) {
-    if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i]) {
-      err << "state bound " << i << ": lower (" << p.state_lower[i] << ") > upper (" << p.state_upper[i]
-          << ") or NaN";
-      return err.str();
-    }
-  }
-  for (int i = 0; i < Plant::nu; ++i) {
-    if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) ||
-        p.control_lower[i] > p.control_upper[i]) {
-      err << "control bound " << i << ": lower (" << p.control_lower[i] << ") > upper (" << p.control_upper[i]
-          << ") or NaN";
-      return err.str();
-    }
-  }
-  for (int i = 0; i < Plant::nx; ++i) {
-    if (!std::isfinite(p.start[i])) {
-      err << "start[" << i << "] is not finite (" << p.start[i] << ")";
-      return err.str();
-    }
-    if (p.start[i] < p.state_lower[i] || p.start[i] > p.state_upper[i]) {
-      err << "start[" << i << "] = " << p.start[i] << " lies outside the state bounds [" << p.state_lower[i]
-          << ", " << p.state_upper[i] << "]";
-      return err.str();
-    }
-    if (p.target_free[i]) continue;
-    if (!std::isfinite(p.target[i])) {
-      err << "target[" << i << "] is not finite (" << p.target[i] << "); mark it free with target_free";
-      return err.str();
-    }
-    if (p.target[i] < p.state_lower[i] || p.target[i] > p.state_upper[i]) {
-      err << "target[" << i << "] = " << p.target[i] << " lies outside the state bounds [" << p.state_lower[i]
-          << ", " << p.state_upper[i] << "]";
-      return err.str();
-    }
+    if (!std::isfinite(p.start[i])) return fail("start[", i, "] is not finite (", p.start[i], ")");
+    if (p.start[i] < p.state_lower[i] || p.start[i] > p.state_upper[i])
+      return fail("start[", i, "] = ", p.start[i], " lies outside the state bounds [", p.state_lower[i], ", ",
+                  p.state_upper[i], "]");
+    if (p.target_free[static_cast<std::size_t>(i)]) continue;
+    if (!std::isfinite(p.target[i]))
+      return fail("target[", i, "] is not finite (", p.target[i], "); mark it free with target_free");
+    if (p.target[i] < p.state_lower[i] || p.target[i] > p.state_upper[i])
+      return fail("target[", i, "] = ", p.target[i], " lies outside the state bounds [", p.state_lower[i], ", ",
+                  p.state_upper[i], "]");
   }
   return {};
 }

@@ -52,4 +52,25 @@ struct Solution {
   int nodes() const { return static_cast<int>(s.size()); }
 };
 
+/// Empties a solution but keeps the capacity of its vectors and message, so refilling it
+/// with a solution of the same size allocates nothing.
+template <class Plant>
+void clear_keeping_capacity(Solution<Plant>& sol) {
+  sol.status = Status::SolverError;
+  if (sol.message.capacity() < 160) sol.message.reserve(160);  // the fixed messages fit
+  sol.message.clear();
+  sol.T = std::numeric_limits<double>::quiet_NaN();
+  sol.dt.clear();
+  sol.u.clear();
+  sol.s.clear();
+  sol.iterations = 0;
+  sol.solve_ms = 0.0;
+  sol.max_violation = std::numeric_limits<double>::quiet_NaN();
+  sol.verification = Verification{};
+  sol.primal.clear();
+  sol.constraint_multipliers.clear();
+  sol.lower_bound_multipliers.clear();
+  sol.upper_bound_multipliers.clear();
+}
+
 }  // namespace mintime

@@ -23,6 +23,11 @@
 // Re-initialisation policy: after `reinit_after_failures` consecutive failed steps the plan is
 // discarded and the next step starts from the paper's initial guess (a cold solve).
 //
+// Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
+// library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
+// Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. A
+// multi-stage step changes the grid size and allocates.
+//
 // Common mistake: calling step() with `now` going backwards; the step is then refused
 // (StepStatus::InvalidInput) and the previous control is returned.
 
@@ -98,6 +103,8 @@ struct ControllerOptions {
   /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
   /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
   double regulation_min_interval = 0.02;
+  /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
+  std::size_t log_capacity = std::size_t(1) << 15;
 
   static IpoptOptions realtime_ipopt() {
     IpoptOptions o;
@@ -137,21 +144,27 @@ class Controller {
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
         base_interval_min_(problem_.interval_min) {
-    log_.reserve(1 << 12);
+    log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
+    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
   const Solution<Plant>& plan() const { return plan_; }
   const Problem<Plant>& problem() const { return problem_; }
-  /// Every step so far (n, T, status, timing).
-  const std::vector<ControlStep<Plant>>& log() const { return log_; }
+  /// The last log_capacity steps (nodes, T, status, timing), oldest first.
+  std::vector<ControlStep<Plant>> log() const {
+    std::vector<ControlStep<Plant>> out(log_.begin() + static_cast<std::ptrdiff_t>(log_next_), log_.end());
+    out.insert(out.end(), log_.begin(), log_.begin() + static_cast<std::ptrdiff_t>(log_next_));
+    return out;
+  }
 
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
   StepTiming timing(std::size_t skip = 0) const {
     StepTiming t;
-    if (log_.size() <= skip) return t;
+    const std::vector<ControlStep<Plant>> steps = log();
+    if (steps.size() <= skip) return t;
     std::vector<double> ms;
-    ms.reserve(log_.size() - skip);
-    for (std::size_t i = skip; i < log_.size(); ++i) ms.push_back(log_[i].step_ms);
+    ms.reserve(steps.size() - skip);
+    for (std::size_t i = skip; i < steps.size(); ++i) ms.push_back(steps[i].step_ms);
     std::sort(ms.begin(), ms.end());
     auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
     t.steps = static_cast<int>(ms.size());
@@ -163,7 +176,8 @@ class Controller {
 
   /// Forgets the plan: the next step solves from the paper's initial guess.
   void reset() {
-    plan_ = warm_ = Solution<Plant>{};
+    clear_keeping_capacity(plan_);  // the buffers are kept for reuse
+    clear_keeping_capacity(warm_);
     has_plan_ = false;
     failures_ = early_ = 0;
   }
@@ -180,7 +194,7 @@ class Controller {
       out.nodes = has_plan_ ? plan_.nodes() : 0;
       out.T = has_plan_ ? plan_.T : 0.0;
       out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      log_.push_back(out);
+      record(out);
       return out;
     };
 
@@ -202,10 +216,12 @@ class Controller {
       for (int i = 0; i < Plant::nx; ++i)
         if (!problem_.target_free[static_cast<std::size_t>(i)]) plan.s.back()[i] = target[i];
       if (options_.multi_stage_every == 0)
-        while (plan.intervals() < intervals_) plan = grow(plan);
+        while (plan.intervals() < intervals_) grow_in_place(plan);
     };
-    Solution<Plant> shifted = plan_;
+    // Copy-assignment reuses shifted_'s buffers: no allocation once they have held a plan.
+    Solution<Plant>& shifted = shifted_;
     if (has_plan_) {
+      shifted = plan_;
       shift(shifted);
       shift(warm_);
     }
@@ -219,18 +235,18 @@ class Controller {
 
     // (3) solve.
     ++steps_;
-    Solution<Plant> sol;
+    Solution<Plant>& sol = result_;
     const bool multi = options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
     if (multi) {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
-      sol = solver_.solve(problem_, warm_);
+      solver_.solve_into(problem_, &warm_, sol);
     } else {
       IpoptOptions cold = solver_.options();
       cold.max_wall_seconds = options_.cold_budget_seconds;
       cold.max_iterations = options_.cold_max_iterations;
       solver_.set_options(cold);
-      sol = solver_.solve(problem_);
+      solver_.solve_into(problem_, nullptr, sol);
       solver_.set_options(with_budget(options_));
     }
     out.solver_status = sol.status;
@@ -238,7 +254,7 @@ class Controller {
 
     // (4) the control to apply.
     if (is_success(sol.status) && !sol.u.empty() && sol.u.front().allFinite()) {
-      plan_ = std::move(sol);
+      std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;
       has_plan_ = true;
       failures_ = early_ = 0;
@@ -257,9 +273,9 @@ class Controller {
       if (usable || !has_plan_) {
         plan_ = sol;
       } else {
-        plan_ = std::move(shifted);
+        std::swap(plan_, shifted);
       }
-      warm_ = std::move(sol);
+      std::swap(warm_, sol);
       has_plan_ = true;
       out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
       if (early_ >= options_.reinit_after_early_terminations) reset();
@@ -267,7 +283,7 @@ class Controller {
     }
     ++failures_;
     if (has_plan_) {
-      plan_ = std::move(shifted);  // keep following the previous plan
+      std::swap(plan_, shifted);  // keep following the previous plan
       warm_ = plan_;
       // A plan that has run out says nothing about what to do now: hold the target control.
       out.u = plan_.T > 0.0 ? plan_.u.front() : safe_target_control();
@@ -284,6 +300,15 @@ class Controller {
     IpoptOptions ipopt = o.ipopt;
     ipopt.max_wall_seconds = std::min(ipopt.max_wall_seconds, o.step_budget_seconds);
     return ipopt;
+  }
+
+  void record(const ControlStep<Plant>& step) {
+    if (log_.size() < log_.capacity()) {
+      log_.push_back(step);
+    } else {
+      log_[log_next_] = step;
+      log_next_ = (log_next_ + 1) % log_.size();
+    }
   }
 
   Control safe_target_control() const {
@@ -310,6 +335,8 @@ class Controller {
   double base_interval_min_;
   Solution<Plant> plan_;  ///< the plan whose first control is applied (shifted every step)
   Solution<Plant> warm_;  ///< the next warm start: the plan, or an interrupted iterate
+  Solution<Plant> shifted_;  ///< the previous plan shifted to now (the fallback)
+  Solution<Plant> result_;   ///< this step's solve
   bool has_plan_ = false;
   bool started_ = false;
   double last_time_ = 0.0;
@@ -317,7 +344,8 @@ class Controller {
   int failures_ = 0;
   int early_ = 0;
   long steps_ = 0;
-  std::vector<ControlStep<Plant>> log_;
+  std::vector<ControlStep<Plant>> log_;  ///< ring buffer of log_capacity steps
+  std::size_t log_next_ = 0;             ///< oldest entry once the ring is full
 };
 
 }  // namespace mintime

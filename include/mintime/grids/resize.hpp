@@ -38,18 +38,31 @@ Solution<Plant> trajectory_only(const Solution<Plant>& plan) {
 }
 }  // namespace detail
 
+/// One more interval, in place: the longest one is split in two. The multipliers are
+/// dropped (their layout changes). Allocates nothing when the vectors have spare capacity.
+template <class Plant>
+void grow_in_place(Solution<Plant>& plan) {
+  plan.primal.clear();
+  plan.constraint_multipliers.clear();
+  plan.lower_bound_multipliers.clear();
+  plan.upper_bound_multipliers.clear();
+  if (plan.u.empty()) return;
+  const auto k = static_cast<std::size_t>(std::max_element(plan.dt.begin(), plan.dt.end()) - plan.dt.begin());
+  const auto at = static_cast<std::ptrdiff_t>(k) + 1;
+  const StateOf<Plant> mid = (plan.s[k] + plan.s[k + 1]) * 0.5;
+  const ControlOf<Plant> held = plan.u[k];
+  plan.s.insert(plan.s.begin() + at, mid);
+  plan.u.insert(plan.u.begin() + at, held);
+  const double half = 0.5 * plan.dt[k];
+  plan.dt[k] = half;
+  plan.dt.insert(plan.dt.begin() + at, half);
+}
+
 /// One more interval: the longest one is split in two.
 template <class Plant>
 Solution<Plant> grow(const Solution<Plant>& plan) {
   Solution<Plant> out = detail::trajectory_only(plan);
-  if (out.u.empty()) return out;
-  const auto k = static_cast<std::size_t>(std::max_element(out.dt.begin(), out.dt.end()) - out.dt.begin());
-  const auto mid = (out.s[k] + out.s[k + 1]) * 0.5;
-  out.s.insert(out.s.begin() + static_cast<std::ptrdiff_t>(k) + 1, mid);
-  out.u.insert(out.u.begin() + static_cast<std::ptrdiff_t>(k) + 1, out.u[k]);
-  const double half = 0.5 * out.dt[k];
-  out.dt[k] = half;
-  out.dt.insert(out.dt.begin() + static_cast<std::ptrdiff_t>(k) + 1, half);
+  grow_in_place(out);
   return out;
 }
 

@@ -22,12 +22,14 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <string>
 
 #include "../../solution.hpp"
 #include "../../status.hpp"
 #include "ipopt_options.hpp"
+#include "../../support/foreign_code.hpp"
 #include "ipopt_tnlp.hpp"
 
 namespace mintime {
@@ -83,24 +85,33 @@ class IpoptSolver {
   /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode changes.
   void set_options(const IpoptOptions& options) { options_ = options; }
 
-  Solution<Plant> solve(const Problem<Plant>& problem) { return solve_impl(problem, nullptr); }
+  Solution<Plant> solve(const Problem<Plant>& problem) {
+    Solution<Plant> sol;
+    solve_into(problem, nullptr, sol);
+    return sol;
+  }
   Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
-    return solve_impl(problem, &warm_start);
+    Solution<Plant> sol;
+    solve_into(problem, &warm_start, sol);
+    return sol;
   }
 
- private:
-  Solution<Plant> solve_impl(const Problem<Plant>& problem, const Solution<Plant>* warm) {
+  /// The same solve, writing into `sol` and reusing its buffers: once `sol` has held a
+  /// solution of this size, a successful solve of the same structure allocates nothing in
+  /// the library's code (Ipopt still allocates internally). `warm` may be null and must not
+  /// be `&sol`.
+  void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     const auto t0 = std::chrono::steady_clock::now();
-    Solution<Plant> sol;
+    clear_keeping_capacity(sol);
     sol.grid = problem.grid;
-    auto finish = [&]() -> Solution<Plant>& {
+    auto finish = [&]() {
       sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      return sol;
     };
     if (std::string error = validate(problem); !error.empty()) {
       sol.status = Status::InvalidProblem;
       sol.message = "invalid problem: " + error;
-      return finish();
+      finish();
+      return;
     }
     try {
       // Reuse the NLP, its patterns and Ipopt's algorithm objects while the structure stays
@@ -136,14 +147,21 @@ class IpoptSolver {
         nlp.initial_guess(start.x.data());
       }
 
-      if (IsNull(app_)) create_application();
+      if (IsNull(app_)) {
+        const ForeignCodeScope ipopt;
+        create_application();
+      }
       double objective_scale = 1.0;
       if (options_.normalize_objective) {
         nlp.set_point(start.x.data());
         const double start_objective = nlp.objective();
         if (std::isfinite(start_objective) && start_objective > 0.0) objective_scale = 1.0 / start_objective;
       }
-      if (!configure(primal_dual, primal_only, objective_scale, sol)) return finish();
+      if (!configure(primal_dual, primal_only, objective_scale, sol)) {
+        finish();
+        return;
+      }
+      const ForeignCodeScope ipopt;  // until the end of the solve; the callbacks are marked as ours
 
       tnlp_->begin(std::isfinite(options_.max_wall_seconds)
                        ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -160,8 +178,11 @@ class IpoptSolver {
         sol.status = status_from_ipopt(code);
         sol.message = describe_ipopt(code);
       }
-      Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
-      if (IsValid(stats)) sol.iterations = stats->IterationCount();
+      {
+        Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
+        if (IsValid(stats)) sol.iterations = stats->IterationCount();
+      }
+      const OwnCodeScope own;
       if (tnlp_->finalized()) {
         const IpoptStartPoint& fin = tnlp_->final_point();
         sol.primal = fin.x;
@@ -189,9 +210,10 @@ class IpoptSolver {
       sol.message = "unknown exception during solve";
       drop_cache();
     }
-    return finish();
+    finish();
   }
 
+ private:
   void drop_cache() {
     tnlp_ = nullptr;
     nlp_.reset();
@@ -209,6 +231,8 @@ class IpoptSolver {
   }
 
   bool configure(bool primal_dual, bool primal_only, double objective_scale, Solution<Plant>& sol) {
+    // Ipopt's option API takes std::string keys: building them is part of calling Ipopt.
+    const ForeignCodeScope ipopt;
     if (!initialized_) {
       sol.status = Status::SolverError;
       sol.message = "Ipopt: initialisation failed";

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "../../grids/shooting_nlp.hpp"
+#include "../../support/foreign_code.hpp"
 
 namespace mintime {
 
@@ -44,12 +45,14 @@ class IpoptTnlp final : public Ipopt::TNLP {
 
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
                              Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    const OwnCodeScope own;  // back in the library's code
     if (std::chrono::steady_clock::now() < deadline_) return true;
     deadline_hit_ = true;
     return false;
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+    const OwnCodeScope own;  // back in the library's code
     n = nlp_.variables();
     m = nlp_.constraints();
     nnz_jac_g = nlp_.jacobian_pattern().nonzeros();
@@ -59,6 +62,7 @@ class IpoptTnlp final : public Ipopt::TNLP {
   }
 
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l, Number* g_u) override {
+    const OwnCodeScope own;  // back in the library's code
     nlp_.variable_bounds(x_l, x_u);
     nlp_.constraint_bounds(g_l, g_u);
     to_ipopt_infinity(x_l, x_u, n);
@@ -68,6 +72,7 @@ class IpoptTnlp final : public Ipopt::TNLP {
 
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U, Index m,
                           bool init_lambda, Number* lambda) override {
+    const OwnCodeScope own;  // back in the library's code
     if (init_x) std::copy(start_.x.begin(), start_.x.end(), x);
     if (init_z) {
       if (static_cast<Index>(start_.z_lower.size()) != n || static_cast<Index>(start_.z_upper.size()) != n) return false;
@@ -82,21 +87,25 @@ class IpoptTnlp final : public Ipopt::TNLP {
   }
 
   bool eval_f(Index, const Number* x, bool new_x, Number& obj_value) override {
+    const OwnCodeScope own;  // back in the library's code
     update(x, new_x);
     obj_value = nlp_.objective();
     return std::isfinite(obj_value);
   }
   bool eval_grad_f(Index, const Number* x, bool new_x, Number* grad_f) override {
+    const OwnCodeScope own;  // back in the library's code
     update(x, new_x);
     nlp_.objective_gradient(grad_f);
     return true;
   }
   bool eval_g(Index, const Number* x, bool new_x, Index, Number* g) override {
+    const OwnCodeScope own;  // back in the library's code
     update(x, new_x);
     return nlp_.constraints(g);
   }
   bool eval_jac_g(Index, const Number* x, bool new_x, Index, Index, Index* iRow, Index* jCol,
                   Number* values) override {
+    const OwnCodeScope own;  // back in the library's code
     if (values == nullptr) {
       const auto& p = nlp_.jacobian_pattern();
       std::copy(p.rows.begin(), p.rows.end(), iRow);
@@ -108,6 +117,7 @@ class IpoptTnlp final : public Ipopt::TNLP {
   }
   bool eval_h(Index, const Number* x, bool new_x, Number obj_factor, Index, const Number* lambda, bool, Index,
               Index* iRow, Index* jCol, Number* values) override {
+    const OwnCodeScope own;  // back in the library's code
     if (values == nullptr) {
       const auto& p = nlp_.hessian_pattern();
       std::copy(p.rows.begin(), p.rows.end(), iRow);
@@ -121,6 +131,7 @@ class IpoptTnlp final : public Ipopt::TNLP {
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_L, const Number* z_U,
                          Index m, const Number*, const Number* lambda, Number, const Ipopt::IpoptData*,
                          Ipopt::IpoptCalculatedQuantities*) override {
+    const OwnCodeScope own;  // back in the library's code
     // assign() reuses the capacity of earlier solves of the same structure.
     final_.x.assign(x, x + n);
     final_.z_lower.assign(z_L, z_L + n);

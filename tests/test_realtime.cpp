@@ -1,0 +1,139 @@
+// Real-time hygiene: a warm-started controller step allocates nothing in the library's code.
+//
+// This executable replaces the global operator new, so it is its own test binary. Each
+// allocation is attributed to the library or to Ipopt by mintime::in_foreign_code(): the
+// Ipopt adapter marks its calls into Ipopt and Ipopt's callbacks into the library.
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+#include <new>
+
+namespace {
+thread_local bool counting = false;
+thread_local long own_allocations = 0;
+thread_local long foreign_allocations = 0;
+
+void* counted(std::size_t size) {
+  if (counting) (mintime::in_foreign_code() ? foreign_allocations : own_allocations)++;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+struct AllocationWindow {
+  AllocationWindow() {
+    own_allocations = foreign_allocations = 0;
+    counting = true;
+  }
+  ~AllocationWindow() { counting = false; }
+};
+}  // namespace
+
+void* operator new(std::size_t size) { return counted(size); }
+void* operator new[](std::size_t size) { return counted(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return counted(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t& tag) noexcept { return operator new(size, tag); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using mintime::plants::Rocket;
+using mintime::plants::Servo;
+
+TEST_CASE("the allocation counter sees the library's allocations", "[realtime]") {
+  long own = 0;
+  {
+    AllocationWindow window;
+    std::vector<double> v(100);
+    own = own_allocations;
+    v[0] = 1.0;
+  }
+  CHECK(own == 1);  // the counter works, so a zero below means something
+}
+
+TEST_CASE("warm-started servo controller steps allocate nothing in the library's code", "[realtime][servo]") {
+  mintime::ControllerOptions<Servo> options;
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;  // iteration budgets: the same path on a loaded machine
+  options.ipopt.max_iterations = 8;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+
+  Servo truth;
+  truth.J *= 1.15;
+  Eigen::Vector2d x(0.0, 0.0);
+  const Eigen::Vector2d target(1.0, 0.0);
+  const double dt = 0.005;
+  long own = 0, foreign = 0;
+  int warm_steps = 0, optimal = 0;
+  for (int k = 0; k < 200; ++k) {
+    mintime::ControlStep<Servo> step;
+    {
+      AllocationWindow window;
+      step = controller.step(x, target, k * dt);
+      if (k >= 2) {  // step 0 is cold, step 1 sizes the reused buffers
+        own += own_allocations;
+        foreign += foreign_allocations;
+      }
+    }
+    if (k >= 2) {
+      ++warm_steps;
+      if (step.status == mintime::StepStatus::Optimal) ++optimal;
+    }
+    x = mintime::integrate_interval(truth, mintime::Integrator::RK5, x, step.u, dt, 5);
+  }
+  WARN("servo: " << warm_steps << " warm steps (" << optimal << " optimal), library allocations " << own
+                 << ", Ipopt allocations " << foreign << " (" << foreign / warm_steps << " per step)");
+  CHECK(optimal > warm_steps / 2);  // the steps really solved
+  CHECK(foreign > 0);               // Ipopt ran inside the window
+  CHECK(own == 0);
+  CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
+}
+
+TEST_CASE("warm-started rocket controller steps allocate nothing in the library's code", "[realtime][rocket]") {
+  mintime::ControllerOptions<Rocket> options;
+  options.sample_time = 0.1;
+  options.step_budget_seconds = 10.0;
+  options.ipopt.max_iterations = 20;
+  mintime::Controller<Rocket> controller(mintime::plants::rocket_problem(3), options);
+  Eigen::Vector3d x(0.0, 0.0, 1.0);
+  const Eigen::Vector3d target(10.0, 0.0, 0.0);
+  long own = 0;
+  int warm_steps = 0;
+  for (int k = 0; k < 40; ++k) {
+    mintime::ControlStep<Rocket> step;
+    {
+      AllocationWindow window;
+      step = controller.step(x, target, k * 0.1);
+      if (k >= 2) own += own_allocations;
+    }
+    if (k >= 2) ++warm_steps;
+    x = mintime::integrate_interval(Rocket{}, mintime::Integrator::RK4, x, step.u, 0.1, 20);
+  }
+  CHECK(warm_steps == 38);
+  CHECK(own == 0);
+}
+
+TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]") {
+  auto problem = mintime::plants::rocket_problem(3);
+  mintime::IpoptSolver<Rocket> solver;
+  mintime::Solution<Rocket> first = solver.solve(problem);
+  REQUIRE(mintime::is_success(first.status));
+  mintime::Solution<Rocket> out;
+  solver.solve_into(problem, &first, out);  // sizes `out`
+  long own = 0;
+  {
+    AllocationWindow window;
+    solver.solve_into(problem, &first, out);
+    own = own_allocations;
+  }
+  CHECK(mintime::is_success(out.status));
+  CHECK(out.T == Approx(first.T).epsilon(1e-6));
+  CHECK(own == 0);
+}
