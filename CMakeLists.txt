@@ -39,8 +39,8 @@ set(MINTIME_INSTALL_CMAKEDIR "lib/cmake/mintime" CACHE STRING
 # ---------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ipopt REQUIRED)  # cmake/FindIpopt.cmake -> mintime::ipopt
-# Optional for now; not linked into mintime yet.
-find_package(SuiteSparse COMPONENTS CHOLMOD KLU UMFPACK AMD)
+# The native solver's KKT backends (cmake/FindSuiteSparse.cmake -> SuiteSparse::<module>).
+find_package(SuiteSparse REQUIRED COMPONENTS CHOLMOD KLU UMFPACK)
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
@@ -53,7 +53,8 @@ target_include_directories(mintime INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(mintime INTERFACE cxx_std_17)
-target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt
+  SuiteSparse::CHOLMOD SuiteSparse::KLU SuiteSparse::UMFPACK Threads::Threads ${CMAKE_DL_LIBS})
 
 # Warning flags for the project's own targets (tests, examples, benchmarks).
 # Not linked into `mintime` itself and never installed/exported.

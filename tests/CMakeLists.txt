@@ -16,5 +16,6 @@ mintime_add_test(test_solve test_solve.cpp)
 mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
 mintime_add_test(test_stress test_stress.cpp)
+mintime_add_test(test_native test_native.cpp)
 # Replaces the global operator new to count allocations: its own executable.
 mintime_add_test(test_realtime test_realtime.cpp)

@@ -38,14 +38,14 @@
 
 #include "../grids/resize.hpp"
 #include "../multistage/multi_stage.hpp"
-#include "../solvers/ipopt/ipopt_solver.hpp"
+#include "../solvers/solver.hpp"
 #include "plan_shift.hpp"
 
 namespace mintime {
 
 /// Outcome of one controller step.
 enum class StepStatus {
-  Optimal,          ///< the warm-started solve succeeded; u is the first control of the new plan
+  Optimal,          ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the verification); u is the first control of the new plan
   EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
   Fallback,         ///< the solve failed (infeasible, numerical trouble); u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
@@ -67,7 +67,9 @@ template <class Plant>
 struct ControllerOptions {
   using Control = ControlOf<Plant>;
   using State = StateOf<Plant>;
-  IpoptOptions ipopt = realtime_ipopt();  ///< solver settings of every step (see realtime_ipopt)
+  SolverBackend solver = SolverBackend::Ipopt;  ///< which NLP solver runs the steps
+  IpoptOptions ipopt = realtime_ipopt();       ///< Ipopt settings of every step (see realtime_ipopt)
+  NativeOptions native = realtime_native();    ///< native solver settings of every step
   /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
   /// here and a step may overrun by one), so 3 ms keeps the max step under a 5 ms period.
   double step_budget_seconds = 3.0e-3;
@@ -103,11 +105,24 @@ struct ControllerOptions {
   /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
   /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
   double regulation_min_interval = 0.02;
+  /// A converged plan that misses the independent verification (Status::SolvedInaccurate)
+  /// is still applied if its re-simulated target error and bound excess stay below this (in
+  /// problem units): the loop corrects errors of this size at the next step, while treating
+  /// the plan as a failure would drop to the fallback and then to cold restarts (the servo's
+  /// RK5 x 10 NLP misses the 1e-4 bound check by ~3e-4 rad/s on long moves).
+  double inaccurate_plan_tolerance = 1e-2;
   /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
   std::size_t log_capacity = std::size_t(1) << 15;
 
   static IpoptOptions realtime_ipopt() {
     IpoptOptions o;
+    o.max_iterations = 100;
+    o.tolerance = 1e-6;
+    o.constraint_tolerance = 1e-6;
+    return o;
+  }
+  static NativeOptions realtime_native() {
+    NativeOptions o;
     o.max_iterations = 100;
     o.tolerance = 1e-6;
     o.constraint_tolerance = 1e-6;
@@ -242,18 +257,18 @@ class Controller {
     } else if (has_plan_) {
       solver_.solve_into(problem_, &warm_, sol);
     } else {
-      IpoptOptions cold = solver_.options();
-      cold.max_wall_seconds = options_.cold_budget_seconds;
-      cold.max_iterations = options_.cold_max_iterations;
-      solver_.set_options(cold);
+      solver_.set_budget(options_.cold_budget_seconds, options_.cold_max_iterations);
       solver_.solve_into(problem_, nullptr, sol);
-      solver_.set_options(with_budget(options_));
+      solver_.set_options(with_budget(options_));  // the cold path may allocate
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
 
     // (4) the control to apply.
-    if (is_success(sol.status) && !sol.u.empty() && sol.u.front().allFinite()) {
+    const bool close_enough = sol.status == Status::SolvedInaccurate && sol.verification.performed &&
+                              sol.verification.target_error <= options_.inaccurate_plan_tolerance &&
+                              sol.verification.bound_violation <= options_.inaccurate_plan_tolerance;
+    if ((is_success(sol.status) || close_enough) && !sol.u.empty() && sol.u.front().allFinite()) {
       std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;
       has_plan_ = true;
@@ -296,11 +311,16 @@ class Controller {
   }
 
  private:
-  static IpoptOptions with_budget(const ControllerOptions<Plant>& o) {
-    IpoptOptions ipopt = o.ipopt;
-    ipopt.max_wall_seconds = std::min(ipopt.max_wall_seconds, o.step_budget_seconds);
-    return ipopt;
+  static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
+    SolverOptions s;
+    s.backend = o.solver;
+    s.ipopt = o.ipopt;
+    s.native = o.native;
+    s.ipopt.max_wall_seconds = std::min(s.ipopt.max_wall_seconds, o.step_budget_seconds);
+    s.native.max_wall_seconds = std::min(s.native.max_wall_seconds, o.step_budget_seconds);
+    return s;
   }
+
 
   void record(const ControlStep<Plant>& step) {
     if (log_.size() < log_.capacity()) {
@@ -329,7 +349,7 @@ class Controller {
 
   Problem<Plant> problem_;
   ControllerOptions<Plant> options_;
-  IpoptSolver<Plant> solver_;
+  Solver<Plant> solver_;
   MultiStageSolver<Plant> multi_stage_;
   int intervals_;
   double base_interval_min_;

@@ -2,6 +2,7 @@
 // mintime/multistage/multi_stage.hpp — the minimal number of control interventions.
 //
 //   mintime::MultiStageSolver<Rocket> solver;                  // Ipopt + MultiStageOptions{}
+//   // or MultiStageSolver<Rocket>(mintime::NativeOptions{}) for the native solver
 //   auto problem = mintime::plants::rocket_problem(19);        // start with 20 nodes
 //   mintime::MultiStageResult<Rocket> r = solver.solve(problem);
 //   // r.solution: the plan on the final grid (4 nodes for the rocket), r.stages: n per stage
@@ -19,7 +20,7 @@
 // the n-1 steps walk back down to n*.
 //
 // With `parallel`, the n-1 and n+1 solves of a step run at the same time on two threads,
-// each with its own IpoptSolver; sequential mode gives the same result (the n+1 solve is
+// each with its own Solver; sequential mode gives the same result (the n+1 solve is
 // simply skipped when n-1 is accepted).
 //
 // reduce_at_once() goes beyond the paper (its "ongoing research"): after one solve it merges
@@ -34,7 +35,7 @@
 #include <vector>
 
 #include "../grids/resize.hpp"
-#include "../solvers/ipopt/ipopt_solver.hpp"
+#include "../solvers/solver.hpp"
 #include "../solvers/ipopt/mumps_serialization.hpp"
 
 namespace mintime {
@@ -84,8 +85,9 @@ struct MultiStageResult {
 template <class Plant>
 class MultiStageSolver {
  public:
-  explicit MultiStageSolver(IpoptOptions ipopt = {}, MultiStageOptions options = {})
-      : options_(options), center_(ipopt), fewer_(ipopt), more_(ipopt), uniform_(ipopt) {}
+  /// `solver` picks the NLP solver (an IpoptOptions or NativeOptions converts implicitly).
+  explicit MultiStageSolver(SolverOptions solver = {}, MultiStageOptions options = {})
+      : options_(options), center_(solver), fewer_(solver), more_(solver), uniform_(solver) {}
 
   const MultiStageOptions& options() const { return options_; }
 
@@ -115,7 +117,10 @@ class MultiStageSolver {
     const bool try_more = p.intervals < options_.max_intervals;
     Solution<Plant> fewer, more;
     bool more_done = false;
-    if (options_.parallel && try_fewer && try_more && mumps_calls_serialized()) {
+    // Ipopt's MUMPS is not thread-safe: two Ipopt solves may overlap only while its calls are
+    // serialised (mumps_serialization.hpp). The native solver shares nothing between solvers.
+    const bool thread_safe = center_.backend() == SolverBackend::Native || mumps_calls_serialized();
+    if (options_.parallel && try_fewer && try_more && thread_safe) {
       std::thread worker([&] { more = more_.solve(p_more, grow(current)); });
       fewer = fewer_.solve(p_fewer, shrink(current, range));
       worker.join();
@@ -250,7 +255,7 @@ class MultiStageSolver {
   }
 
   MultiStageOptions options_;
-  IpoptSolver<Plant> center_, fewer_, more_, uniform_;
+  Solver<Plant> center_, fewer_, more_, uniform_;
 };
 
 }  // namespace mintime

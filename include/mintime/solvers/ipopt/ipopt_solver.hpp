@@ -30,6 +30,7 @@
 #include "../../status.hpp"
 #include "ipopt_options.hpp"
 #include "../../support/foreign_code.hpp"
+#include "../solve_common.hpp"
 #include "ipopt_tnlp.hpp"
 
 namespace mintime {
@@ -126,25 +127,20 @@ class IpoptSolver {
       }
       ShootingNlp<Plant>& nlp = *nlp_;
       IpoptStartPoint& start = tnlp_->start_point();
-      bool primal_only = false;
       start.x.resize(static_cast<std::size_t>(nlp.variables()));
-      const bool primal_dual = warm && options_.warm_start_multipliers && warm->grid == problem.grid &&
-                               warm->primal.size() == start.x.size() && warm->intervals() == problem.intervals &&
-                               warm->nodes() == problem.nodes() && static_cast<int>(warm->dt.size()) == problem.intervals &&
-                               warm->constraint_multipliers.size() == static_cast<std::size_t>(nlp.constraints());
-      if (primal_dual) {
+      const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+      const bool primal_dual = kind == WarmStart::PrimalDual, primal_only = kind == WarmStart::Primal;
+      if (kind != WarmStart::None) {
         // The primal point comes from the trajectories, so a shifted plan (the controller's
         // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
         nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
+      } else {
+        nlp.initial_guess(start.x.data());
+      }
+      if (primal_dual) {
         start.lambda = warm->constraint_multipliers;
         start.z_lower = warm->lower_bound_multipliers;
         start.z_upper = warm->upper_bound_multipliers;
-      } else if (warm && warm->intervals() == problem.intervals && warm->nodes() == problem.nodes() &&
-                 static_cast<int>(warm->dt.size()) == problem.intervals) {
-        nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
-        primal_only = true;
-      } else {
-        nlp.initial_guess(start.x.data());
       }
 
       if (IsNull(app_)) {
@@ -189,17 +185,7 @@ class IpoptSolver {
         sol.constraint_multipliers = fin.lambda;
         sol.lower_bound_multipliers = fin.z_lower;
         sol.upper_bound_multipliers = fin.z_upper;
-        nlp.to_trajectory(fin.x.data(), sol.s, sol.u, sol.dt);
-        sol.T = 0.0;
-        for (double d : sol.dt) sol.T += d;
-        sol.max_violation = nlp.max_violation(fin.x.data());
-        if (is_success(sol.status) && options_.verification.enabled) {
-          sol.verification = verify(problem, sol, options_.verification);
-          if (!sol.verification.passed) {
-            sol.status = Status::SolvedInaccurate;
-            sol.message = "converged, but the independent " + sol.verification.describe() + " exceeds the verification tolerances";
-          }
-        }
+        finish_solution(nlp, fin.x.data(), problem, options_.verification, sol);
       }
     } catch (const std::exception& e) {
       sol.status = Status::SolverError;

@@ -1,0 +1,615 @@
+#pragma once
+// mintime/solvers/native/interior_point.hpp — a primal-dual interior-point method on the sparse KKT system.
+//
+//   mintime::InteriorPoint<mintime::ShootingNlp<Rocket>> ipm;
+//   ipm.setup(nlp, mintime::KktBackend::EigenLdlt);          // once per NLP structure
+//   mintime::IpmStart start{x0.data()};                       // optionally multipliers, mu, push
+//   mintime::IpmOutcome outcome = ipm.solve(nlp, start, options, objective_scale, deadline);
+//   // ipm.x(), ipm.lambda(), ipm.z_lower(), ipm.z_upper(), ipm.iterations()
+//
+// The method follows Wächter & Biegler's (Ipopt's) design, reduced to what these NLPs need:
+//   min f(x)  s.t.  g_L <= g(x) <= g_U,  x_L <= x <= x_U.
+// Inequality rows get slacks s (g(x) - s = 0, g_L <= s <= g_U); all bounds go into a
+// logarithmic barrier with parameter mu, decreased monotonically (Fiacco–McCormick:
+// mu <- max(tol/10, min(0.2 mu, mu^1.5)) once the barrier problem is solved to 10 mu).
+// Each iteration solves one Newton system, the bound multipliers and the slacks eliminated:
+//     [ W + Σ_x + δ_w I      Jᵀ ] [dx]   [ -(∇φ_mu + Jᵀλ) ]
+//     [ J                   -D  ] [dλ] = [ -ĉ            ]
+// with D = δ_c on equality rows and δ_c + 1/(Σ_s + δ_w) on inequality rows.
+//   - Inertia correction: with an LDLᵀ backend the factorisation must show exactly m negative
+//     eigenvalues, otherwise δ_w grows (1e-4, then x100 / x8; later iterations start from a
+//     third of the last δ_w). LU backends give no inertia: the step must then pass the
+//     curvature test dxᵀ(W + Σ + δ_w)dx >= 1e-10 |dx|² (inertia-free, Chiang & Zavala).
+//   - Step: fraction-to-the-boundary rule (τ = max(0.99, 1 - mu)) for primal and dual
+//     variables, then a backtracking filter line search on (θ = |c|₁, barrier objective φ)
+//     with Ipopt's switching condition and Armijo rule.
+//   - Restoration: when the line search fails, minimum-norm Gauss–Newton steps on the
+//     constraints (the same KKT matrix with W = 0 and no objective) reduce θ until the
+//     filter accepts the point. If θ cannot be reduced the problem is reported locally
+//     infeasible.
+//   - Starting multipliers: least squares (one extra factorisation) for a cold start, or the
+//     warm start's.
+// Everything is allocated in setup(); solve() allocates nothing (the KKT backend permitting,
+// see linear/kkt_solver.hpp).
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "linear/kkt_solver.hpp"
+#include "native_options.hpp"
+
+namespace mintime {
+
+/// How a native solve ended; mapped to mintime::Status by the NativeSolver.
+enum class IpmOutcome {
+  Converged,         ///< error below tolerance and constraints below constraint_tolerance
+  Acceptable,        ///< acceptable_tolerance met for acceptable_iterations iterations
+  MaxIterations,     ///< iteration cap reached
+  TimeLimit,         ///< wall-clock budget exhausted
+  Infeasible,        ///< restoration could not reduce the constraint violation
+  EvaluationError,   ///< NaN/Inf from the model at the starting point or in every trial
+  NumericalFailure,  ///< singular KKT system beyond regularisation, or diverging iterates
+};
+
+/// Starting point of a solve. Null multiplier pointers: least-squares λ and z = 1.
+struct IpmStart {
+  const double* x = nullptr;
+  const double* lambda = nullptr;
+  const double* z_lower = nullptr;
+  const double* z_upper = nullptr;
+  double mu = 0.1;
+  double bound_push = 1e-2;
+};
+
+template <class Nlp>
+class InteriorPoint {
+ public:
+  /// Sizes every buffer and analyses the KKT pattern. False if the backend refuses it.
+  bool setup(Nlp& nlp, KktBackend backend) {
+    n_ = nlp.variables();
+    m_ = nlp.constraints();
+    kkt_ = KktSolver(backend);
+    if (!kkt_.build(n_, m_, nlp.hessian_pattern(), nlp.jacobian_pattern())) return false;
+    jac_rows_ = nlp.jacobian_pattern().rows;
+    jac_cols_ = nlp.jacobian_pattern().cols;
+    for (auto* v : {&xl_, &xu_, &x_, &zl_, &zu_, &grad_, &jtl_, &sigma_x_, &primal_diag_, &dx_, &dzl_, &dzu_, &x_trial_,
+                    &r_x_})
+      v->assign(idx(n_), 0.0);
+    for (auto* v : {&gl_, &gu_, &s_, &lambda_, &vl_, &vu_, &g_, &sigma_s_, &dual_diag_, &dlambda_, &ds_, &dvl_, &dvu_,
+                    &s_trial_, &g_trial_, &r_s_})
+      v->assign(idx(m_), 0.0);
+    rhs_.assign(idx(n_ + m_), 0.0);
+    step_.assign(idx(n_ + m_), 0.0);
+    jac_.assign(idx(nlp.jacobian_pattern().nonzeros()), 0.0);
+    hess_.assign(idx(nlp.hessian_pattern().nonzeros()), 0.0);
+    zero_hess_.assign(hess_.size(), 0.0);
+    inequality_.assign(idx(m_), 0);
+    fixed_.assign(idx(n_), 0);
+    return true;
+  }
+
+  IpmOutcome solve(Nlp& nlp, const IpmStart& start, const NativeOptions& o, double objective_scale,
+                   std::chrono::steady_clock::time_point deadline) {
+    options_ = &o;
+    scale_ = objective_scale;
+    iterations_ = 0;
+    delta_w_last_ = 0.0;
+    filter_size_ = 0;
+    nlp.variable_bounds(xl_.data(), xu_.data());
+    nlp.constraint_bounds(gl_.data(), gu_.data());
+    for (int r = 0; r < m_; ++r) inequality_[idx(r)] = gl_[idx(r)] != gu_[idx(r)];
+    // A variable whose bounds coincide is a parameter: it stays at its bound, outside the
+    // barrier (as Ipopt's fixed_variable_treatment = make_parameter).
+    for (int i = 0; i < n_; ++i) {
+      fixed_[idx(i)] = finite(xl_[idx(i)]) && finite(xu_[idx(i)]) &&
+                       xu_[idx(i)] - xl_[idx(i)] <= 1e-12 * std::max(1.0, std::abs(xl_[idx(i)]));
+      if (fixed_[idx(i)]) xl_[idx(i)] = xu_[idx(i)] = 0.5 * (xl_[idx(i)] + xu_[idx(i)]);
+    }
+
+    // Starting point strictly inside the bounds.
+    for (int i = 0; i < n_; ++i)
+      x_[idx(i)] = fixed_[idx(i)] ? xl_[idx(i)] : push_inside(start.x[i], xl_[idx(i)], xu_[idx(i)], start.bound_push);
+    if (!evaluate(nlp, x_.data(), /*derivatives=*/false)) return IpmOutcome::EvaluationError;
+    for (int r = 0; r < m_; ++r)
+      s_[idx(r)] = inequality_[idx(r)] ? push_inside(g_[idx(r)], gl_[idx(r)], gu_[idx(r)], start.bound_push) : 0.0;
+    mu_ = start.mu;
+    for (int i = 0; i < n_; ++i) {
+      zl_[idx(i)] = has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
+      zu_[idx(i)] = has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
+    }
+    if (!evaluate(nlp, x_.data(), /*derivatives=*/true)) return IpmOutcome::EvaluationError;
+    if (start.lambda) {
+      for (int r = 0; r < m_; ++r) lambda_[idx(r)] = start.lambda[r] * scale_;
+    } else if (!least_squares_multipliers()) {
+      std::fill(lambda_.begin(), lambda_.end(), 0.0);
+    }
+    for (int r = 0; r < m_; ++r) {
+      // Slack multipliers consistent with λ (stationarity in s: -λ - v_L + v_U = 0).
+      const double l = lambda_[idx(r)];
+      vl_[idx(r)] = inequality_[idx(r)] && finite(gl_[idx(r)]) ? std::max(-l, mu_ / std::max(s_[idx(r)] - gl_[idx(r)], kTiny)) : 0.0;
+      vu_[idx(r)] = inequality_[idx(r)] && finite(gu_[idx(r)]) ? std::max(l, mu_ / std::max(gu_[idx(r)] - s_[idx(r)], kTiny)) : 0.0;
+    }
+    if (!multiplier_terms(nlp)) return IpmOutcome::EvaluationError;  // same point, new λ: no integration
+
+    const double theta0 = theta(g_.data(), s_.data());
+    theta_max_ = 1e4 * std::max(1.0, theta0);
+    theta_min_ = 1e-4 * std::max(1.0, theta0);
+    int acceptable_count = 0;
+
+    for (;;) {
+      // Convergence, then the barrier update.
+      const double error = optimality_error(0.0);
+      const double violation = max_violation();
+      if (error <= o.tolerance && violation <= o.constraint_tolerance) return IpmOutcome::Converged;
+      acceptable_count = (error <= o.acceptable_tolerance && violation <= std::max(o.constraint_tolerance, 1e-6))
+                             ? acceptable_count + 1 : 0;
+      if (acceptable_count >= o.acceptable_iterations) return IpmOutcome::Acceptable;
+      if (iterations_ >= o.max_iterations) return IpmOutcome::MaxIterations;
+      if (std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
+      const double mu_floor = o.tolerance / 10.0;
+      while (mu_ > mu_floor && optimality_error(mu_) <= 10.0 * mu_) {
+        const double next = std::max(mu_floor, std::min(0.2 * mu_, std::pow(mu_, 1.5)));
+        if (next >= mu_) break;
+        mu_ = next;
+        filter_size_ = 0;
+      }
+      ++iterations_;
+
+      if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
+      if (line_search(nlp)) {
+        if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+      } else {
+        const IpmOutcome restoration = restore(nlp, deadline);  // leaves the point evaluated
+        if (restoration != IpmOutcome::Converged) return restoration;
+      }
+      for (int i = 0; i < n_; ++i)
+        if (!(std::abs(x_[idx(i)]) < 1e20)) return IpmOutcome::NumericalFailure;  // diverging
+      if (o.print_level > 0)
+        std::fprintf(stderr, "native it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e\n", iterations_, mu_,
+                     theta(g_.data(), s_.data()), f_ / scale_, optimality_error(0.0), delta_w_last_);
+    }
+  }
+
+  const std::vector<double>& x() const { return x_; }
+  /// Multipliers in the problem's objective units (the objective scale divided out).
+  double lambda(int r) const { return lambda_[idx(r)] / scale_; }
+  double z_lower(int i) const { return zl_[idx(i)] / scale_; }
+  double z_upper(int i) const { return zu_[idx(i)] / scale_; }
+  int iterations() const { return iterations_; }
+  double mu() const { return mu_; }
+
+ private:
+  static constexpr double kTiny = 1e-300;
+  static constexpr double kMultiplierFloor = 1e-8;
+  static constexpr double kDamping = 1e-5;  // Ipopt's kappa_d: linear damping of one-sided bounds
+  static constexpr int kFilterCapacity = 64;
+  static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
+
+  static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+  static bool finite(double v) { return std::abs(v) < 1e19; }
+  /// Bounds of free variables that enter the barrier (fixed variables have none).
+  bool has_lower(int i) const { return !fixed_[idx(i)] && finite(xl_[idx(i)]); }
+  bool has_upper(int i) const { return !fixed_[idx(i)] && finite(xu_[idx(i)]); }
+
+  /// Ipopt's bound push: at least min(push·max(1,|b|), push·(u - l)/2) inside each bound.
+  static double push_inside(double v, double lo, double hi, double push) {
+    const bool has_lo = finite(lo), has_hi = finite(hi);
+    if (has_lo && has_hi) {
+      const double width = hi - lo;
+      if (!(width > 0.0)) return lo;
+      const double pl = std::min(push * std::max(1.0, std::abs(lo)), 0.5 * push * width);
+      const double pu = std::min(push * std::max(1.0, std::abs(hi)), 0.5 * push * width);
+      return std::clamp(v, lo + pl, hi - pu);
+    }
+    if (has_lo) return std::max(v, lo + push * std::max(1.0, std::abs(lo)));
+    if (has_hi) return std::min(v, hi - push * std::max(1.0, std::abs(hi)));
+    return v;
+  }
+
+  bool evaluate(Nlp& nlp, const double* x, bool derivatives) {
+    nlp.set_point(x);
+    f_ = scale_ * nlp.objective();
+    if (!std::isfinite(f_) || !nlp.constraints(g_.data())) return false;
+    if (!derivatives) return true;
+    nlp.objective_gradient(grad_.data());
+    for (double& v : grad_) v *= scale_;
+    return nlp.jacobian(jac_.data()) && multiplier_terms(nlp);
+  }
+
+  /// Lagrangian Hessian and Jᵀλ at the current point for the current λ (the NLP caches the
+  /// integration of the point, so this costs no integration).
+  bool multiplier_terms(Nlp& nlp) {
+    if (!nlp.hessian(scale_, lambda_.data(), hess_.data())) return false;
+    std::fill(jtl_.begin(), jtl_.end(), 0.0);
+    for (std::size_t k = 0; k < jac_.size(); ++k) jtl_[idx(jac_cols_[k])] += jac_[k] * lambda_[idx(jac_rows_[k])];
+    return true;
+  }
+
+  double theta(const double* g, const double* s) const {
+    double t = 0.0;
+    for (int r = 0; r < m_; ++r) t += std::abs(g[r] - (inequality_[idx(r)] ? s[r] : gl_[idx(r)]));
+    return t;
+  }
+  double max_violation() const {
+    double v = 0.0;
+    for (int r = 0; r < m_; ++r) v = std::max(v, std::abs(g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)])));
+    return v;
+  }
+
+  /// Barrier objective φ_mu at (f, x, s).
+  double barrier(double f, const double* x, const double* s) const {
+    double phi = f;
+    for (int i = 0; i < n_; ++i)
+      if (!fixed_[idx(i)]) phi += bound_terms(x[i], xl_[idx(i)], xu_[idx(i)]);
+    for (int r = 0; r < m_; ++r)
+      if (inequality_[idx(r)]) phi += bound_terms(s[r], gl_[idx(r)], gu_[idx(r)]);
+    return phi;
+  }
+  double bound_terms(double v, double lo, double hi) const {
+    const bool has_lo = finite(lo), has_hi = finite(hi);
+    double t = 0.0;
+    if (has_lo) t -= mu_ * std::log(v - lo);
+    if (has_hi) t -= mu_ * std::log(hi - v);
+    if (has_lo && !has_hi) t += kDamping * mu_ * (v - lo);
+    if (has_hi && !has_lo) t += kDamping * mu_ * (hi - v);
+    return t;
+  }
+  /// d/dv of bound_terms.
+  double bound_gradient(double v, double lo, double hi) const {
+    const bool has_lo = finite(lo), has_hi = finite(hi);
+    double d = 0.0;
+    if (has_lo) d -= mu_ / (v - lo);
+    if (has_hi) d += mu_ / (hi - v);
+    if (has_lo && !has_hi) d += kDamping * mu_;
+    if (has_hi && !has_lo) d -= kDamping * mu_;
+    return d;
+  }
+
+  /// Ipopt's scaled optimality error of the barrier problem with parameter mu (0: the NLP).
+  double optimality_error(double mu) const {
+    double dual = 0.0, compl_ = 0.0, multiplier_sum = 0.0, bound_sum = 0.0;
+    int bounds = 0;
+    for (int i = 0; i < n_; ++i) {
+      if (fixed_[idx(i)]) continue;
+      dual = std::max(dual, std::abs(grad_[idx(i)] + jtl_[idx(i)] - zl_[idx(i)] + zu_[idx(i)]));
+      if (finite(xl_[idx(i)])) {
+        compl_ = std::max(compl_, std::abs(zl_[idx(i)] * (x_[idx(i)] - xl_[idx(i)]) - mu));
+        bound_sum += zl_[idx(i)];
+        ++bounds;
+      }
+      if (finite(xu_[idx(i)])) {
+        compl_ = std::max(compl_, std::abs(zu_[idx(i)] * (xu_[idx(i)] - x_[idx(i)]) - mu));
+        bound_sum += zu_[idx(i)];
+        ++bounds;
+      }
+    }
+    for (int r = 0; r < m_; ++r) {
+      multiplier_sum += std::abs(lambda_[idx(r)]);
+      if (!inequality_[idx(r)]) continue;
+      dual = std::max(dual, std::abs(-lambda_[idx(r)] - vl_[idx(r)] + vu_[idx(r)]));
+      if (finite(gl_[idx(r)])) {
+        compl_ = std::max(compl_, std::abs(vl_[idx(r)] * (s_[idx(r)] - gl_[idx(r)]) - mu));
+        bound_sum += vl_[idx(r)];
+        ++bounds;
+      }
+      if (finite(gu_[idx(r)])) {
+        compl_ = std::max(compl_, std::abs(vu_[idx(r)] * (gu_[idx(r)] - s_[idx(r)]) - mu));
+        bound_sum += vu_[idx(r)];
+        ++bounds;
+      }
+    }
+    constexpr double s_max = 100.0;
+    const double s_d = std::max(s_max, (multiplier_sum + bound_sum) / std::max(1, m_ + bounds)) / s_max;
+    const double s_c = std::max(s_max, bound_sum / std::max(1, bounds)) / s_max;
+    return std::max({dual / s_d, max_violation(), compl_ / s_c});
+  }
+
+  /// λ minimising |∇f - z_L + z_U + Jᵀλ|: one solve with W = 0, Σ = I. False if it fails or
+  /// the multipliers come out huge (Ipopt's constr_mult_init_max = 1e3).
+  bool least_squares_multipliers() {
+    std::fill(primal_diag_.begin(), primal_diag_.end(), 1.0);
+    std::fill(dual_diag_.begin(), dual_diag_.end(), -1e-12);
+    kkt_.matrix().assemble(zero_hess_.data(), jac_.data(), primal_diag_.data(), dual_diag_.data());
+    int negative = 0;
+    if (!kkt_.factorize(negative)) return false;
+    for (int i = 0; i < n_; ++i) rhs_[idx(i)] = -(grad_[idx(i)] - zl_[idx(i)] + zu_[idx(i)]);
+    for (int r = 0; r < m_; ++r) rhs_[idx(n_ + r)] = 0.0;
+    kkt_.solve(rhs_.data(), step_.data());
+    double largest = 0.0;
+    for (int r = 0; r < m_; ++r) largest = std::max(largest, std::abs(step_[idx(n_ + r)]));
+    if (!(largest <= 1e3)) return false;
+    for (int r = 0; r < m_; ++r) lambda_[idx(r)] = step_[idx(n_ + r)];
+    return true;
+  }
+
+  /// Search direction (dx, ds, dλ, dz, dv) with inertia correction. `objective` false: the
+  /// restoration step (W = 0, no objective or barrier gradient, only the constraints).
+  bool newton_step(const double* hessian, bool objective) {
+    for (int i = 0; i < n_; ++i) {
+      if (fixed_[idx(i)]) {  // dx = 0: a unit diagonal, no coupling left after zeroing r_x
+        sigma_x_[idx(i)] = kFixedDiagonal;
+        r_x_[idx(i)] = 0.0;
+        continue;
+      }
+      double sigma = 0.0;
+      if (finite(xl_[idx(i)])) sigma += zl_[idx(i)] / (x_[idx(i)] - xl_[idx(i)]);
+      if (finite(xu_[idx(i)])) sigma += zu_[idx(i)] / (xu_[idx(i)] - x_[idx(i)]);
+      sigma_x_[idx(i)] = sigma;
+      r_x_[idx(i)] = objective ? grad_[idx(i)] + jtl_[idx(i)] + bound_gradient(x_[idx(i)], xl_[idx(i)], xu_[idx(i)]) : 0.0;
+    }
+    for (int r = 0; r < m_; ++r) {
+      if (!inequality_[idx(r)]) continue;
+      double sigma = 0.0;
+      if (finite(gl_[idx(r)])) sigma += vl_[idx(r)] / (s_[idx(r)] - gl_[idx(r)]);
+      if (finite(gu_[idx(r)])) sigma += vu_[idx(r)] / (gu_[idx(r)] - s_[idx(r)]);
+      sigma_s_[idx(r)] = sigma;
+      r_s_[idx(r)] = objective ? -lambda_[idx(r)] + bound_gradient(s_[idx(r)], gl_[idx(r)], gu_[idx(r)]) : 0.0;
+    }
+    // Restoration: a minimum-norm step in the metric Σ + ζ (ζ keeps free variables bounded).
+    const double zeta = objective ? 0.0 : std::max(1e-8, std::sqrt(mu_));
+    double delta_w = 0.0, delta_c = 0.0;
+    for (int attempt = 0; attempt < 60; ++attempt) {
+      for (int i = 0; i < n_; ++i) primal_diag_[idx(i)] = sigma_x_[idx(i)] + delta_w + zeta;
+      for (int r = 0; r < m_; ++r)
+        dual_diag_[idx(r)] = -(delta_c + (inequality_[idx(r)] ? 1.0 / std::max(sigma_s_[idx(r)] + delta_w + zeta, 1e-14) : 0.0));
+      kkt_.matrix().assemble(hessian, jac_.data(), primal_diag_.data(), dual_diag_.data());
+      int negative = 0;
+      const bool factored = kkt_.factorize(negative);
+      bool good = factored && (negative < 0 || negative == m_);
+      if (good) {
+        solve_reduced(delta_w + zeta, objective);
+        if (negative < 0) good = curvature_ok();
+      }
+      if (good) {
+        if (objective) delta_w_last_ = delta_w;
+        return true;
+      }
+      if (!factored && delta_c == 0.0) delta_c = 1e-8 * std::pow(std::max(mu_, 1e-20), 0.25);
+      if (delta_w == 0.0) delta_w = delta_w_last_ == 0.0 ? 1e-4 : std::max(1e-20, delta_w_last_ / 3.0);
+      else delta_w *= delta_w_last_ == 0.0 ? 100.0 : 8.0;
+      if (delta_w > 1e40) return false;
+    }
+    return false;
+  }
+
+  void solve_reduced(double primal_shift, bool objective) {
+    for (int i = 0; i < n_; ++i) rhs_[idx(i)] = -r_x_[idx(i)];
+    for (int r = 0; r < m_; ++r) {
+      const double c = g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)]);
+      rhs_[idx(n_ + r)] = -(inequality_[idx(r)] ? c + r_s_[idx(r)] / std::max(sigma_s_[idx(r)] + primal_shift, 1e-14) : c);
+    }
+    kkt_.solve(rhs_.data(), step_.data());
+    for (int i = 0; i < n_; ++i) dx_[idx(i)] = step_[idx(i)];
+    for (int r = 0; r < m_; ++r) {
+      dlambda_[idx(r)] = step_[idx(n_ + r)];
+      ds_[idx(r)] = inequality_[idx(r)]
+                        ? (dlambda_[idx(r)] - r_s_[idx(r)]) / std::max(sigma_s_[idx(r)] + primal_shift, 1e-14) : 0.0;
+    }
+    const double mu = objective ? mu_ : 0.0;
+    for (int i = 0; i < n_; ++i) {
+      dzl_[idx(i)] = has_lower(i) ? (mu - zl_[idx(i)] * dx_[idx(i)]) / (x_[idx(i)] - xl_[idx(i)]) - zl_[idx(i)] : 0.0;
+      dzu_[idx(i)] = has_upper(i) ? (mu + zu_[idx(i)] * dx_[idx(i)]) / (xu_[idx(i)] - x_[idx(i)]) - zu_[idx(i)] : 0.0;
+    }
+    for (int r = 0; r < m_; ++r) {
+      const bool ineq = inequality_[idx(r)];
+      dvl_[idx(r)] = ineq && finite(gl_[idx(r)]) ? (mu - vl_[idx(r)] * ds_[idx(r)]) / (s_[idx(r)] - gl_[idx(r)]) - vl_[idx(r)] : 0.0;
+      dvu_[idx(r)] = ineq && finite(gu_[idx(r)]) ? (mu + vu_[idx(r)] * ds_[idx(r)]) / (gu_[idx(r)] - s_[idx(r)]) - vu_[idx(r)] : 0.0;
+    }
+  }
+
+  /// dxᵀ(W + Σ + δ)dx from the solved system (no matrix product needed):
+  /// K_xx dx = rhs_x - Jᵀdλ and J dx = rhs_c + D dλ.
+  bool curvature_ok() const {
+    double curvature = 0.0, norm = 0.0;
+    for (int i = 0; i < n_; ++i) {
+      curvature += dx_[idx(i)] * rhs_[idx(i)];
+      norm += dx_[idx(i)] * dx_[idx(i)];
+    }
+    for (int r = 0; r < m_; ++r) curvature -= dlambda_[idx(r)] * (rhs_[idx(n_ + r)] - dual_diag_[idx(r)] * dlambda_[idx(r)]);
+    return std::isfinite(curvature) && curvature >= 1e-10 * norm;
+  }
+
+  double fraction_to_boundary_primal(double tau) const {
+    double alpha = 1.0;
+    for (int i = 0; i < n_; ++i) {
+      const double d = dx_[idx(i)];
+      if (fixed_[idx(i)]) continue;
+      if (d < 0.0 && finite(xl_[idx(i)])) alpha = std::min(alpha, -tau * (x_[idx(i)] - xl_[idx(i)]) / d);
+      if (d > 0.0 && finite(xu_[idx(i)])) alpha = std::min(alpha, tau * (xu_[idx(i)] - x_[idx(i)]) / d);
+    }
+    for (int r = 0; r < m_; ++r) {
+      if (!inequality_[idx(r)]) continue;
+      const double d = ds_[idx(r)];
+      if (d < 0.0 && finite(gl_[idx(r)])) alpha = std::min(alpha, -tau * (s_[idx(r)] - gl_[idx(r)]) / d);
+      if (d > 0.0 && finite(gu_[idx(r)])) alpha = std::min(alpha, tau * (gu_[idx(r)] - s_[idx(r)]) / d);
+    }
+    return alpha;
+  }
+  double fraction_to_boundary_dual(double tau) const {
+    double alpha = 1.0;
+    auto limit = [&](double v, double d) {
+      if (d < 0.0 && v > 0.0) alpha = std::min(alpha, -tau * v / d);
+    };
+    for (int i = 0; i < n_; ++i) {
+      limit(zl_[idx(i)], dzl_[idx(i)]);
+      limit(zu_[idx(i)], dzu_[idx(i)]);
+    }
+    for (int r = 0; r < m_; ++r) {
+      limit(vl_[idx(r)], dvl_[idx(r)]);
+      limit(vu_[idx(r)], dvu_[idx(r)]);
+    }
+    return alpha;
+  }
+
+  bool filter_acceptable(double theta, double phi) const {
+    for (int k = 0; k < filter_size_; ++k)
+      if (theta >= filter_[idx(k)][0] && phi >= filter_[idx(k)][1]) return false;
+    return true;
+  }
+  void filter_add(double theta, double phi) {
+    // Drop entries the new one dominates, then append (the oldest go first when full).
+    int kept = 0;
+    for (int k = 0; k < filter_size_; ++k)
+      if (!(filter_[idx(k)][0] >= theta && filter_[idx(k)][1] >= phi)) filter_[idx(kept++)] = filter_[idx(k)];
+    filter_size_ = kept;
+    if (filter_size_ == kFilterCapacity) {
+      std::rotate(filter_.begin(), filter_.begin() + 1, filter_.end());
+      --filter_size_;
+    }
+    filter_[idx(filter_size_++)] = {theta, phi};
+  }
+
+  void take_step(double alpha, double alpha_dual) {
+    for (int i = 0; i < n_; ++i) {
+      x_[idx(i)] = x_trial_[idx(i)];
+      zl_[idx(i)] += alpha_dual * dzl_[idx(i)];
+      zu_[idx(i)] += alpha_dual * dzu_[idx(i)];
+    }
+    for (int r = 0; r < m_; ++r) {
+      s_[idx(r)] = s_trial_[idx(r)];
+      lambda_[idx(r)] += alpha * dlambda_[idx(r)];
+      vl_[idx(r)] += alpha_dual * dvl_[idx(r)];
+      vu_[idx(r)] += alpha_dual * dvu_[idx(r)];
+    }
+    // Keep each bound multiplier within a factor 1e10 of its primal-dual value mu / slack.
+    constexpr double kappa = 1e10;
+    auto clamp = [&](double& z, double slack) {
+      const double target = mu_ / std::max(slack, kTiny);
+      z = std::clamp(z, target / kappa, target * kappa);
+    };
+    for (int i = 0; i < n_; ++i) {
+      if (has_lower(i)) clamp(zl_[idx(i)], x_[idx(i)] - xl_[idx(i)]);
+      if (has_upper(i)) clamp(zu_[idx(i)], xu_[idx(i)] - x_[idx(i)]);
+    }
+    for (int r = 0; r < m_; ++r) {
+      if (!inequality_[idx(r)]) continue;
+      if (finite(gl_[idx(r)])) clamp(vl_[idx(r)], s_[idx(r)] - gl_[idx(r)]);
+      if (finite(gu_[idx(r)])) clamp(vu_[idx(r)], gu_[idx(r)] - s_[idx(r)]);
+    }
+  }
+
+  void make_trial(double alpha) {
+    for (int i = 0; i < n_; ++i) x_trial_[idx(i)] = fixed_[idx(i)] ? x_[idx(i)] : x_[idx(i)] + alpha * dx_[idx(i)];
+    for (int r = 0; r < m_; ++r) s_trial_[idx(r)] = s_[idx(r)] + alpha * ds_[idx(r)];
+  }
+
+  /// Constraint values and objective at the trial point; false on NaN/Inf.
+  bool evaluate_trial(Nlp& nlp, double& f) {
+    nlp.set_point(x_trial_.data());
+    f = scale_ * nlp.objective();
+    return std::isfinite(f) && nlp.constraints(g_trial_.data());
+  }
+
+  /// True if a step was taken; false sends the method to restoration.
+  bool line_search(Nlp& nlp) {
+    constexpr double gamma_theta = 1e-5, gamma_phi = 1e-8, delta = 1.0, s_theta = 1.1, s_phi = 2.3, eta = 1e-4;
+    const double tau = std::max(0.99, 1.0 - mu_);
+    double alpha = fraction_to_boundary_primal(tau);
+    const double alpha_dual = fraction_to_boundary_dual(tau);
+    const double th = theta(g_.data(), s_.data());
+    const double phi = barrier(f_, x_.data(), s_.data());
+    double slope = 0.0;  // ∇φᵀd
+    for (int i = 0; i < n_; ++i) slope += (grad_[idx(i)] + bound_gradient(x_[idx(i)], xl_[idx(i)], xu_[idx(i)])) * dx_[idx(i)];
+    for (int r = 0; r < m_; ++r)
+      if (inequality_[idx(r)]) slope += bound_gradient(s_[idx(r)], gl_[idx(r)], gu_[idx(r)]) * ds_[idx(r)];
+    double alpha_min = gamma_theta;
+    if (slope < 0.0)
+      alpha_min = std::min({gamma_theta, gamma_phi * th / -slope, th <= theta_min_ ? delta * std::pow(th, s_theta) / std::pow(-slope, s_phi) : 1.0});
+    alpha_min *= 0.05;
+    for (; alpha >= alpha_min; alpha *= 0.5) {
+      make_trial(alpha);
+      double f_trial = 0.0;
+      if (!evaluate_trial(nlp, f_trial)) continue;  // NaN/Inf at the trial point: a shorter step
+      const double th_t = theta(g_trial_.data(), s_trial_.data());
+      const double phi_t = barrier(f_trial, x_trial_.data(), s_trial_.data());
+      if (!std::isfinite(phi_t) || th_t > theta_max_ || !filter_acceptable(th_t, phi_t)) continue;
+      const bool switching = slope < 0.0 && alpha * std::pow(-slope, s_phi) > delta * std::pow(th, s_theta);
+      if (switching && th <= theta_min_) {
+        if (phi_t <= phi + eta * alpha * slope) {
+          take_step(alpha, alpha_dual);  // f-type step: the filter is not augmented
+          return true;
+        }
+        continue;
+      }
+      if (th_t <= (1.0 - gamma_theta) * th || phi_t <= phi - gamma_phi * th) {
+        filter_add((1.0 - gamma_theta) * th, phi - gamma_phi * th);
+        take_step(alpha, alpha_dual);
+        return true;
+      }
+    }
+    return false;
+  }
+
+  /// Feasibility restoration: Gauss–Newton steps on the constraints until the filter accepts
+  /// the point. Converged: back to normal iterations; Infeasible: θ cannot be reduced.
+  IpmOutcome restore(Nlp& nlp, std::chrono::steady_clock::time_point deadline) {
+    const double theta_entry = theta(g_.data(), s_.data());
+    filter_add(theta_entry, barrier(f_, x_.data(), s_.data()));
+    for (int k = 0; k < 100; ++k) {
+      if (iterations_ >= options_->max_iterations) return IpmOutcome::MaxIterations;
+      if (std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
+      ++iterations_;
+      if (!newton_step(zero_hess_.data(), /*objective=*/false)) return IpmOutcome::NumericalFailure;
+      const double tau = std::max(0.99, 1.0 - mu_);
+      double alpha = fraction_to_boundary_primal(tau);
+      const double th = theta(g_.data(), s_.data());
+      bool moved = false;
+      for (; alpha > 1e-10; alpha *= 0.5) {
+        make_trial(alpha);
+        double f_trial = 0.0;
+        if (!evaluate_trial(nlp, f_trial)) continue;
+        const double th_t = theta(g_trial_.data(), s_trial_.data());
+        if (th_t <= (1.0 - 1e-4) * th) {
+          // Primal step only; the multipliers are re-estimated below.
+          for (int i = 0; i < n_; ++i) x_[idx(i)] = x_trial_[idx(i)];
+          for (int r = 0; r < m_; ++r) s_[idx(r)] = s_trial_[idx(r)];
+          f_ = f_trial;
+          for (int r = 0; r < m_; ++r) g_[idx(r)] = g_trial_[idx(r)];
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) return theta(g_.data(), s_.data()) > options_->constraint_tolerance ? IpmOutcome::Infeasible
+                                                                                      : IpmOutcome::NumericalFailure;
+      const double th_now = theta(g_.data(), s_.data());
+      if (th_now <= 0.9 * theta_entry && filter_acceptable(th_now, barrier(f_, x_.data(), s_.data()))) {
+        if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+        reset_bound_multipliers();
+        if (!least_squares_multipliers()) std::fill(lambda_.begin(), lambda_.end(), 0.0);
+        return multiplier_terms(nlp) ? IpmOutcome::Converged : IpmOutcome::EvaluationError;
+      }
+      if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+    }
+    return IpmOutcome::Infeasible;
+  }
+
+  void reset_bound_multipliers() {
+    for (int i = 0; i < n_; ++i) {
+      if (has_lower(i)) zl_[idx(i)] = std::max(zl_[idx(i)], mu_ / (x_[idx(i)] - xl_[idx(i)]));
+      if (has_upper(i)) zu_[idx(i)] = std::max(zu_[idx(i)], mu_ / (xu_[idx(i)] - x_[idx(i)]));
+    }
+  }
+
+  int n_ = 0, m_ = 0;
+  KktSolver kkt_;
+  const NativeOptions* options_ = nullptr;
+  double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
+  int iterations_ = 0;
+  std::vector<int> jac_rows_, jac_cols_;
+  std::vector<char> inequality_, fixed_;
+  std::vector<double> xl_, xu_, gl_, gu_;
+  std::vector<double> x_, s_, lambda_, zl_, zu_, vl_, vu_;
+  std::vector<double> grad_, g_, jac_, hess_, zero_hess_, jtl_;
+  std::vector<double> sigma_x_, sigma_s_, primal_diag_, dual_diag_, r_x_, r_s_, rhs_, step_;
+  std::vector<double> dx_, ds_, dlambda_, dzl_, dzu_, dvl_, dvu_;
+  std::vector<double> x_trial_, s_trial_, g_trial_;
+  std::array<std::array<double, 2>, kFilterCapacity> filter_{};
+  int filter_size_ = 0;
+};
+
+}  // namespace mintime

@@ -1,0 +1,46 @@
+#pragma once
+// mintime/solvers/native/linear/eigen_ldlt.hpp — Eigen's SimplicialLDLT as a KKT backend.
+//
+//   mintime::EigenLdlt ldlt;
+//   ldlt.analyze(kkt.matrix());                  // once per pattern
+//   int negative = 0;
+//   if (ldlt.factorize(kkt.matrix(), negative)) ldlt.solve(rhs, solution);
+//
+// LDLᵀ without pivoting on the pre-ordered upper triangle (KktMatrix chooses the order, so
+// Eigen is told to keep it: with NaturalOrdering and Upper storage it factorises the matrix
+// in place, without copying it). The signs of D give the inertia. No allocation after
+// analyze() for matrices up to Eigen's stack limit (128 kB of work vectors, ~16000 unknowns).
+
+#include <Eigen/SparseCholesky>
+
+namespace mintime {
+
+class EigenLdlt {
+ public:
+  using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+  static constexpr bool full_storage = false;   ///< wants the upper triangle only
+  static constexpr bool reports_inertia = true;
+
+  bool analyze(const Matrix& a) {
+    ldlt_.analyzePattern(a);
+    return ldlt_.info() == Eigen::Success;
+  }
+  /// False on a zero pivot; `negative` = number of negative eigenvalues.
+  bool factorize(const Matrix& a, int& negative) {
+    ldlt_.factorize(a);
+    if (ldlt_.info() != Eigen::Success) return false;
+    const auto& d = ldlt_.vectorD();
+    negative = 0;
+    for (Eigen::Index i = 0; i < d.size(); ++i) {
+      if (!(d[i] != 0.0) || !std::isfinite(d[i])) return false;
+      if (d[i] < 0.0) ++negative;
+    }
+    return true;
+  }
+  void solve(const Matrix&, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) { x = ldlt_.solve(rhs); }
+
+ private:
+  Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
+};
+
+}  // namespace mintime

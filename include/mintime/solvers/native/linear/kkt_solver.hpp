@@ -1,0 +1,104 @@
+#pragma once
+// mintime/solvers/native/linear/kkt_solver.hpp — one KKT matrix and the backend that factorises it.
+//
+//   mintime::KktSolver kkt(mintime::KktBackend::EigenLdlt);
+//   kkt.build(n, m, nlp.hessian_pattern(), nlp.jacobian_pattern());  // pattern + symbolic analysis
+//   kkt.matrix().assemble(hessian, jacobian, primal_diagonal, dual_diagonal);
+//   int negative;  if (kkt.factorize(negative)) kkt.solve(rhs, step);  // rhs, step unpermuted
+//
+// Backends (see benchmarks/kkt_backends for the measured choice):
+//   EigenLdlt  Eigen SimplicialLDLT, no pivoting, inertia from D          (default)
+//   Cholmod    CHOLMOD simplicial LDLᵀ, no pivoting, inertia from D
+//   Klu        KLU LU with partial pivoting, no inertia (curvature test)   (robust fallback)
+//   Umfpack    UMFPACK LU, no inertia, allocates per factorisation         (comparison)
+// The dispatch is a switch on the backend, not a virtual call.
+
+#include <Eigen/Core>
+#include <memory>
+
+#include "cholmod_ldlt.hpp"
+#include "eigen_ldlt.hpp"
+#include "kkt_matrix.hpp"
+#include "klu_lu.hpp"
+#include "umfpack_lu.hpp"
+
+namespace mintime {
+
+enum class KktBackend { EigenLdlt, Cholmod, Klu, Umfpack };
+
+inline const char* to_string(KktBackend b) {
+  switch (b) {
+    case KktBackend::EigenLdlt: return "eigen_ldlt";
+    case KktBackend::Cholmod: return "cholmod";
+    case KktBackend::Klu: return "klu";
+    case KktBackend::Umfpack: return "umfpack";
+  }
+  return "unknown";
+}
+
+class KktSolver {
+ public:
+  explicit KktSolver(KktBackend backend = KktBackend::EigenLdlt) : backend_(backend) {}
+
+  KktBackend backend() const { return backend_; }
+  bool reports_inertia() const { return backend_ == KktBackend::EigenLdlt || backend_ == KktBackend::Cholmod; }
+
+  /// Pattern, ordering and symbolic analysis; once per NLP structure. False if the backend
+  /// refuses the pattern.
+  bool build(int variables, int constraints, const SparsityPattern& hessian, const SparsityPattern& jacobian) {
+    const bool full = backend_ == KktBackend::Klu || backend_ == KktBackend::Umfpack;
+    matrix_.build(variables, constraints, hessian, jacobian, full);
+    rhs_.setZero(matrix_.size());
+    solution_.setZero(matrix_.size());
+    eigen_.reset();
+    cholmod_.reset();
+    klu_.reset();
+    umfpack_.reset();
+    switch (backend_) {
+      case KktBackend::EigenLdlt: eigen_ = std::make_unique<EigenLdlt>(); return eigen_->analyze(matrix_.matrix());
+      case KktBackend::Cholmod: cholmod_ = std::make_unique<CholmodLdlt>(); return cholmod_->analyze(matrix_.matrix());
+      case KktBackend::Klu: klu_ = std::make_unique<KluLu>(); return klu_->analyze(matrix_.matrix());
+      case KktBackend::Umfpack: umfpack_ = std::make_unique<UmfpackLu>(); return umfpack_->analyze(matrix_.matrix());
+    }
+    return false;
+  }
+
+  KktMatrix& matrix() { return matrix_; }
+
+  /// Numeric factorisation of the assembled matrix. `negative` = number of negative
+  /// eigenvalues, or -1 when the backend cannot tell (LU). False on a singular matrix.
+  bool factorize(int& negative) {
+    negative = -1;
+    switch (backend_) {
+      case KktBackend::EigenLdlt: return eigen_->factorize(matrix_.matrix(), negative);
+      case KktBackend::Cholmod: return cholmod_->factorize(matrix_.matrix(), negative);
+      case KktBackend::Klu: return klu_->factorize(matrix_.matrix(), negative);
+      case KktBackend::Umfpack: return umfpack_->factorize(matrix_.matrix(), negative);
+    }
+    return false;
+  }
+
+  /// Solves K·step = rhs after factorize(); both vectors in the unpermuted order
+  /// (variables, then rows). `rhs` and `step` may not alias.
+  void solve(const double* rhs, double* step) {
+    matrix_.permute(rhs, rhs_.data());
+    switch (backend_) {
+      case KktBackend::EigenLdlt: eigen_->solve(matrix_.matrix(), rhs_, solution_); break;
+      case KktBackend::Cholmod: cholmod_->solve(matrix_.matrix(), rhs_, solution_); break;
+      case KktBackend::Klu: klu_->solve(matrix_.matrix(), rhs_, solution_); break;
+      case KktBackend::Umfpack: umfpack_->solve(matrix_.matrix(), rhs_, solution_); break;
+    }
+    matrix_.unpermute(solution_.data(), step);
+  }
+
+ private:
+  KktBackend backend_;
+  KktMatrix matrix_;
+  Eigen::VectorXd rhs_, solution_;
+  std::unique_ptr<EigenLdlt> eigen_;
+  std::unique_ptr<CholmodLdlt> cholmod_;
+  std::unique_ptr<KluLu> klu_;
+  std::unique_ptr<UmfpackLu> umfpack_;
+};
+
+}  // namespace mintime

@@ -1,0 +1,171 @@
+#pragma once
+// mintime/solvers/native/native_solver.hpp — solves a Problem with the library's own interior-point method.
+//
+//   mintime::NativeSolver<Rocket> solver;                  // NativeOptions{}: Eigen LDLᵀ backend
+//   mintime::Solution<Rocket> cold = solver.solve(problem);
+//   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
+//
+// The same contract as IpoptSolver (same Problem, Solution, Status, warm-start rules and
+// verification; plans from one warm-start the other), with the interior-point method of
+// interior_point.hpp on the KKT backends of linear/. The NLP, the KKT pattern and its
+// symbolic analysis are kept while the problem's structure stays the same, so a closed-loop
+// step only assembles, factorises and solves; with solve_into() and the default LDLᵀ
+// backends a warm solve performs no heap allocation at all.
+
+#include <chrono>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "../../solution.hpp"
+#include "../../status.hpp"
+#include "../solve_common.hpp"
+#include "interior_point.hpp"
+#include "native_options.hpp"
+
+namespace mintime {
+
+inline Status status_from_native(IpmOutcome outcome) {
+  switch (outcome) {
+    case IpmOutcome::Converged: return Status::Solved;
+    case IpmOutcome::Acceptable: return Status::AcceptableLevel;
+    case IpmOutcome::MaxIterations: return Status::MaxIterations;
+    case IpmOutcome::TimeLimit: return Status::TimeLimit;
+    case IpmOutcome::Infeasible: return Status::Infeasible;
+    case IpmOutcome::EvaluationError: return Status::EvaluationError;
+    case IpmOutcome::NumericalFailure: return Status::NumericalFailure;
+  }
+  return Status::SolverError;
+}
+
+inline const char* describe_native(IpmOutcome outcome) {
+  switch (outcome) {
+    case IpmOutcome::Converged: return "native: optimal solution found";
+    case IpmOutcome::Acceptable: return "native: solved to acceptable level";
+    case IpmOutcome::MaxIterations: return "native: maximum number of iterations exceeded";
+    case IpmOutcome::TimeLimit: return "wall-clock budget max_wall_seconds exhausted";
+    case IpmOutcome::Infeasible: return "native: converged to a point of local infeasibility (target not reachable with these intervals and bounds?)";
+    case IpmOutcome::EvaluationError: return "native: the plant produced NaN or Inf at the current iterate";
+    case IpmOutcome::NumericalFailure: return "native: KKT system singular beyond regularisation, or iterates diverging";
+  }
+  return "native: internal error";
+}
+
+template <class Plant>
+class NativeSolver {
+ public:
+  explicit NativeSolver(NativeOptions options = {}) : options_(options) {}
+
+  const NativeOptions& options() const { return options_; }
+  /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode or
+  /// the KKT backend changes.
+  void set_options(const NativeOptions& options) { options_ = options; }
+
+  Solution<Plant> solve(const Problem<Plant>& problem) {
+    Solution<Plant> sol;
+    solve_into(problem, nullptr, sol);
+    return sol;
+  }
+  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
+    Solution<Plant> sol;
+    solve_into(problem, &warm_start, sol);
+    return sol;
+  }
+
+  /// The same solve into `sol`, reusing its buffers (see IpoptSolver::solve_into). `warm`
+  /// may be null and must not be `&sol`.
+  void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
+    const auto t0 = std::chrono::steady_clock::now();
+    clear_keeping_capacity(sol);
+    sol.grid = problem.grid;
+    auto finish = [&]() {
+      sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    };
+    if (std::string error = validate(problem); !error.empty()) {
+      sol.status = Status::InvalidProblem;
+      sol.message = "invalid problem: " + error;
+      return finish();
+    }
+    if (options_.derivatives == Derivatives::LimitedMemory) {
+      sol.status = Status::InvalidProblem;
+      sol.message = "the native solver needs second derivatives: use Derivatives::Exact or FiniteDifference";
+      return finish();
+    }
+    try {
+      const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && backend_ == options_.linear_solver &&
+                         nlp_->same_structure(problem);
+      if (reuse) {
+        nlp_->update(problem);
+      } else {
+        nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
+        backend_ = options_.linear_solver;
+        if (!ipm_.setup(*nlp_, backend_)) {
+          nlp_.reset();
+          sol.status = Status::SolverError;
+          sol.message = "native: the KKT backend rejected the pattern";
+          return finish();
+        }
+        x0_.assign(static_cast<std::size_t>(nlp_->variables()), 0.0);
+      }
+      ShootingNlp<Plant>& nlp = *nlp_;
+      const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+      IpmStart start;
+      start.x = x0_.data();
+      if (kind == WarmStart::None) {
+        nlp.initial_guess(x0_.data());
+        start.mu = options_.mu_init;
+        start.bound_push = options_.bound_push;
+      } else {
+        nlp.from_trajectory(warm->s, warm->u, warm->dt, x0_.data());
+        start.mu = options_.trajectory_mu_init;
+        start.bound_push = options_.trajectory_bound_push;
+      }
+      if (kind == WarmStart::PrimalDual) {
+        start.lambda = warm->constraint_multipliers.data();
+        start.z_lower = warm->lower_bound_multipliers.data();
+        start.z_upper = warm->upper_bound_multipliers.data();
+        start.mu = options_.warm_start_mu_init;
+        start.bound_push = options_.warm_start_bound_push;
+      }
+      double objective_scale = 1.0;
+      if (options_.normalize_objective) {
+        nlp.set_point(x0_.data());
+        const double f0 = nlp.objective();
+        if (std::isfinite(f0) && f0 > 0.0) objective_scale = 1.0 / f0;
+      }
+      const auto deadline = std::isfinite(options_.max_wall_seconds)
+                                ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                           std::chrono::duration<double>(std::max(0.0, options_.max_wall_seconds)))
+                                : std::chrono::steady_clock::time_point::max();
+      const IpmOutcome outcome = ipm_.solve(nlp, start, options_, objective_scale, deadline);
+      sol.status = status_from_native(outcome);
+      sol.message = describe_native(outcome);
+      sol.iterations = ipm_.iterations();
+      const int n = nlp.variables(), m = nlp.constraints();
+      sol.primal.assign(ipm_.x().begin(), ipm_.x().end());
+      sol.constraint_multipliers.resize(static_cast<std::size_t>(m));
+      sol.lower_bound_multipliers.resize(static_cast<std::size_t>(n));
+      sol.upper_bound_multipliers.resize(static_cast<std::size_t>(n));
+      for (int r = 0; r < m; ++r) sol.constraint_multipliers[static_cast<std::size_t>(r)] = ipm_.lambda(r);
+      for (int i = 0; i < n; ++i) {
+        sol.lower_bound_multipliers[static_cast<std::size_t>(i)] = ipm_.z_lower(i);
+        sol.upper_bound_multipliers[static_cast<std::size_t>(i)] = ipm_.z_upper(i);
+      }
+      finish_solution(nlp, ipm_.x().data(), problem, options_.verification, sol);
+    } catch (const std::exception& e) {
+      sol.status = Status::SolverError;
+      sol.message = std::string("exception during solve: ") + e.what();
+      nlp_.reset();
+    }
+    finish();
+  }
+
+ private:
+  NativeOptions options_;
+  std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
+  InteriorPoint<ShootingNlp<Plant>> ipm_;
+  KktBackend backend_ = KktBackend::EigenLdlt;
+  std::vector<double> x0_;
+};
+
+}  // namespace mintime

@@ -1,0 +1,296 @@
+// The native interior-point solver: its KKT matrix and backends against dense linear algebra,
+// the same optimum as Ipopt on every plant and grid of the paper, the same statuses for
+// failures, and the multi-stage solver and the controller running on it unchanged.
+#include <Eigen/Dense>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+
+using mintime::Grid;
+using mintime::Integrator;
+using mintime::KktBackend;
+using mintime::Status;
+using mintime::plants::Rocket;
+using mintime::plants::Servo;
+using mintime::plants::VanDerPol;
+
+namespace {
+
+const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+
+/// The KKT matrix built independently as a dense matrix in the unpermuted order.
+Eigen::MatrixXd dense_kkt(int n, int m, const mintime::SparsityPattern& hp, const std::vector<double>& h,
+                          const mintime::SparsityPattern& jp, const std::vector<double>& j, const Eigen::VectorXd& primal,
+                          const Eigen::VectorXd& dual) {
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n + m, n + m);
+  for (int e = 0; e < hp.nonzeros(); ++e) {
+    const int r = hp.rows[static_cast<std::size_t>(e)], c = hp.cols[static_cast<std::size_t>(e)];
+    k(r, c) += h[static_cast<std::size_t>(e)];
+    if (r != c) k(c, r) += h[static_cast<std::size_t>(e)];
+  }
+  for (int e = 0; e < jp.nonzeros(); ++e) {
+    const int r = n + jp.rows[static_cast<std::size_t>(e)], c = jp.cols[static_cast<std::size_t>(e)];
+    k(r, c) += j[static_cast<std::size_t>(e)];
+    k(c, r) += j[static_cast<std::size_t>(e)];
+  }
+  k.diagonal().head(n) += primal;
+  k.diagonal().tail(m) += dual;
+  return k;
+}
+
+template <class Plant>
+mintime::Solution<Plant> native(const mintime::Problem<Plant>& p, KktBackend backend = KktBackend::EigenLdlt) {
+  mintime::NativeOptions o;
+  o.linear_solver = backend;
+  return mintime::NativeSolver<Plant>(o).solve(p);
+}
+
+template <class Plant>
+void same_optimum_as_ipopt(const mintime::Problem<Plant>& p) {
+  const auto reference = mintime::IpoptSolver<Plant>().solve(p);
+  const auto ours = native(p);
+  INFO("ipopt: " << mintime::to_string(reference.status) << " T = " << reference.T << "; native: "
+                 << mintime::to_string(ours.status) << " T = " << ours.T << " (" << ours.message << ")");
+  REQUIRE(reference.status != Status::SolverError);
+  CHECK(ours.status == reference.status);  // including solved_inaccurate for the coarse Euler grids
+  CHECK(std::abs(ours.T - reference.T) <= 1e-6 * reference.T);
+  CHECK(ours.max_violation <= 1e-6);
+  CHECK(ours.verification.performed);
+  CHECK(ours.verification.passed == reference.verification.passed);
+}
+
+}  // namespace
+
+TEST_CASE("the assembled KKT matrix and every backend agree with dense linear algebra", "[native][kkt]") {
+  for (Grid grid : {Grid::Dynamic, Grid::Uniform}) {
+    auto problem = mintime::plants::rocket_problem(5, grid);
+    problem.interior_checks = 4;  // inequality rows too
+    mintime::ShootingNlp<Rocket> nlp(problem, mintime::Derivatives::Exact);
+    const int n = nlp.variables(), m = nlp.constraints();
+    std::vector<double> x(static_cast<std::size_t>(n)), lambda(static_cast<std::size_t>(m));
+    nlp.initial_guess(x.data());
+    for (int r = 0; r < m; ++r) lambda[static_cast<std::size_t>(r)] = std::sin(1.0 + r);  // any multipliers
+    nlp.set_point(x.data());
+    std::vector<double> h(static_cast<std::size_t>(nlp.hessian_pattern().nonzeros()));
+    std::vector<double> j(static_cast<std::size_t>(nlp.jacobian_pattern().nonzeros()));
+    REQUIRE(nlp.jacobian(j.data()));
+    REQUIRE(nlp.hessian(1.0, lambda.data(), h.data()));
+    Eigen::VectorXd primal(n), dual(m), rhs(n + m);
+    for (int i = 0; i < n; ++i) primal[i] = 0.5 + 0.1 * i;  // Σ + δ_w > 0
+    for (int r = 0; r < m; ++r) dual[r] = -1e-3 * (1 + r % 3);
+    for (int i = 0; i < n + m; ++i) rhs[i] = std::cos(0.3 * i);
+    const Eigen::MatrixXd dense =
+        dense_kkt(n, m, nlp.hessian_pattern(), h, nlp.jacobian_pattern(), j, primal, dual);
+    const Eigen::VectorXd eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(dense).eigenvalues();
+    const int expected_negative = static_cast<int>((eigenvalues.array() < 0.0).count());
+    const Eigen::VectorXd expected = dense.fullPivLu().solve(rhs);
+
+    for (KktBackend backend : all_backends) {
+      INFO(mintime::to_string(grid) << " grid, backend " << mintime::to_string(backend));
+      mintime::KktSolver kkt(backend);
+      REQUIRE(kkt.build(n, m, nlp.hessian_pattern(), nlp.jacobian_pattern()));
+      kkt.matrix().assemble(h.data(), j.data(), primal.data(), dual.data());
+      int negative = 0;
+      REQUIRE(kkt.factorize(negative));
+      if (kkt.reports_inertia()) CHECK(negative == expected_negative);
+      else CHECK(negative == -1);
+      Eigen::VectorXd step(n + m);
+      kkt.solve(rhs.data(), step.data());
+      CHECK((dense * step - rhs).norm() <= 1e-9 * rhs.norm());
+      CHECK((step - expected).norm() <= 1e-8 * expected.norm());
+    }
+  }
+}
+
+TEST_CASE("the KKT ordering keeps the factor banded: fill grows linearly with the nodes", "[native][kkt]") {
+  auto nonzeros_per_node = [](int intervals, Grid grid) {
+    auto problem = mintime::plants::rocket_problem(intervals, grid);
+    mintime::ShootingNlp<Rocket> nlp(problem, mintime::Derivatives::Exact);
+    mintime::KktMatrix kkt;
+    kkt.build(nlp.variables(), nlp.constraints(), nlp.hessian_pattern(), nlp.jacobian_pattern(), false);
+    Eigen::SimplicialLDLT<mintime::KktMatrix::Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt;
+    ldlt.analyzePattern(kkt.matrix());
+    return double(ldlt.matrixL().nestedExpression().nonZeros()) / (intervals + 1);
+  };
+  for (Grid grid : {Grid::Dynamic, Grid::Uniform}) {
+    const double small = nonzeros_per_node(50, grid), large = nonzeros_per_node(800, grid);
+    INFO(mintime::to_string(grid) << ": L non-zeros per node " << small << " (51 nodes), " << large << " (801 nodes)");
+    CHECK(large <= 1.25 * small);
+  }
+}
+
+TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids", "[native][solve]") {
+  SECTION("rocket, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Dynamic)); }
+  SECTION("rocket, uniform grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Uniform)); }
+  SECTION("rocket, uniform grid, 76 nodes, forward Euler (the paper's reference)") {
+    auto p = mintime::plants::rocket_problem(75, Grid::Uniform);
+    p.integrator = Integrator::Euler;
+    p.substeps = 1;
+    same_optimum_as_ipopt(p);
+  }
+  SECTION("Van der Pol, uniform grid, 20 nodes, forward Euler") {
+    auto p = mintime::plants::van_der_pol_problem(19, Grid::Uniform);
+    p.integrator = Integrator::Euler;
+    p.substeps = 1;
+    same_optimum_as_ipopt(p);
+  }
+  SECTION("Van der Pol, dynamic grid, 5 nodes, 9 interior checks") {
+    auto p = mintime::plants::van_der_pol_problem(4, Grid::Dynamic);
+    p.interior_checks = 9;
+    same_optimum_as_ipopt(p);
+  }
+  SECTION("servo, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::servo_problem(0.0, 1.0, 3)); }
+  SECTION("servo controller problem (RK5 x 10)") { same_optimum_as_ipopt(mintime::plants::servo_controller_problem()); }
+}
+
+TEST_CASE("every KKT backend gives the same rocket optimum", "[native][solve]") {
+  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  for (KktBackend backend : all_backends) {
+    const auto sol = native(p, backend);
+    INFO(mintime::to_string(backend) << ": " << sol.message);
+    CHECK(sol.status == Status::Solved);
+    CHECK(sol.T == Approx(7.55411).epsilon(1e-5));
+    CHECK(sol.verification.passed);
+  }
+}
+
+TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross between solvers", "[native][solve]") {
+  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  mintime::NativeSolver<Rocket> solver;
+  const auto cold = solver.solve(p);
+  REQUIRE(cold.status == Status::Solved);
+  const auto warm = solver.solve(p, cold);
+  CHECK(warm.status == Status::Solved);
+  CHECK(warm.iterations <= 2);
+  CHECK(warm.T == Approx(cold.T).epsilon(1e-8));
+  const auto from_ipopt = solver.solve(p, mintime::IpoptSolver<Rocket>().solve(p));
+  CHECK(from_ipopt.status == Status::Solved);
+  CHECK(from_ipopt.iterations <= 3);
+  CHECK(from_ipopt.T == Approx(cold.T).epsilon(1e-7));
+}
+
+namespace {
+struct NanPlant {
+  static constexpr int nx = 1;
+  static constexpr int nu = 1;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, 1, 1>& x, const Eigen::Matrix<T, 1, 1>& u, Eigen::Matrix<T, 1, 1>& dx) const {
+    dx(0) = x(0) * std::numeric_limits<double>::quiet_NaN() + u(0);
+  }
+};
+}  // namespace
+
+TEST_CASE("native failures end with the documented statuses", "[native][status]") {
+  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  mintime::NativeOptions o;
+  SECTION("iteration limit") {
+    o.max_iterations = 2;
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(p);
+    CHECK(sol.status == Status::MaxIterations);
+    CHECK(sol.iterations == 2);
+    CHECK(sol.primal.size() > 0);  // the iterate is returned for warm starts
+  }
+  SECTION("wall-clock budget") {
+    o.max_wall_seconds = 1e-9;
+    CHECK(mintime::NativeSolver<Rocket>(o).solve(p).status == Status::TimeLimit);
+  }
+  SECTION("an unreachable target is reported as infeasible") {
+    auto q = p;
+    q.intervals = 1;  // one constant thrust cannot go from rest to rest at s = 10
+    q.interval_max = 20.0;
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(q);
+    INFO(sol.message);
+    CHECK(sol.status == Status::Infeasible);
+  }
+  SECTION("an unreachable target within the velocity bound and ΔT_max") {
+    auto q = p;
+    q.interval_max = 1.0;  // 3 s cannot cover 10 m at v <= 1.7
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(q);
+    INFO(sol.message);
+    CHECK(sol.status == Status::Infeasible);
+  }
+  SECTION("degenerate: start equals target, the optimum is T = 0 on a vanishing grid") {
+    auto q = p;
+    q.target << 0.0, 0.0, 0.0;
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(q);
+    INFO(sol.message);
+    CHECK(mintime::is_success(sol.status));
+    CHECK(sol.T < 1e-6);
+  }
+  SECTION("degenerate: linearly dependent constraints (two identical interval bounds pin T)") {
+    auto q = p;
+    q.interval_min = q.interval_max = 3.0;  // every ΔT fixed: no freedom in time at all
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(q);
+    INFO(sol.message);
+    CHECK(sol.status != Status::SolverError);
+    CHECK((mintime::is_success(sol.status) || sol.status == Status::Infeasible));
+  }
+  SECTION("a plant that returns NaN stops cleanly") {
+    mintime::Problem<NanPlant> q;
+    q.start << 0;
+    q.target << 1;
+    q.control_lower << -1;
+    q.control_upper << 1;
+    q.intervals = 2;
+    const auto sol = mintime::NativeSolver<NanPlant>(o).solve(q);
+    CHECK(sol.status == Status::EvaluationError);
+  }
+  SECTION("limited-memory Hessians are refused") {
+    o.derivatives = mintime::Derivatives::LimitedMemory;
+    const auto sol = mintime::NativeSolver<Rocket>(o).solve(p);
+    CHECK(sol.status == Status::InvalidProblem);
+    CHECK_FALSE(sol.message.empty());
+  }
+  SECTION("invalid problems are refused") {
+    auto q = p;
+    q.intervals = 0;
+    CHECK(mintime::NativeSolver<Rocket>(o).solve(q).status == Status::InvalidProblem);
+  }
+}
+
+TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {
+  mintime::MultiStageOptions ms;
+  ms.parallel = false;
+  mintime::MultiStageSolver<Rocket> solver(mintime::NativeOptions{}, ms);
+  const auto r = solver.solve(mintime::plants::rocket_problem(19));
+  INFO(r.message);
+  CHECK(r.converged);
+  CHECK(r.solution.nodes() == 4);
+  CHECK(r.solution.T == Approx(7.55411).epsilon(1e-5));
+  CHECK(r.solution.verification.passed);
+}
+
+TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismatch", "[native][control]") {
+  mintime::ControllerOptions<Servo> options;
+  options.solver = mintime::SolverBackend::Native;
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;  // iteration budget: deterministic on a loaded machine
+  options.native.max_iterations = 8;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Servo truth;
+  truth.J *= 1.15;
+  truth.Fc *= 0.85;
+  mintime::ClosedLoopOptions<Servo> sim;
+  sim.sample_time = 0.001;
+  sim.duration = 5.0;
+  sim.substeps = 1;
+  const auto targets = mintime::plants::servo_set_points();
+  std::vector<mintime::TargetCommand<Servo>> commands;
+  for (std::size_t i = 0; i < 2; ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
+  const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& before = log[(i + 1) * 2500 - 1];
+    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+  int optimal = 0;
+  for (const auto& s : log) {
+    REQUIRE(s.u.allFinite());
+    CHECK(s.step.status != mintime::StepStatus::NoPlan);
+    if (s.step.status == mintime::StepStatus::Optimal) ++optimal;
+  }
+  CHECK(optimal > static_cast<int>(log.size()) * 9 / 10);
+}
