@@ -111,7 +111,7 @@ bool second_order_jet(const Plant& plant, Integrator method, int substeps,
     for (int i = 0; i < nx; ++i) {
       pt.x(i) = x(i).v;
       pt.jac.row(i) = x(i).g.transpose();
-      pt.hess[static_cast<std::size_t>(i)] = x(i).h;
+      pt.hess[static_cast<std::size_t>(i)] = x(i).hessian();
       ok = ok && isfinite(x(i));
     }
   };

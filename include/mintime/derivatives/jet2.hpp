@@ -4,7 +4,7 @@
 //   using J = mintime::Jet2<2>;
 //   J x = J::variable(1.5, 0), y = J::variable(-0.5, 1);
 //   J f = x * sin(y) + 0.5 * x * x;
-//   // f.v = value, f.g = ∇f (2-vector), f.h = ∇²f (2x2, symmetric)
+//   // f.v = value, f.g = ∇f (2-vector), f.h(i, j) = ∂²f/∂z_i∂z_j, f.hessian() the 2x2 matrix
 //
 // Carries value, gradient and full Hessian with respect to N seeded inputs through every
 // operation (chain rule to second order), so one pass through the integrator yields values,
@@ -19,6 +19,7 @@
 // fails to compile for Jet2; add it below with its first and second derivative.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace mintime {
@@ -27,13 +28,18 @@ template <int N>
 struct Jet2 {
   using Vector = Eigen::Matrix<double, N, 1>;
   using Matrix = Eigen::Matrix<double, N, N>;
+  static constexpr int P = N * (N + 1) / 2;  ///< packed upper triangle of the Hessian
+  using Packed = Eigen::Matrix<double, P, 1>;
   double v = 0.0;
   Vector g = Vector::Zero();
-  Matrix h = Matrix::Zero();
+  /// ∇²f, upper triangle packed row by row: (0,0) (0,1) .. (0,N-1) (1,1) .. (N-1,N-1).
+  /// Symmetric storage carries 15 instead of 25 numbers for 5 inputs: the Hessian updates
+  /// dominate the cost of a jet operation.
+  Packed hp = Packed::Zero();
 
   Jet2() = default;
   Jet2(double value) : v(value) {}  // NOLINT: implicit, constants mix freely with jets
-  Jet2(double value, const Vector& grad, const Matrix& hess) : v(value), g(grad), h(hess) {}
+  Jet2(double value, const Vector& grad, const Packed& hess) : v(value), g(grad), hp(hess) {}
   /// The i-th independent variable with the given value.
   static Jet2 variable(double value, int i) {
     Jet2 j(value);
@@ -41,11 +47,22 @@ struct Jet2 {
     return j;
   }
 
-  Jet2& operator+=(const Jet2& b) { v += b.v; g += b.g; h += b.h; return *this; }
-  Jet2& operator-=(const Jet2& b) { v -= b.v; g -= b.g; h -= b.h; return *this; }
+  /// ∂²f/∂z_i∂z_j.
+  double h(int i, int j) const { return hp[packed_index(std::min(i, j), std::max(i, j))]; }
+  /// The full symmetric Hessian.
+  Matrix hessian() const {
+    Matrix m;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j) m(i, j) = m(j, i) = hp[packed_index(i, j)];
+    return m;
+  }
+  static constexpr int packed_index(int i, int j) { return i * N - i * (i - 1) / 2 + (j - i); }
+
+  Jet2& operator+=(const Jet2& b) { v += b.v; g += b.g; hp += b.hp; return *this; }
+  Jet2& operator-=(const Jet2& b) { v -= b.v; g -= b.g; hp -= b.hp; return *this; }
   Jet2& operator+=(double b) { v += b; return *this; }
   Jet2& operator-=(double b) { v -= b; return *this; }
-  Jet2& operator*=(double b) { v *= b; g *= b; h *= b; return *this; }
+  Jet2& operator*=(double b) { v *= b; g *= b; hp *= b; return *this; }
   Jet2& operator/=(double b) { return *this *= (1.0 / b); }
   Jet2& operator*=(const Jet2& b) { return *this = *this * b; }
   Jet2& operator/=(const Jet2& b) { return *this = *this / b; }
@@ -55,19 +72,23 @@ struct Jet2 {
     Jet2 r;
     r.v = f;
     r.g.noalias() = df * a.g;
-    r.h.noalias() = df * a.h;
-    r.h.noalias() += (d2f * a.g) * a.g.transpose();
+    r.hp.noalias() = df * a.hp;
+    int k = 0;
+    for (int i = 0; i < N; ++i) {
+      const double gi = d2f * a.g[i];
+      for (int j = i; j < N; ++j) r.hp[k++] += gi * a.g[j];
+    }
     return r;
   }
 
-  friend Jet2 operator-(const Jet2& a) { return Jet2(-a.v, -a.g, -a.h); }
+  friend Jet2 operator-(const Jet2& a) { return Jet2(-a.v, -a.g, -a.hp); }
   friend Jet2 operator+(const Jet2& a) { return a; }
   friend Jet2 operator+(Jet2 a, const Jet2& b) { return a += b; }
   friend Jet2 operator-(Jet2 a, const Jet2& b) { return a -= b; }
   friend Jet2 operator+(Jet2 a, double b) { return a += b; }
   friend Jet2 operator+(double a, Jet2 b) { return b += a; }
   friend Jet2 operator-(Jet2 a, double b) { return a -= b; }
-  friend Jet2 operator-(double a, const Jet2& b) { return Jet2(a - b.v, -b.g, -b.h); }
+  friend Jet2 operator-(double a, const Jet2& b) { return Jet2(a - b.v, -b.g, -b.hp); }
   friend Jet2 operator*(Jet2 a, double b) { return a *= b; }
   friend Jet2 operator*(double a, Jet2 b) { return b *= a; }
   friend Jet2 operator/(Jet2 a, double b) { return a /= b; }
@@ -75,9 +96,10 @@ struct Jet2 {
     Jet2 r;
     r.v = a.v * b.v;
     r.g.noalias() = a.v * b.g + b.v * a.g;
-    r.h.noalias() = a.v * b.h + b.v * a.h;
-    r.h.noalias() += a.g * b.g.transpose();
-    r.h.noalias() += b.g * a.g.transpose();
+    r.hp.noalias() = a.v * b.hp + b.v * a.hp;
+    int k = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j) r.hp[k++] += a.g[i] * b.g[j] + b.g[i] * a.g[j];
     return r;
   }
   friend Jet2 reciprocal(const Jet2& b) {
@@ -138,7 +160,7 @@ struct Jet2 {
     r.v = std::atan2(y.v, x.v);
     return r;
   }
-  friend bool isfinite(const Jet2& a) { return std::isfinite(a.v) && a.g.allFinite() && a.h.allFinite(); }
+  friend bool isfinite(const Jet2& a) { return std::isfinite(a.v) && a.g.allFinite() && a.hp.allFinite(); }
 };
 
 }  // namespace mintime
@@ -155,9 +177,9 @@ struct NumTraits<mintime::Jet2<N>> : GenericNumTraits<double> {
     IsInteger = 0,
     IsSigned = 1,
     RequireInitialization = 1,
-    ReadCost = 1 + N + N * N,
-    AddCost = 1 + N + N * N,
-    MulCost = 3 * (1 + N + N * N),
+    ReadCost = 1 + N + N * (N + 1) / 2,
+    AddCost = 1 + N + N * (N + 1) / 2,
+    MulCost = 3 * (1 + N + N * (N + 1) / 2),
   };
   static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
   static inline Real dummy_precision() { return Real(1e-12); }

@@ -19,6 +19,7 @@
 
 #include <cassert>
 #include <string>
+#include <type_traits>
 
 #include "../model.hpp"
 #include "butcher_tableau.hpp"
@@ -56,14 +57,32 @@ void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
                       const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
   using State = Eigen::Matrix<T, Plant::nx, 1>;
   State k[Method::stages];
-  for (int i = 0; i < Method::stages; ++i) {
-    State xi = x;
-    for (int j = 0; j < i; ++j)
-      if (Method::a[i][j] != 0.0) xi += (h * Method::a[i][j]) * k[j];
-    plant(xi, u, k[i]);
+  if constexpr (std::is_same_v<T, double>) {
+    for (int i = 0; i < Method::stages; ++i) {
+      State xi = x;
+      for (int j = 0; j < i; ++j)
+        if (Method::a[i][j] != 0.0) xi += (h * Method::a[i][j]) * k[j];
+      plant(xi, u, k[i]);
+    }
+    for (int i = 0; i < Method::stages; ++i)
+      if (Method::b[i] != 0.0) x += (h * Method::b[i]) * k[i];
+  } else {
+    // Dual numbers: h depends on ΔT, so every product with h is a full (expensive) dual
+    // product. k[i] holds h·f(stage i), one such product per stage and state; the tableau
+    // weights then only scale. The loops are per component because Eigen would turn
+    // `weight * k` into a dual product too (it converts the double to T).
+    for (int i = 0; i < Method::stages; ++i) {
+      State xi = x;
+      for (int j = 0; j < i; ++j)
+        if (Method::a[i][j] != 0.0)
+          for (int c = 0; c < Plant::nx; ++c) xi(c) += Method::a[i][j] * k[j](c);
+      plant(xi, u, k[i]);
+      for (int c = 0; c < Plant::nx; ++c) k[i](c) = h * k[i](c);
+    }
+    for (int i = 0; i < Method::stages; ++i)
+      if (Method::b[i] != 0.0)
+        for (int c = 0; c < Plant::nx; ++c) x(c) += Method::b[i] * k[i](c);
   }
-  for (int i = 0; i < Method::stages; ++i)
-    if (Method::b[i] != 0.0) x += (h * Method::b[i]) * k[i];
 }
 
 namespace detail {

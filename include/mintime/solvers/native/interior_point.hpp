@@ -139,7 +139,7 @@ class InteriorPoint {
     const double theta0 = theta(g_.data(), s_.data());
     theta_max_ = 1e4 * std::max(1.0, theta0);
     theta_min_ = 1e-4 * std::max(1.0, theta0);
-    int acceptable_count = 0;
+    int acceptable_count = 0, recenterings = 0;
 
     for (;;) {
       // Convergence, then the barrier update.
@@ -161,9 +161,21 @@ class InteriorPoint {
       ++iterations_;
 
       if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
+      if (o.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
       if (line_search(nlp)) {
         if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
       } else {
+        if (recenterings < kMaxRecenterings) {
+          // Stuck at the bounds (typically a warm start whose active set changed: tiny mu,
+          // huge multipliers, fraction-to-boundary steps of 1e-2): raise the barrier and
+          // re-centre the multipliers instead of taking the slow restoration path.
+          ++recenterings;
+          if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: re-centring\n", iterations_);
+          recenter(std::max(10.0 * mu_, std::min(0.1, max_violation())));
+          if (!multiplier_terms(nlp)) return IpmOutcome::EvaluationError;
+          continue;
+        }
+        if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
         const IpmOutcome restoration = restore(nlp, deadline);  // leaves the point evaluated
         if (restoration != IpmOutcome::Converged) return restoration;
       }
@@ -188,9 +200,15 @@ class InteriorPoint {
   static constexpr double kMultiplierFloor = 1e-8;
   static constexpr double kDamping = 1e-5;  // Ipopt's kappa_d: linear damping of one-sided bounds
   static constexpr int kFilterCapacity = 64;
+  static constexpr int kMaxRecenterings = 4;  // per solve, before restoration
   static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
 
   static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
+  static double norm_inf(const std::vector<double>& v) {
+    double m = 0.0;
+    for (double e : v) m = std::max(m, std::abs(e));
+    return m;
+  }
   static bool finite(double v) { return std::abs(v) < 1e19; }
   /// Bounds of free variables that enter the barrier (fixed variables have none).
   bool has_lower(int i) const { return !fixed_[idx(i)] && finite(xl_[idx(i)]); }
@@ -586,6 +604,23 @@ class InteriorPoint {
       if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
     }
     return IpmOutcome::Infeasible;
+  }
+
+  /// A larger barrier parameter with primal-dual centred bound multipliers (z = mu / slack),
+  /// least-squares λ and an empty filter.
+  void recenter(double mu) {
+    mu_ = mu;
+    filter_size_ = 0;
+    for (int i = 0; i < n_; ++i) {
+      if (has_lower(i)) zl_[idx(i)] = mu_ / (x_[idx(i)] - xl_[idx(i)]);
+      if (has_upper(i)) zu_[idx(i)] = mu_ / (xu_[idx(i)] - x_[idx(i)]);
+    }
+    if (!least_squares_multipliers()) std::fill(lambda_.begin(), lambda_.end(), 0.0);
+    for (int r = 0; r < m_; ++r) {
+      if (!inequality_[idx(r)]) continue;
+      if (finite(gl_[idx(r)])) vl_[idx(r)] = mu_ / (s_[idx(r)] - gl_[idx(r)]);
+      if (finite(gu_[idx(r)])) vu_[idx(r)] = mu_ / (gu_[idx(r)] - s_[idx(r)]);
+    }
   }
 
   void reset_bound_multipliers() {
