@@ -17,5 +17,9 @@ mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
 mintime_add_test(test_stress test_stress.cpp)
 mintime_add_test(test_native test_native.cpp)
-# Replaces the global operator new to count allocations: its own executable.
-mintime_add_test(test_realtime test_realtime.cpp)
+# Replaces operator new and interposes malloc to count allocations: its own executable, and
+# not built where a sanitizer owns the allocator.
+option(MINTIME_ALLOCATION_TESTS "Build the allocation-counting test (off under sanitizers)" ON)
+if(MINTIME_ALLOCATION_TESTS)
+  mintime_add_test(test_realtime test_realtime.cpp)
+endif()

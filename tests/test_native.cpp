@@ -294,3 +294,19 @@ TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismat
   }
   CHECK(optimal > static_cast<int>(log.size()) * 9 / 10);
 }
+
+TEST_CASE("parallel multi-stage steps on the native solver match the sequential ones", "[native][parallel]") {
+  // The native solver shares no state between solver objects, so the n-1 and n+1 solves run
+  // on two threads without the MUMPS serialisation Ipopt needs (run under TSan in CI).
+  auto p = mintime::plants::rocket_problem(9);
+  mintime::MultiStageOptions sequential, parallel;
+  sequential.parallel = false;
+  parallel.parallel = true;
+  const auto a = mintime::MultiStageSolver<Rocket>(mintime::NativeOptions{}, sequential).solve(p);
+  const auto b = mintime::MultiStageSolver<Rocket>(mintime::NativeOptions{}, parallel).solve(p);
+  REQUIRE(a.converged);
+  REQUIRE(b.converged);
+  CHECK(a.solution.nodes() == b.solution.nodes());
+  CHECK(a.solution.T == b.solution.T);  // bit-identical
+  CHECK(a.solution.u == b.solution.u);
+}

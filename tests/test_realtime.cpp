@@ -1,18 +1,28 @@
 // Real-time hygiene: a warm-started controller step allocates nothing in the library's code.
 //
-// This executable replaces the global operator new, so it is its own test binary. Each
-// allocation is attributed to the library or to Ipopt by mintime::in_foreign_code(): the
-// Ipopt adapter marks its calls into Ipopt and Ipopt's callbacks into the library.
+// This executable replaces the global operator new and interposes malloc (the C libraries,
+// SuiteSparse included, allocate with malloc), so it is its own test binary and is not run
+// under the sanitizers. Each operator-new allocation is attributed to the library or to
+// Ipopt by mintime::in_foreign_code(): the Ipopt adapter marks its calls into Ipopt and
+// Ipopt's callbacks into the library. The native solver must not allocate at all, not even
+// through malloc.
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <new>
+#include <execinfo.h>
+#include <unistd.h>
+
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* __libc_calloc(std::size_t, std::size_t);
+extern "C" void* __libc_realloc(void*, std::size_t);
 
 namespace {
 thread_local bool counting = false;
 thread_local long own_allocations = 0;
 thread_local long foreign_allocations = 0;
+thread_local long malloc_calls = 0;  // every malloc/calloc/realloc, operator new included
 
 void* counted(std::size_t size) {
   if (counting) (mintime::in_foreign_code() ? foreign_allocations : own_allocations)++;
@@ -22,12 +32,25 @@ void* counted(std::size_t size) {
 
 struct AllocationWindow {
   AllocationWindow() {
-    own_allocations = foreign_allocations = 0;
+    own_allocations = foreign_allocations = malloc_calls = 0;
     counting = true;
   }
   ~AllocationWindow() { counting = false; }
 };
 }  // namespace
+
+extern "C" void* malloc(std::size_t size) {
+  if (counting) { ++malloc_calls; if (std::getenv("TRACE") && malloc_calls < 4) { counting = false; void* b[12]; int n = backtrace(b, 12); backtrace_symbols_fd(b, n, 2); write(2, "----\n", 5); counting = true; } }
+  return __libc_malloc(size);
+}
+extern "C" void* calloc(std::size_t count, std::size_t size) {
+  if (counting) ++malloc_calls;
+  return __libc_calloc(count, size);
+}
+extern "C" void* realloc(void* p, std::size_t size) {
+  if (counting) ++malloc_calls;
+  return __libc_realloc(p, size);
+}
 
 void* operator new(std::size_t size) { return counted(size); }
 void* operator new[](std::size_t size) { return counted(size); }
@@ -136,4 +159,55 @@ TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]")
   CHECK(mintime::is_success(out.status));
   CHECK(out.T == Approx(first.T).epsilon(1e-6));
   CHECK(own == 0);
+}
+
+TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSparse", "[realtime][native]") {
+  for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Cholmod, mintime::KktBackend::Klu}) {
+    INFO("backend " << mintime::to_string(backend));
+    mintime::NativeOptions o;
+    o.linear_solver = backend;
+    mintime::NativeSolver<Rocket> solver(o);
+    auto problem = mintime::plants::rocket_problem(3);
+    const mintime::Solution<Rocket> first = solver.solve(problem);
+    REQUIRE(mintime::is_success(first.status));
+    mintime::Solution<Rocket> out;
+    solver.solve_into(problem, &first, out);  // sizes `out`
+    problem.start << 0.05, 0.02, 0.999;       // a new measurement: a real re-solve
+    long calls = 0;
+    {
+      AllocationWindow window;
+      solver.solve_into(problem, &first, out);
+      calls = malloc_calls;
+    }
+    CHECK(mintime::is_success(out.status));
+    CHECK(out.iterations >= 1);
+    CHECK(calls == 0);
+  }
+}
+
+TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][native][servo]") {
+  mintime::ControllerOptions<Servo> options;
+  options.solver = mintime::SolverBackend::Native;
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;
+  options.native.max_iterations = 8;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Eigen::Vector2d x(0.0, 0.0);
+  const Eigen::Vector2d target(1.0, 0.0);
+  long calls = 0;
+  int solved = 0;
+  for (int k = 0; k < 1000; ++k) {
+    mintime::ControlStep<Servo> step;
+    {
+      AllocationWindow window;
+      step = controller.step(x, target, k * 1e-3);
+      if (k >= 2) calls += malloc_calls;
+    }
+    // 8 iterations per step: some steps end early (their iterate is applied or continued).
+    if (step.status == mintime::StepStatus::Optimal || step.status == mintime::StepStatus::EarlyTerminated) ++solved;
+    x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
+  }
+  CHECK(solved > 950);
+  CHECK(calls == 0);
+  CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }

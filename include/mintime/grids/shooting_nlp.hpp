@@ -74,17 +74,17 @@ class ShootingNlp {
   /// components stay at their start value), zero controls (clipped into their bounds),
   /// every interval time_guess / intervals (clipped into the interval bounds).
   void initial_guess(double* x) const {
+    // Written block by block, without temporaries: a controller's cold restart runs this
+    // inside the control loop.
     const int K = problem_.intervals;
-    std::vector<State> s(idx(K + 1));
-    std::vector<Control> u(idx(K));
-    std::vector<double> dt(idx(K), problem_.time_guess / K);
     State target = problem_.target;
     for (int i = 0; i < nx; ++i)
       if (problem_.target_free[idx(i)]) target[i] = problem_.start[i];
-    for (int k = 0; k <= K; ++k) s[idx(k)] = problem_.start + (target - problem_.start) * (double(k) / K);
-    for (auto& c : u) c = Control::Zero().cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
-    for (auto& d : dt) d = std::clamp(d, problem_.interval_min, problem_.interval_max);
-    from_trajectory(s, u, dt, x);
+    for (int k = 1; k <= K; ++k) states_[idx(k)].write_from(problem_.start + (target - problem_.start) * (double(k) / K), x);
+    const Control u = Control::Zero().cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+    for (int k = 0; k < K; ++k) controls_[idx(k)].write_from(u, x);
+    const double dt = std::clamp(problem_.time_guess / K, problem_.interval_min, problem_.interval_max);
+    for (const auto& length : lengths_) length.write_from(Eigen::Matrix<double, 1, 1>(dt), x);
   }
 
   /// Writes a decision vector from trajectories with this NLP's number of intervals.

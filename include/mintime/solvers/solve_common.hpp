@@ -45,7 +45,8 @@ void finish_solution(ShootingNlp<Plant>& nlp, const double* x, const Problem<Pla
     sol.verification = verify(problem, sol, verification);
     if (!sol.verification.passed) {
       sol.status = Status::SolvedInaccurate;
-      sol.message = "converged, but the independent " + sol.verification.describe() + " exceeds the verification tolerances";
+      // A fixed text (no allocation on the control path); the errors are in sol.verification.
+      sol.message = "converged, but the independent re-simulation exceeds the verification tolerances (see Solution::verification)";
     }
   }
 }

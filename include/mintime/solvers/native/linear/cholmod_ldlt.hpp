@@ -10,8 +10,9 @@
 // the order KktMatrix chose (CHOLMOD_NATURAL, no postordering). Its supernodal method is
 // LLᵀ only and needs a positive definite matrix, so it cannot factorise a KKT matrix: the
 // simplicial LDLᵀ is used at every size. The matrix is passed without copying (a
-// cholmod_sparse header over the Eigen arrays); factor, solution and work space are reused
-// between solves (cholmod_solve2), so nothing is allocated after the first factorisation.
+// cholmod_sparse header over the Eigen arrays) and the factor is refactorised in place. The
+// triangular solves run directly on CHOLMOD's factor (unit L, D on its diagonal, natural
+// order): cholmod_solve2 reallocates its work space on every call.
 //
 // Licence: CHOLMOD's Core and Cholesky modules used here are LGPL-2.1+ (SuiteSparse 5.x).
 
@@ -46,13 +47,15 @@ class CholmodLdlt {
     release();
     wrap(a);
     factor_ = cholmod_analyze(&view_, &common_);
-    return factor_ != nullptr && common_.status == CHOLMOD_OK;
+    // solve() relies on the natural order (no permutation) and a simplicial LDLᵀ factor.
+    return factor_ != nullptr && common_.status == CHOLMOD_OK && factor_->ordering == CHOLMOD_NATURAL &&
+           !factor_->is_super;
   }
   bool factorize(const Matrix& a, int& negative) {
     if (factor_ == nullptr) return false;
     wrap(a);
     if (!cholmod_factorize(&view_, factor_, &common_)) return false;
-    if (factor_->minor < factor_->n) return false;  // zero pivot (not "not positive definite": LDLᵀ)
+    if (factor_->minor < factor_->n || factor_->is_ll) return false;  // zero pivot, or not LDLᵀ
     // Simplicial LDLᵀ keeps D on the diagonal of L (first entry of each column).
     const auto* p = static_cast<const int*>(factor_->p);
     const auto* x = static_cast<const double*>(factor_->x);
@@ -65,16 +68,22 @@ class CholmodLdlt {
     return true;
   }
   void solve(const Matrix&, const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
-    cholmod_dense b{};
-    b.nrow = static_cast<std::size_t>(rhs.size());
-    b.ncol = 1;
-    b.nzmax = b.nrow;
-    b.d = b.nrow;
-    b.x = const_cast<double*>(rhs.data());
-    b.xtype = CHOLMOD_REAL;
-    b.dtype = CHOLMOD_DOUBLE;
-    cholmod_solve2(CHOLMOD_A, factor_, &b, nullptr, &x_, nullptr, &y_, &e_, &common_);
-    out = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(x_->x), rhs.size());
+    const auto* p = static_cast<const int*>(factor_->p);
+    const auto* i = static_cast<const int*>(factor_->i);
+    const auto* nz = static_cast<const int*>(factor_->nz);
+    const auto* x = static_cast<const double*>(factor_->x);
+    const int n = static_cast<int>(factor_->n);
+    out = rhs;
+    for (int j = 0; j < n; ++j) {  // L y = b (unit diagonal; column j starts with D_j)
+      const double yj = out[j];
+      for (int k = p[j] + 1; k < p[j] + nz[j]; ++k) out[i[k]] -= x[k] * yj;
+    }
+    for (int j = 0; j < n; ++j) out[j] /= x[p[j]];  // D z = y
+    for (int j = n - 1; j >= 0; --j) {  // Lᵀ x = z
+      double xj = out[j];
+      for (int k = p[j] + 1; k < p[j] + nz[j]; ++k) xj -= x[k] * out[i[k]];
+      out[j] = xj;
+    }
   }
 
  private:
@@ -94,14 +103,11 @@ class CholmodLdlt {
   }
   void release() {
     if (factor_) cholmod_free_factor(&factor_, &common_);
-    for (cholmod_dense** d : {&x_, &y_, &e_})
-      if (*d) cholmod_free_dense(d, &common_);
   }
 
   cholmod_common common_{};
   cholmod_sparse view_{};
   cholmod_factor* factor_ = nullptr;
-  cholmod_dense *x_ = nullptr, *y_ = nullptr, *e_ = nullptr;
 };
 
 }  // namespace mintime

@@ -7,9 +7,11 @@
 //   if (ldlt.factorize(kkt.matrix(), negative)) ldlt.solve(rhs, solution);
 //
 // LDLᵀ without pivoting on the pre-ordered upper triangle (KktMatrix chooses the order, so
-// Eigen is told to keep it: with NaturalOrdering and Upper storage it factorises the matrix
-// in place, without copying it). The signs of D give the inertia. No allocation after
-// analyze() for matrices up to Eigen's stack limit (128 kB of work vectors, ~16000 unknowns).
+// Eigen is told to keep it: NaturalOrdering, Upper storage). factorize() goes straight to
+// Eigen's numeric phase on the given matrix: SimplicialLDLT::factorize() would first build
+// an (empty) temporary matrix, one heap allocation per factorisation. The signs of D give
+// the inertia. No allocation after analyze() for matrices up to Eigen's stack limit
+// (128 kB of work vectors, ~16000 unknowns).
 
 #include <Eigen/SparseCholesky>
 
@@ -27,9 +29,9 @@ class EigenLdlt {
   }
   /// False on a zero pivot; `negative` = number of negative eigenvalues.
   bool factorize(const Matrix& a, int& negative) {
-    ldlt_.factorize(a);
+    ldlt_.factorize_in_place(a);
     if (ldlt_.info() != Eigen::Success) return false;
-    const auto& d = ldlt_.vectorD();
+    const auto& d = ldlt_.diagonal();
     negative = 0;
     for (Eigen::Index i = 0; i < d.size(); ++i) {
       if (!(d[i] != 0.0) || !std::isfinite(d[i])) return false;
@@ -40,7 +42,11 @@ class EigenLdlt {
   void solve(const Matrix&, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) { x = ldlt_.solve(rhs); }
 
  private:
-  Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>> ldlt_;
+  struct Factorization : Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {
+    void factorize_in_place(const Matrix& a) { this->template factorize_preordered<true>(a); }
+    const Eigen::VectorXd& diagonal() const { return this->m_diag; }  // vectorD() returns a copy
+  };
+  Factorization ldlt_;
 };
 
 }  // namespace mintime
