@@ -51,7 +51,10 @@ std::string usage() {
          "(2.0, -1.0, 3.0, 0.5 rad at t = 0, 2.5, 5, 7.5 s; 10 s in all).\n\n"
          "options:\n"
          "  --rate HZ         sampling rate of the controller (default 200); the step budget is\n"
-         "                    60% of the period, the plant is integrated with RK5 at ~1 ms\n"
+         "                    60% of the period (80% with --solver native), the plant is\n"
+         "                    integrated with RK5 at ~1 ms\n"
+         "  --solver ipopt|native  NLP solver of the controller (default ipopt); native runs\n"
+         "                    1 kHz: --solver native --rate 1000\n"
          "  --mismatch F      model mismatch of the simulated plant, 0 < F < 2: inertia J x F,\n"
          "                    Coulomb friction Fc x (2 - F) (default 1.15; 1: exact model)\n"
          "  --noise           measurement noise, standard deviation 1e-4 rad and 1e-3 rad/s\n"
@@ -69,7 +72,8 @@ ServoSettings parse_servo_cli(int argc, char** argv) {
   ServoSettings s;
   s.output.mode = examples::Mode::ClosedLoop;
   const auto arity = [](const std::string& flag) {
-    if (flag == "--rate" || flag == "--mismatch" || flag == "--csv" || flag == "--plot") return examples::Arity::Value;
+    if (flag == "--rate" || flag == "--mismatch" || flag == "--csv" || flag == "--plot" || flag == "--solver")
+      return examples::Arity::Value;
     if (flag == "--noise" || flag == "--json" || flag == "--help" || flag == "-h") return examples::Arity::None;
     return examples::Arity::Unknown;
   };
@@ -84,6 +88,10 @@ ServoSettings parse_servo_cli(int argc, char** argv) {
         s.mismatch = examples::parse_double(flag, value, 0.0, 2.0);
       } else if (flag == "--noise") {
         s.noise = true;
+      } else if (flag == "--solver") {
+        if (value == "ipopt") s.output.solver = mintime::SolverBackend::Ipopt;
+        else if (value == "native") s.output.solver = mintime::SolverBackend::Native;
+        else throw examples::ArgumentError("bad value '" + value + "' for --solver (expected ipopt or native)");
       } else if (flag == "--json") {
         s.output.json = true;
       } else if (flag == "--csv") {
@@ -120,8 +128,11 @@ int main(int argc, char** argv) {
   const double sample_time = 1.0 / settings.rate_hz;
   setup.controller.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
   // 60% of the sampling period: the library's default 3 ms at 200 Hz (one Ipopt iteration
-  // of ~1 ms may run past the budget, and the max step must stay under the period).
-  setup.controller.step_budget_seconds = 3.0e-3 * (200.0 / settings.rate_hz);
+  // of ~1 ms may run past the budget, and the max step must stay under the period). The
+  // native solver's iterations take ~30 us here: 80% of the period.
+  setup.controller.step_budget_seconds = settings.output.solver == mintime::SolverBackend::Native
+                                             ? 0.8 / settings.rate_hz
+                                             : 3.0e-3 * (200.0 / settings.rate_hz);
 
   // The plant: the same structure with the deliberately wrong parameters.
   setup.plant.J *= settings.mismatch;

@@ -61,6 +61,7 @@ struct Settings {
   int substeps = 50;
   int checks = 0;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
+  mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
   bool json = false;
   std::string plot_file;  ///< empty: no figure
   Mode mode = Mode::Solve;
@@ -91,7 +92,7 @@ inline std::string describe_defaults(const GridDefaults& d) {
 inline std::string usage(const ExampleInfo& info) {
   std::ostringstream out;
   out << "usage: " << info.program << " [options]\n"
-      << info.title << ": time-optimal transition solved with Ipopt.\n\n"
+      << info.title << ": time-optimal transition on a dynamic shooting grid.\n\n"
       << "options:\n"
       << "  --grid dynamic|uniform   shooting grid (default: dynamic)\n"
       << "  --nodes N                number of shooting nodes, N >= 2 (intervals = N-1)\n"
@@ -100,6 +101,8 @@ inline std::string usage(const ExampleInfo& info) {
       << "  --checks C               interior state-bound checks per interval, C >= 0;\n"
       << "                           C+1 must divide M\n"
       << "  --derivatives exact|finite-difference|lbfgs   (default: exact)\n"
+      << "  --solver ipopt|native    NLP solver: Ipopt + MUMPS, or the library's interior\n"
+      << "                           point on SuiteSparse/Eigen KKT factorisations (default: ipopt)\n"
       << "  --multi-stage            reduce the grid with the paper's multi-stage procedure\n"
       << "                           (MULTISTAGESTEP until n stops changing), starting from\n"
       << "                           the requested grid\n"
@@ -204,6 +207,7 @@ struct RawArguments {
   std::optional<int> nodes, substeps, checks;
   std::optional<mintime::Integrator> integrator;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
+  mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
   bool json = false;
   std::string plot_file;
   std::optional<Mode> mode;
@@ -225,6 +229,10 @@ inline void set_option(RawArguments& raw, const std::string& flag, const std::st
     raw.integrator = method;
   } else if (flag == "--derivatives") {
     if (!mintime::parse_derivatives(value, raw.derivatives)) bad("exact, finite-difference or lbfgs");
+  } else if (flag == "--solver") {
+    if (value == "ipopt") raw.solver = mintime::SolverBackend::Ipopt;
+    else if (value == "native") raw.solver = mintime::SolverBackend::Native;
+    else bad("ipopt or native");
   } else if (flag == "--nodes") {
     raw.nodes = parse_int(flag, value, 2);
   } else if (flag == "--substeps") {
@@ -240,7 +248,7 @@ inline void set_option(RawArguments& raw, const std::string& flag, const std::st
 
 inline bool takes_value(const std::string& flag) {
   return flag == "--grid" || flag == "--nodes" || flag == "--integrator" || flag == "--substeps" ||
-         flag == "--checks" || flag == "--derivatives" || flag == "--plot" || flag == "--csv";
+         flag == "--checks" || flag == "--derivatives" || flag == "--solver" || flag == "--plot" || flag == "--csv";
 }
 
 inline std::optional<Mode> mode_flag(const ExampleInfo& info, const std::string& flag) {
@@ -267,6 +275,9 @@ inline Settings resolve(const ExampleInfo& info, const RawArguments& raw) {
   s.substeps = raw.substeps.value_or(d.substeps);
   s.checks = raw.checks.value_or(d.checks);
   s.derivatives = raw.derivatives;
+  s.solver = raw.solver;
+  if (s.solver == mintime::SolverBackend::Native && s.derivatives == mintime::Derivatives::LimitedMemory)
+    throw ArgumentError("--solver native needs second derivatives (--derivatives exact or finite-difference)");
   s.json = raw.json;
   s.plot_file = raw.plot_file;
   s.mode = mode;

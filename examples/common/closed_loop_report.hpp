@@ -54,6 +54,7 @@ struct ExtraValue {
 struct ClosedLoopSummary {
   std::string description;  ///< one line: the scenario
   std::string controller;   ///< one line: the controller's grid, integrator, budgets
+  std::string solver;       ///< "ipopt" or "native"
   std::string plant;        ///< one line: the simulated plant's integration and duration
   std::vector<TargetOutcome> targets;
   int targets_reached = 0;
@@ -95,11 +96,13 @@ ClosedLoopSummary summarize(const ExampleInfo& info, const mintime::ClosedLoopLo
   s.sample_time = simulation.sample_time;
   s.duration = simulation.duration;
   s.step_budget_ms = controller.step_budget_seconds * 1e3;
+  s.solver = mintime::to_string(controller.solver);
   s.measurement_noise = to_vector(simulation.measurement_noise);
   for (const auto& c : info.states) s.state_names.push_back(c.name);
   s.controller = std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes, " +
                  mintime::to_string(problem.integrator) + " x " + std::to_string(problem.substeps) + " substeps, " +
-                 std::to_string(problem.interior_checks) + " interior checks; step budget " +
+                 std::to_string(problem.interior_checks) + " interior checks, " + mintime::to_string(controller.solver) +
+                 " solver; step budget " +
                  format("%.4g", s.step_budget_ms) + " ms, cold solve budget " +
                  format("%.4g", controller.cold_budget_seconds * 1e3) + " ms";
   s.plant = std::string(mintime::to_string(simulation.integrator)) + " x " + std::to_string(simulation.substeps) +
@@ -287,6 +290,7 @@ inline JsonObject closed_loop_json(const ExampleInfo& info, const ClosedLoopSumm
       .number("max_bound_violation", s.max_bound_violation)
       .numbers("measurement_noise", s.measurement_noise)
       .string("controller", s.controller)
+      .string("solver", s.solver)
       .string("plant", s.plant);
   for (const ExtraValue& e : s.extras) json.number(e.key, e.value);
   return json;

@@ -33,8 +33,9 @@ namespace examples {
 template <class Plant>
 int run_open_loop(const ExampleInfo& info, const Settings& settings, const mintime::Problem<Plant>& requested,
                   const mintime::MultiStageOptions& multi_stage = {}) {
-  mintime::IpoptOptions options;
-  options.derivatives = settings.derivatives;
+  mintime::SolverOptions options;
+  options.backend = settings.solver;
+  options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
   mintime::Problem<Plant> problem = requested;
   mintime::Solution<Plant> solution;
   std::optional<mintime::MultiStageResult<Plant>> reduction;
@@ -46,7 +47,7 @@ int run_open_loop(const ExampleInfo& info, const Settings& settings, const minti
   } else {
     // An invalid combination (e.g. --substeps 7 --checks 2) comes back as Status::InvalidProblem
     // with the reason in solution.message, which the summary and the JSON both show.
-    solution = mintime::IpoptSolver<Plant>(options).solve(problem);
+    solution = mintime::Solver<Plant>(options).solve(problem);
   }
   // Re-simulating with a much finer integrator checks the plan independently of the solver.
   const mintime::ResimulationReport check = mintime::resimulate(problem, solution);
@@ -80,7 +81,7 @@ template <class Plant, class TruePlant>
 struct ClosedLoopSetup {
   std::string description;                       ///< one line for the summary and the figure
   mintime::Problem<Plant> problem;               ///< the controller's (its start/target are replaced)
-  mintime::ControllerOptions<Plant> controller;  ///< ipopt.derivatives is taken from the flags
+  mintime::ControllerOptions<Plant> controller;  ///< solver and derivatives are taken from the flags
   TruePlant plant;                               ///< the simulated plant (may differ from the model)
   mintime::StateOf<Plant> start = mintime::StateOf<Plant>::Zero();
   std::vector<mintime::TargetCommand<Plant>> targets;
@@ -98,7 +99,8 @@ template <class Plant, class TruePlant>
 int run_closed_loop(const ExampleInfo& info, const Settings& settings, const ClosedLoopSetup<Plant, TruePlant>& setup,
                     const ExtraValues<Plant>& extras = {}) {
   mintime::ControllerOptions<Plant> options = setup.controller;
-  options.ipopt.derivatives = settings.derivatives;
+  options.solver = settings.solver;
+  options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
   mintime::Controller<Plant> controller(setup.problem, options);
   // The first step is the cold solve (no plan yet, cold_budget_seconds); it is part of the
   // loop and reported separately as first_step_ms.

@@ -41,13 +41,14 @@ std::vector<double> node_times(const mintime::Solution<Plant>& solution) {
   return t;
 }
 
-/// "dynamic grid, 4 nodes / 3 intervals, rk4 x 50 substeps, 0 interior checks, exact derivatives"
+/// "dynamic grid, 4 nodes / 3 intervals, rk4 x 50 substeps, 0 interior checks, exact derivatives, ipopt"
 template <class Plant>
 std::string describe_setup(const Settings& settings, const mintime::Problem<Plant>& problem) {
   return std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes / " +
          std::to_string(problem.intervals) + " intervals, " + mintime::to_string(problem.integrator) + " x " +
          std::to_string(problem.substeps) + " substeps, " + std::to_string(problem.interior_checks) +
-         " interior checks, " + mintime::to_string(settings.derivatives) + " derivatives";
+         " interior checks, " + mintime::to_string(settings.derivatives) + " derivatives, " +
+         mintime::to_string(settings.solver);
 }
 
 template <class Plant>
@@ -72,6 +73,7 @@ JsonObject solution_json(const ExampleInfo& info, const Settings& settings, cons
       .integer("substeps", problem.substeps)
       .integer("interior_checks", problem.interior_checks)
       .string("derivatives", mintime::to_string(settings.derivatives))
+      .string("solver", mintime::to_string(settings.solver))
       .integer("iterations", solution.iterations)
       .number("solve_ms", solution.solve_ms)
       .number("max_violation", solution.max_violation)
