@@ -1,13 +1,16 @@
-// benchmarks/closed_loop — controller step latency in closed loop.
+// benchmarks/closed_loop — controller step latency in closed loop, Ipopt and the native solver.
 //
 //   build/benchmarks/closed_loop [--runs N] [--servo-budget-ms MS] [--out FILE.json]
 //
-// The servo of Section III-C at 200 Hz (4 nodes, model mismatch, four targets) and the rocket
-// with 0.1 s sampling (4 nodes), each with the controller's real-time settings (wall-clock
-// step budget). Per step: median, p99 and max wall time of the whole step (shift, solve,
-// bookkeeping), Ipopt iterations, status counts; the first step (the cold initialisation,
+// The servo of Section III-C (4 nodes, model mismatch, four targets) at 200 Hz with each
+// solver and at 1 kHz with the native one, and the rocket with 0.1 s sampling (4 nodes) with
+// each solver, all with the controller's real-time settings (wall-clock step budget: 3 ms
+// or --servo-budget-ms for Ipopt at 200 Hz, 80% of the period capped at 0.8 ms for the
+// native solver). Per step: median, p99 and max wall time of the whole step (shift, solve,
+// bookkeeping), iterations, status counts; the first step (the cold initialisation,
 // budgeted separately) is reported on its own and excluded from the per-step figures.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -50,6 +53,78 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
   return o;
 }
 
+using mintime::SolverBackend;
+using mintime::plants::Rocket;
+using mintime::plants::Servo;
+
+examples::JsonObject servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs) {
+  std::vector<mintime::ClosedLoopLog<Servo>> logs;
+  std::vector<bool> reached;
+  const auto targets = mintime::plants::servo_set_points();
+  const double period = 1.0 / rate_hz;
+  const int per_target = static_cast<int>(std::lround(2.5 * rate_hz));
+  for (int r = 0; r < runs; ++r) {
+    mintime::ControllerOptions<Servo> options;
+    options.solver = solver;
+    options.state_scale << 1.0, 5.0;
+    options.sample_time = period;
+    options.step_budget_seconds = budget;
+    // The native solver's cold restarts (after repeated failures) get the step budget too:
+    // they continue over the next steps from the interrupted iterate instead of blocking one.
+    if (solver == SolverBackend::Native) options.cold_budget_seconds = budget;
+    mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+    Servo truth;
+    truth.J *= 1.15;
+    truth.Fc *= 0.85;
+    mintime::ClosedLoopOptions<Servo> sim;
+    sim.sample_time = period;
+    sim.duration = 10.0;
+    sim.substeps = std::max(1, static_cast<int>(std::lround(period / 1e-3)));
+    std::vector<mintime::TargetCommand<Servo>> commands;
+    for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
+    logs.push_back(mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim));
+    bool all = true;
+    for (std::size_t i = 0; i < targets.size(); ++i) {
+      const auto& s = logs.back()[(i + 1) * static_cast<std::size_t>(per_target) - 1];
+      all = all && std::abs(s.x(0) - targets[i]) < 0.01 && std::abs(s.x(1)) < 0.01;
+    }
+    reached.push_back(all);
+  }
+  examples::JsonObject o = summarize(name, logs, reached);
+  o.string("solver", mintime::to_string(solver)).number("rate_hz", rate_hz).number("step_budget_ms", budget * 1e3);
+  return o;
+}
+
+examples::JsonObject rocket_case(const char* name, SolverBackend solver, double budget, int runs) {
+  std::vector<mintime::ClosedLoopLog<Rocket>> logs;
+  std::vector<bool> reached;
+  for (int r = 0; r < runs; ++r) {
+    auto problem = mintime::plants::rocket_problem(3);
+    problem.substeps = 20;
+    problem.interval_max = 20.0;
+    mintime::ControllerOptions<Rocket> options;
+    options.solver = solver;
+    options.state_scale << 10.0, 1.7, 1.0;
+    options.sample_time = 0.1;
+    options.step_budget_seconds = budget;
+    if (solver == SolverBackend::Native) options.cold_budget_seconds = budget;
+    mintime::Controller<Rocket> controller(problem, options);
+    mintime::ClosedLoopOptions<Rocket> sim;
+    sim.sample_time = 0.1;
+    sim.duration = 9.0;
+    sim.substeps = 20;
+    logs.push_back(mintime::simulate_closed_loop(Rocket{}, controller, Eigen::Vector3d(0, 0, 1),
+                                                 {{0.0, Eigen::Vector3d(10.0, 0.0, 0.0)}}, sim));
+    const auto& last = logs.back().back();
+    double vmax = 0;
+    for (const auto& s : logs.back()) vmax = std::max(vmax, s.x(1));
+    reached.push_back(std::abs(last.x(0) - 10.0) < 1e-2 && std::abs(last.x(1)) < 1e-2 && vmax <= 1.7 + 1e-3);
+  }
+  examples::JsonObject o = summarize(name, logs, reached);
+  o.string("solver", mintime::to_string(solver)).number("step_budget_ms", budget * 1e3);
+  return o;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,68 +133,15 @@ int main(int argc, char** argv) {
   std::string out;
   if (!bench::parse(argc, argv, {{"--runs", &runs}, {"--servo-budget-ms", nullptr, &budget_ms}}, out)) return 2;
   runs = std::max(1, runs);
-  const double budget = budget_ms * 1e-3;
   mintime::tune_allocator_for_solver();
-  using mintime::plants::Rocket;
-  using mintime::plants::Servo;
-
-  // Servo, 200 Hz, 4 nodes, the plant with 15% more inertia and 15% less friction.
-  std::vector<mintime::ClosedLoopLog<Servo>> servo_runs;
-  std::vector<bool> servo_reached;
-  const auto targets = mintime::plants::servo_set_points();
-  for (int r = 0; r < runs; ++r) {
-    const auto problem = mintime::plants::servo_controller_problem();
-    mintime::ControllerOptions<Servo> options;
-    options.state_scale << 1.0, 5.0;
-    options.sample_time = 0.005;
-    options.step_budget_seconds = budget;
-    mintime::Controller<Servo> controller(problem, options);
-    Servo truth;
-    truth.J *= 1.15;
-    truth.Fc *= 0.85;
-    mintime::ClosedLoopOptions<Servo> sim;
-    sim.sample_time = 0.005;
-    sim.duration = 10.0;
-    sim.substeps = 5;
-    std::vector<mintime::TargetCommand<Servo>> commands;
-    for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
-    servo_runs.push_back(mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim));
-    bool all = true;
-    for (std::size_t i = 0; i < targets.size(); ++i) {
-      const auto& s = servo_runs.back()[(i + 1) * 500 - 1];
-      all = all && std::abs(s.x(0) - targets[i]) < 0.01 && std::abs(s.x(1)) < 0.01;
-    }
-    servo_reached.push_back(all);
-  }
-
-  // Rocket, 0.1 s sampling, 4 nodes.
-  std::vector<mintime::ClosedLoopLog<Rocket>> rocket_runs;
-  std::vector<bool> rocket_reached;
-  for (int r = 0; r < runs; ++r) {
-    auto problem = mintime::plants::rocket_problem(3);
-    problem.substeps = 20;
-    problem.interval_max = 20.0;
-    mintime::ControllerOptions<Rocket> options;
-    options.state_scale << 10.0, 1.7, 1.0;
-    options.sample_time = 0.1;
-    options.step_budget_seconds = 0.05;
-    mintime::Controller<Rocket> controller(problem, options);
-    mintime::ClosedLoopOptions<Rocket> sim;
-    sim.sample_time = 0.1;
-    sim.duration = 9.0;
-    sim.substeps = 20;
-    rocket_runs.push_back(mintime::simulate_closed_loop(Rocket{}, controller, Eigen::Vector3d(0, 0, 1),
-                                                        {{0.0, Eigen::Vector3d(10.0, 0.0, 0.0)}}, sim));
-    const auto& last = rocket_runs.back().back();
-    double vmax = 0;
-    for (const auto& s : rocket_runs.back()) vmax = std::max(vmax, s.x(1));
-    rocket_reached.push_back(std::abs(last.x(0) - 10.0) < 1e-2 && std::abs(last.x(1)) < 1e-2 && vmax <= 1.7 + 1e-3);
-  }
 
   examples::JsonObject root;
-  root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget * 1e3);
-  root.object("servo_200hz_4_nodes", summarize("servo, 200 Hz, 4 nodes", servo_runs, servo_reached));
-  root.object("rocket_10hz_4_nodes", summarize("rocket, 10 Hz, 4 nodes", rocket_runs, rocket_reached));
+  root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget_ms);
+  root.object("servo_200hz_4_nodes", servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs));
+  root.object("servo_200hz_4_nodes_native", servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs));
+  root.object("servo_1khz_4_nodes_native", servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs));
+  root.object("rocket_10hz_4_nodes", rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs));
+  root.object("rocket_10hz_4_nodes_native", rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs));
   bench::emit(root, out);
   return 0;
 }

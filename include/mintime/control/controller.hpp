@@ -126,6 +126,9 @@ struct ControllerOptions {
     o.max_iterations = 100;
     o.tolerance = 1e-6;
     o.constraint_tolerance = 1e-6;
+    // Below the tolerance: a warm start whose active set did not change converges in its
+    // first iteration (a barrier at the tolerance itself costs a second one every step).
+    o.warm_start_mu_init = 1e-7;
     return o;
   }
 };

@@ -162,6 +162,11 @@ class ShootingNlp {
     return true;
   }
 
+  /// Deferred Hessians: jacobian() integrates at first order only, and hessian() integrates
+  /// again at second order. Pays when most points need no Hessian (the convergence test of
+  /// an interior-point method): first order costs ~1/9 of second order with Jet2 here.
+  void set_defer_hessians(bool defer) { defer_hessians_ = defer; }
+
   /// True if `p` has this NLP's structure (same grid, intervals, checks, free target
   /// components and set of bounded states), so update(p) can replace the problem in place.
   bool same_structure(const Problem<Plant>& p) const {
@@ -290,8 +295,10 @@ class ShootingNlp {
 
   bool ensure(DerivativeOrder order) {
     // With second derivatives in use, a Jacobian request is followed by a Hessian request at
-    // the same point: integrate once at second order for both.
-    if (order == DerivativeOrder::First && mode_ != Derivatives::LimitedMemory) order = DerivativeOrder::Second;
+    // the same point (Ipopt's pattern): integrate once at second order for both — unless
+    // the caller defers Hessians (the native solver asks for one only when it takes a step).
+    if (order == DerivativeOrder::First && mode_ != Derivatives::LimitedMemory && !defer_hessians_)
+      order = DerivativeOrder::Second;
     if (computed_ >= static_cast<int>(order)) return finite_;
     finite_ = true;
     for (auto& e : edges_)
@@ -314,6 +321,7 @@ class ShootingNlp {
   int variables_ = 0, constraints_ = 0;
   int computed_ = -1;  ///< highest DerivativeOrder available at the current point, -1: none
   bool finite_ = true;
+  bool defer_hessians_ = false;
 };
 
 }  // namespace mintime

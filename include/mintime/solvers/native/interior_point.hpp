@@ -71,6 +71,7 @@ class InteriorPoint {
  public:
   /// Sizes every buffer and analyses the KKT pattern. False if the backend refuses it.
   bool setup(Nlp& nlp, KktBackend backend) {
+    nlp.set_defer_hessians(true);
     n_ = nlp.variables();
     m_ = nlp.constraints();
     kkt_ = KktSolver(backend);
@@ -118,6 +119,10 @@ class InteriorPoint {
     for (int r = 0; r < m_; ++r)
       s_[idx(r)] = inequality_[idx(r)] ? push_inside(g_[idx(r)], gl_[idx(r)], gu_[idx(r)], start.bound_push) : 0.0;
     mu_ = start.mu;
+    // A primal-dual warm start lowers the barrier one step per iteration: its pushed-off
+    // active bounds sit at z·slack ~ bound push, and jumping straight to tol/10 asks the first
+    // Newton step to move them by orders of magnitude (Van der Pol: 17 iterations instead of 1).
+    max_mu_updates_ = start.lambda ? 1 : std::numeric_limits<int>::max();
     for (int i = 0; i < n_; ++i) {
       zl_[idx(i)] = has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
       zu_[idx(i)] = has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
@@ -129,12 +134,26 @@ class InteriorPoint {
       std::fill(lambda_.begin(), lambda_.end(), 0.0);
     }
     for (int r = 0; r < m_; ++r) {
-      // Slack multipliers consistent with λ (stationarity in s: -λ - v_L + v_U = 0).
+      // Slack multipliers consistent with λ (stationarity in s: -λ - v_L + v_U = 0): the
+      // side λ presses on carries |λ| on top of the centred value mu / slack of the other.
+      vl_[idx(r)] = vu_[idx(r)] = 0.0;
+      if (!inequality_[idx(r)]) continue;
+      const bool lo = finite(gl_[idx(r)]), hi = finite(gu_[idx(r)]);
+      const double base_l = lo ? mu_ / std::max(s_[idx(r)] - gl_[idx(r)], kTiny) : 0.0;
+      const double base_u = hi ? mu_ / std::max(gu_[idx(r)] - s_[idx(r)], kTiny) : 0.0;
       const double l = lambda_[idx(r)];
-      vl_[idx(r)] = inequality_[idx(r)] && finite(gl_[idx(r)]) ? std::max(-l, mu_ / std::max(s_[idx(r)] - gl_[idx(r)], kTiny)) : 0.0;
-      vu_[idx(r)] = inequality_[idx(r)] && finite(gu_[idx(r)]) ? std::max(l, mu_ / std::max(gu_[idx(r)] - s_[idx(r)], kTiny)) : 0.0;
+      if (l <= 0.0 && lo) {
+        vu_[idx(r)] = base_u;
+        vl_[idx(r)] = base_u - l;
+      } else if (l > 0.0 && hi) {
+        vl_[idx(r)] = base_l;
+        vu_[idx(r)] = base_l + l;
+      } else {
+        vl_[idx(r)] = base_l;
+        vu_[idx(r)] = base_u;
+      }
     }
-    if (!multiplier_terms(nlp)) return IpmOutcome::EvaluationError;  // same point, new λ: no integration
+    update_jtl();  // same point, new λ
 
     const double theta0 = theta(g_.data(), s_.data());
     theta_max_ = 1e4 * std::max(1.0, theta0);
@@ -152,7 +171,7 @@ class InteriorPoint {
       if (iterations_ >= o.max_iterations) return IpmOutcome::MaxIterations;
       if (std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
       const double mu_floor = o.tolerance / 10.0;
-      while (mu_ > mu_floor && optimality_error(mu_) <= 10.0 * mu_) {
+      for (int updates = 0; updates < max_mu_updates_ && mu_ > mu_floor && optimality_error(mu_) <= 10.0 * mu_; ++updates) {
         const double next = std::max(mu_floor, std::min(0.2 * mu_, std::pow(mu_, 1.5)));
         if (next >= mu_) break;
         mu_ = next;
@@ -160,6 +179,8 @@ class InteriorPoint {
       }
       ++iterations_;
 
+      // The Hessian only now: the convergence test above needed first derivatives only.
+      if (!nlp.hessian(scale_, lambda_.data(), hess_.data())) return IpmOutcome::EvaluationError;
       if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
       if (o.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
       if (line_search(nlp)) {
@@ -172,7 +193,7 @@ class InteriorPoint {
           ++recenterings;
           if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: re-centring\n", iterations_);
           recenter(std::max(10.0 * mu_, std::min(0.1, max_violation())));
-          if (!multiplier_terms(nlp)) return IpmOutcome::EvaluationError;
+          update_jtl();
           continue;
         }
         if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
@@ -236,16 +257,15 @@ class InteriorPoint {
     if (!derivatives) return true;
     nlp.objective_gradient(grad_.data());
     for (double& v : grad_) v *= scale_;
-    return nlp.jacobian(jac_.data()) && multiplier_terms(nlp);
+    if (!nlp.jacobian(jac_.data())) return false;
+    update_jtl();
+    return true;
   }
 
-  /// Lagrangian Hessian and Jᵀλ at the current point for the current λ (the NLP caches the
-  /// integration of the point, so this costs no integration).
-  bool multiplier_terms(Nlp& nlp) {
-    if (!nlp.hessian(scale_, lambda_.data(), hess_.data())) return false;
+  /// Jᵀλ for the current λ.
+  void update_jtl() {
     std::fill(jtl_.begin(), jtl_.end(), 0.0);
     for (std::size_t k = 0; k < jac_.size(); ++k) jtl_[idx(jac_cols_[k])] += jac_[k] * lambda_[idx(jac_rows_[k])];
-    return true;
   }
 
   double theta(const double* g, const double* s) const {
@@ -324,6 +344,8 @@ class InteriorPoint {
     constexpr double s_max = 100.0;
     const double s_d = std::max(s_max, (multiplier_sum + bound_sum) / std::max(1, m_ + bounds)) / s_max;
     const double s_c = std::max(s_max, bound_sum / std::max(1, bounds)) / s_max;
+    if (options_ && options_->print_level > 2)
+      std::fprintf(stderr, "  error parts: dual %.2e (s_d %.2e) primal %.2e compl %.2e (s_c %.2e)\n", dual, s_d, max_violation(), compl_, s_c);
     return std::max({dual / s_d, max_violation(), compl_ / s_c});
   }
 
@@ -599,7 +621,8 @@ class InteriorPoint {
         if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
         reset_bound_multipliers();
         if (!least_squares_multipliers()) std::fill(lambda_.begin(), lambda_.end(), 0.0);
-        return multiplier_terms(nlp) ? IpmOutcome::Converged : IpmOutcome::EvaluationError;
+        update_jtl();
+        return IpmOutcome::Converged;
       }
       if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
     }
@@ -635,6 +658,7 @@ class InteriorPoint {
   const NativeOptions* options_ = nullptr;
   double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
   int iterations_ = 0;
+  int max_mu_updates_ = 1;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<char> inequality_, fixed_;
   std::vector<double> xl_, xu_, gl_, gu_;

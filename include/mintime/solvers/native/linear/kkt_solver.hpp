@@ -14,6 +14,8 @@
 // The dispatch is a switch on the backend, not a virtual call.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "cholmod_ldlt.hpp"
@@ -50,6 +52,9 @@ class KktSolver {
     matrix_.build(variables, constraints, hessian, jacobian, full);
     rhs_.setZero(matrix_.size());
     solution_.setZero(matrix_.size());
+    residual_.setZero(matrix_.size());
+    correction_.setZero(matrix_.size());
+    full_storage_ = full;
     eigen_.reset();
     cholmod_.reset();
     klu_.reset();
@@ -69,6 +74,9 @@ class KktSolver {
   /// eigenvalues, or -1 when the backend cannot tell (LU). False on a singular matrix.
   bool factorize(int& negative) {
     negative = -1;
+    matrix_norm_ = 0.0;
+    for (Eigen::Index k = 0; k < matrix_.matrix().nonZeros(); ++k)
+      matrix_norm_ = std::max(matrix_norm_, std::abs(matrix_.matrix().valuePtr()[k]));
     switch (backend_) {
       case KktBackend::EigenLdlt: return eigen_->factorize(matrix_.matrix(), negative);
       case KktBackend::Cholmod: return cholmod_->factorize(matrix_.matrix(), negative);
@@ -80,19 +88,52 @@ class KktSolver {
 
   /// Solves K·step = rhs after factorize(); both vectors in the unpermuted order
   /// (variables, then rows). `rhs` and `step` may not alias.
-  void solve(const double* rhs, double* step) {
+  ///
+  /// Iterative refinement (up to max_refinements extra solves, until the residual is at
+  /// rounding level): near convergence the barrier terms Σ = z / slack span many orders of
+  /// magnitude and a factorisation without pivoting alone can lose most digits of the step.
+  void solve(const double* rhs, double* step, int max_refinements = 3) {
     matrix_.permute(rhs, rhs_.data());
-    switch (backend_) {
-      case KktBackend::EigenLdlt: eigen_->solve(matrix_.matrix(), rhs_, solution_); break;
-      case KktBackend::Cholmod: cholmod_->solve(matrix_.matrix(), rhs_, solution_); break;
-      case KktBackend::Klu: klu_->solve(matrix_.matrix(), rhs_, solution_); break;
-      case KktBackend::Umfpack: umfpack_->solve(matrix_.matrix(), rhs_, solution_); break;
+    backend_solve(rhs_, solution_);
+    const double scale = rhs_.lpNorm<Eigen::Infinity>();
+    for (int k = 0; k < max_refinements && scale > 0.0; ++k) {
+      residual(solution_, residual_);  // rhs - K·solution
+      if (!(residual_.lpNorm<Eigen::Infinity>() > 1e-14 * (scale + matrix_norm_ * solution_.lpNorm<Eigen::Infinity>()))) break;
+      backend_solve(residual_, correction_);
+      solution_ += correction_;
     }
     matrix_.unpermute(solution_.data(), step);
   }
 
  private:
+  void backend_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    switch (backend_) {
+      case KktBackend::EigenLdlt: eigen_->solve(matrix_.matrix(), b, x); break;
+      case KktBackend::Cholmod: cholmod_->solve(matrix_.matrix(), b, x); break;
+      case KktBackend::Klu: klu_->solve(matrix_.matrix(), b, x); break;
+      case KktBackend::Umfpack: umfpack_->solve(matrix_.matrix(), b, x); break;
+    }
+  }
+
+  /// out = rhs_ - K·x, K stored as its upper triangle or in full.
+  void residual(const Eigen::VectorXd& x, Eigen::VectorXd& out) const {
+    out = rhs_;
+    const auto& a = matrix_.matrix();
+    const int* p = a.outerIndexPtr();
+    const int* i = a.innerIndexPtr();
+    const double* v = a.valuePtr();
+    for (Eigen::Index col = 0; col < a.outerSize(); ++col)
+      for (int k = p[col]; k < p[col + 1]; ++k) {
+        const int row = i[k];
+        out[row] -= v[k] * x[col];
+        if (!full_storage_ && row != col) out[col] -= v[k] * x[row];
+      }
+  }
+
   KktBackend backend_;
+  bool full_storage_ = false;
+  double matrix_norm_ = 0.0;
+  Eigen::VectorXd residual_, correction_;
   KktMatrix matrix_;
   Eigen::VectorXd rhs_, solution_;
   std::unique_ptr<EigenLdlt> eigen_;

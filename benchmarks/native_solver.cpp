@@ -1,0 +1,220 @@
+// benchmarks/native_solver — the native interior-point solver against Ipopt, in one run.
+//
+//   build/benchmarks/native_solver [--repeats N] [--max-nodes N] [--out FILE.json]
+//
+// 1. Table I (and the servo): cold solves from the paper's guess and warm re-solves from the
+//    cold solution, Ipopt and native (exact derivatives, default KKT backend), medians of
+//    --repeats solves; the ratio Ipopt / native; both optima.
+// 2. KKT backends: assemble + factorise + solve of one KKT system at the initial point
+//    (rocket, dynamic and uniform grids, 4 to 5000 nodes), and whole native solves, per
+//    backend. This is how the default backend was chosen.
+// 3. Scaling: rocket on the uniform grid with forward Euler (the paper's reference setting),
+//    100 -> 1000 -> 5000 nodes (up to --max-nodes), native and Ipopt.
+#include <chrono>
+#include <cstdio>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/paper_plants.hpp>
+#include <string>
+#include <vector>
+
+#include "bench_stats.hpp"
+
+namespace {
+
+using mintime::Grid;
+using mintime::KktBackend;
+using mintime::plants::Rocket;
+
+const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+
+template <class Solver, class Plant>
+bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int repeats, mintime::Solution<Plant>& first) {
+  bench::Samples s;
+  first = solver.solve(p);  // set-up of the solver object, like a long-running process
+  for (int r = 0; r < repeats; ++r) s.add(solver.solve(p).solve_ms);
+  return s;
+}
+
+template <class Solver, class Plant>
+bench::Samples warm_solves(Solver& solver, const mintime::Problem<Plant>& p, const mintime::Solution<Plant>& from,
+                           int repeats, int& iterations) {
+  bench::Samples s;
+  for (int r = 0; r < repeats; ++r) {
+    const auto sol = solver.solve(p, from);
+    s.add(sol.solve_ms);
+    iterations = sol.iterations;
+  }
+  return s;
+}
+
+template <class Plant>
+examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+  mintime::IpoptSolver<Plant> ipopt;
+  mintime::NativeSolver<Plant> native;
+  mintime::Solution<Plant> ipopt_first, native_first;
+  const bench::Samples ipopt_cold = cold_solves(ipopt, p, repeats, ipopt_first);
+  const bench::Samples native_cold = cold_solves(native, p, repeats, native_first);
+  int ipopt_warm_it = 0, native_warm_it = 0;
+  const bench::Samples ipopt_warm = warm_solves(ipopt, p, ipopt_first, repeats, ipopt_warm_it);
+  const bench::Samples native_warm = warm_solves(native, p, native_first, repeats, native_warm_it);
+  const double relative_T = std::abs(native_first.T - ipopt_first.T) / ipopt_first.T;
+  std::fprintf(stderr,
+               "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f (%d / %d it) | warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
+               name, ipopt_first.T, native_first.T, relative_T, ipopt_cold.median(), native_cold.median(),
+               ipopt_cold.median() / native_cold.median(), ipopt_first.iterations, native_first.iterations,
+               ipopt_warm.median(), native_warm.median(), ipopt_warm.median() / native_warm.median(), ipopt_warm_it,
+               native_warm_it);
+  examples::JsonObject o;
+  o.string("grid", mintime::to_string(p.grid)).integer("nodes", p.nodes());
+  o.string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
+  o.string("ipopt_status", mintime::to_string(ipopt_first.status)).string("native_status", mintime::to_string(native_first.status));
+  o.number("ipopt_T", ipopt_first.T).number("native_T", native_first.T).number("relative_T_difference", relative_T);
+  o.integer("ipopt_iterations", ipopt_first.iterations).integer("native_iterations", native_first.iterations);
+  o.object("ipopt_cold_ms", ipopt_cold.json()).object("native_cold_ms", native_cold.json());
+  o.number("cold_speedup", ipopt_cold.median() / native_cold.median());
+  o.integer("ipopt_warm_iterations", ipopt_warm_it).integer("native_warm_iterations", native_warm_it);
+  o.object("ipopt_warm_ms", ipopt_warm.json()).object("native_warm_ms", native_warm.json());
+  o.number("warm_speedup", ipopt_warm.median() / native_warm.median());
+  return o;
+}
+
+/// One KKT system at the paper's initial guess: assemble + factorise + solve, per backend.
+examples::JsonObject kkt_systems(const mintime::Problem<Rocket>& p, int repeats) {
+  mintime::ShootingNlp<Rocket> nlp(p, mintime::Derivatives::Exact);
+  const int n = nlp.variables(), m = nlp.constraints();
+  std::vector<double> x(static_cast<std::size_t>(n)), lambda(static_cast<std::size_t>(m), 0.1);
+  nlp.initial_guess(x.data());
+  nlp.set_point(x.data());
+  std::vector<double> h(static_cast<std::size_t>(nlp.hessian_pattern().nonzeros()));
+  std::vector<double> j(static_cast<std::size_t>(nlp.jacobian_pattern().nonzeros()));
+  nlp.jacobian(j.data());
+  nlp.hessian(1.0, lambda.data(), h.data());
+  std::vector<double> primal(static_cast<std::size_t>(n), 1.0), dual(static_cast<std::size_t>(m), -1e-8);
+  std::vector<double> rhs(static_cast<std::size_t>(n + m), 1.0), step(static_cast<std::size_t>(n + m));
+  examples::JsonObject o;
+  o.integer("unknowns", n + m);
+  std::fprintf(stderr, "  %-7s %5d nodes, %6d unknowns:", mintime::to_string(p.grid), p.nodes(), n + m);
+  for (KktBackend backend : backends) {
+    mintime::KktSolver kkt(backend);
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool built = kkt.build(n, m, nlp.hessian_pattern(), nlp.jacobian_pattern());
+    const double analyse_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    bench::Samples numeric;
+    bool ok = built;
+    for (int r = 0; r < repeats && ok; ++r) {
+      const auto t1 = std::chrono::steady_clock::now();
+      kkt.matrix().assemble(h.data(), j.data(), primal.data(), dual.data());
+      int negative = 0;
+      ok = kkt.factorize(negative);
+      if (ok) kkt.solve(rhs.data(), step.data());
+      numeric.add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t1).count());
+    }
+    examples::JsonObject b;
+    b.boolean("ok", ok).number("analyse_ms", analyse_ms);
+    if (ok) b.object("assemble_factorise_solve_us", numeric.json());
+    o.object(mintime::to_string(backend), b);
+    std::fprintf(stderr, "  %s %.1f us", mintime::to_string(backend), ok ? numeric.median() : -1.0);
+  }
+  std::fprintf(stderr, "\n");
+  return o;
+}
+
+template <class Plant>
+examples::JsonObject solves_per_backend(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+  examples::JsonObject o;
+  std::fprintf(stderr, "  %-40s", name);
+  for (KktBackend backend : backends) {
+    mintime::NativeOptions options;
+    options.linear_solver = backend;
+    mintime::NativeSolver<Plant> solver(options);
+    mintime::Solution<Plant> first;
+    const bench::Samples s = cold_solves(solver, p, repeats, first);
+    examples::JsonObject b;
+    b.string("status", mintime::to_string(first.status)).number("T", first.T).integer("iterations", first.iterations);
+    b.object("cold_ms", s.json());
+    o.object(mintime::to_string(backend), b);
+    std::fprintf(stderr, "  %s %.2f ms (%d it)", mintime::to_string(backend), s.median(), first.iterations);
+  }
+  std::fprintf(stderr, "\n");
+  return o;
+}
+
+mintime::Problem<Rocket> euler_uniform(int nodes) {
+  auto p = mintime::plants::rocket_problem(nodes - 1, Grid::Uniform);
+  p.integrator = mintime::Integrator::Euler;
+  p.substeps = 1;
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int repeats = 20, max_nodes = 5000;
+  std::string out;
+  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--max-nodes", &max_nodes}}, out)) return 2;
+  repeats = std::max(1, repeats);
+  mintime::tune_allocator_for_solver();  // Ipopt's best setting; the native solver does not allocate
+
+  std::fprintf(stderr, "Table I (Ipopt / native)\n");
+  examples::JsonObject table;
+  table.object("rocket_dynamic_4_nodes", compare("rocket, dynamic, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3), repeats));
+  table.object("rocket_uniform_4_nodes",
+               compare("rocket, uniform, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3, Grid::Uniform), repeats));
+  table.object("rocket_uniform_76_nodes", compare("rocket, uniform, 76 nodes, Euler", euler_uniform(76), repeats));
+  auto vdp20 = mintime::plants::van_der_pol_problem(19, Grid::Uniform);
+  vdp20.integrator = mintime::Integrator::Euler;
+  vdp20.substeps = 1;
+  table.object("van_der_pol_uniform_20_nodes", compare("Van der Pol, uniform, 20 nodes, Euler", vdp20, repeats));
+  auto vdp5 = mintime::plants::van_der_pol_problem(4);
+  vdp5.interior_checks = 9;
+  table.object("van_der_pol_dynamic_5_nodes", compare("Van der Pol, dynamic, 5 nodes, RK4 x50, 9 checks", vdp5, repeats));
+  table.object("servo_dynamic_4_nodes", compare("servo, dynamic, 4 nodes, RK5 x50", mintime::plants::servo_problem(0, 1, 3), repeats));
+
+  std::fprintf(stderr, "KKT backends: one assemble + factorise + solve (median us)\n");
+  examples::JsonObject kkt;
+  for (int nodes : {4, 100, 1000, 5000}) {
+    if (nodes > max_nodes) continue;
+    const int reps = nodes <= 1000 ? repeats : std::max(3, repeats / 4);
+    kkt.object("dynamic_" + std::to_string(nodes), kkt_systems(mintime::plants::rocket_problem(nodes - 1), reps));
+    kkt.object("uniform_" + std::to_string(nodes), kkt_systems(euler_uniform(nodes), reps));
+  }
+  std::fprintf(stderr, "KKT backends: whole native solves (median)\n");
+  examples::JsonObject per_backend;
+  per_backend.object("rocket_dynamic_4_nodes", solves_per_backend("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats));
+  per_backend.object("rocket_uniform_1000_nodes",
+                     solves_per_backend("rocket, uniform, 1000 nodes, Euler", euler_uniform(1000), std::max(3, repeats / 4)));
+
+  std::fprintf(stderr, "scaling: rocket, uniform grid, Euler (native / Ipopt)\n");
+  examples::JsonObject scaling;
+  double native_base = 0.0, ipopt_base = 0.0;
+  for (int nodes : {100, 1000, 5000}) {
+    if (nodes > max_nodes) continue;
+    const auto p = euler_uniform(nodes);
+    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : 3;
+    mintime::NativeSolver<Rocket> native;
+    mintime::IpoptSolver<Rocket> ipopt;
+    mintime::Solution<Rocket> a, b;
+    const bench::Samples ns = cold_solves(native, p, reps, a);
+    const bench::Samples is = cold_solves(ipopt, p, nodes <= 1000 ? reps : 1, b);
+    if (nodes == 100) {
+      native_base = ns.median();
+      ipopt_base = is.median();
+    }
+    examples::JsonObject o;
+    o.number("native_ms", ns.median()).number("ipopt_ms", is.median()).number("speedup", is.median() / ns.median());
+    o.integer("native_iterations", a.iterations).integer("ipopt_iterations", b.iterations);
+    o.number("native_T", a.T).number("ipopt_T", b.T);
+    o.number("native_us_per_node", 1e3 * ns.median() / nodes).number("ipopt_us_per_node", 1e3 * is.median() / nodes);
+    o.number("native_ratio_to_100_nodes", ns.median() / native_base).number("ipopt_ratio_to_100_nodes", is.median() / ipopt_base);
+    scaling.object("nodes_" + std::to_string(nodes), o);
+    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%3d it, x%.1f vs 100 nodes) | ipopt %9.2f ms (%3d it, x%.1f) | ipopt/native x%.1f\n",
+                 nodes, ns.median(), a.iterations, ns.median() / native_base, is.median(), b.iterations,
+                 is.median() / ipopt_base, is.median() / ns.median());
+  }
+
+  examples::JsonObject root;
+  root.string("benchmark", "native_solver").integer("repeats", repeats).string("default_backend", "eigen_ldlt");
+  root.object("table_i", table).object("kkt_systems", kkt).object("solves_per_backend", per_backend).object("scaling_uniform", scaling);
+  bench::emit(root, out);
+  return 0;
+}
