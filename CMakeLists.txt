@@ -30,6 +30,7 @@ option(MINTIME_BUILD_TESTS "Build the mintime tests" ${MINTIME_IS_TOP_LEVEL})
 option(MINTIME_BUILD_EXAMPLES "Build the mintime examples" ON)
 option(MINTIME_BUILD_BENCHMARKS "Build the mintime benchmarks" ON)
 option(MINTIME_WERROR "Treat compiler warnings as errors in mintime's own targets" OFF)
+option(MINTIME_GPL_SUITESPARSE "Link CHOLMOD and UMFPACK (GPL code in SuiteSparse 5.x) for the native solver's KKT backends" ON)
 
 set(MINTIME_INSTALL_CMAKEDIR "lib/cmake/mintime" CACHE STRING
     "Install directory (relative to the prefix) for the mintime CMake package files")
@@ -40,7 +41,12 @@ set(MINTIME_INSTALL_CMAKEDIR "lib/cmake/mintime" CACHE STRING
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ipopt REQUIRED)  # cmake/FindIpopt.cmake -> mintime::ipopt
 # The native solver's KKT backends (cmake/FindSuiteSparse.cmake -> SuiteSparse::<module>).
-find_package(SuiteSparse REQUIRED COMPONENTS CHOLMOD KLU UMFPACK)
+if(MINTIME_GPL_SUITESPARSE)
+  set(MINTIME_SUITESPARSE_COMPONENTS CHOLMOD KLU UMFPACK)
+else()
+  set(MINTIME_SUITESPARSE_COMPONENTS KLU)
+endif()
+find_package(SuiteSparse REQUIRED COMPONENTS ${MINTIME_SUITESPARSE_COMPONENTS})
 set(THREADS_PREFER_PTHREAD_FLAG ON)
 find_package(Threads REQUIRED)
 
@@ -53,8 +59,12 @@ target_include_directories(mintime INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(mintime INTERFACE cxx_std_17)
-target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt
-  SuiteSparse::CHOLMOD SuiteSparse::KLU SuiteSparse::UMFPACK Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt SuiteSparse::KLU Threads::Threads ${CMAKE_DL_LIBS})
+if(MINTIME_GPL_SUITESPARSE)
+  target_link_libraries(mintime INTERFACE SuiteSparse::CHOLMOD SuiteSparse::UMFPACK)
+else()
+  target_compile_definitions(mintime INTERFACE MINTIME_WITHOUT_GPL_SUITESPARSE)
+endif()
 
 # Warning flags for the project's own targets (tests, examples, benchmarks).
 # Not linked into `mintime` itself and never installed/exported.

@@ -9,7 +9,7 @@
 //    (rocket, dynamic and uniform grids, 4 to 5000 nodes), and whole native solves, per
 //    backend. This is how the default backend was chosen.
 // 3. Scaling: rocket on the uniform grid with forward Euler (the paper's reference setting),
-//    100 -> 1000 -> 5000 nodes (up to --max-nodes), native and Ipopt.
+//    100 -> 1000 -> 2000 -> 5000 nodes (up to --max-nodes), native and Ipopt, with statuses.
 #include <chrono>
 #include <cstdio>
 #include <mintime/mintime.hpp>
@@ -25,7 +25,11 @@ using mintime::Grid;
 using mintime::KktBackend;
 using mintime::plants::Rocket;
 
+#ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
+const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Klu};
+#else
 const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+#endif
 
 template <class Solver, class Plant>
 bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int repeats, mintime::Solution<Plant>& first) {
@@ -187,10 +191,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "scaling: rocket, uniform grid, Euler (native / Ipopt)\n");
   examples::JsonObject scaling;
   double native_base = 0.0, ipopt_base = 0.0;
-  for (int nodes : {100, 1000, 5000}) {
+  for (int nodes : {100, 1000, 2000, 5000}) {
     if (nodes > max_nodes) continue;
     const auto p = euler_uniform(nodes);
-    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : 3;
+    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : 3;  // medians of few at the top
     mintime::NativeSolver<Rocket> native;
     mintime::IpoptSolver<Rocket> ipopt;
     mintime::Solution<Rocket> a, b;
@@ -202,14 +206,15 @@ int main(int argc, char** argv) {
     }
     examples::JsonObject o;
     o.number("native_ms", ns.median()).number("ipopt_ms", is.median()).number("speedup", is.median() / ns.median());
+    o.string("native_status", mintime::to_string(a.status)).string("ipopt_status", mintime::to_string(b.status));
     o.integer("native_iterations", a.iterations).integer("ipopt_iterations", b.iterations);
     o.number("native_T", a.T).number("ipopt_T", b.T);
     o.number("native_us_per_node", 1e3 * ns.median() / nodes).number("ipopt_us_per_node", 1e3 * is.median() / nodes);
     o.number("native_ratio_to_100_nodes", ns.median() / native_base).number("ipopt_ratio_to_100_nodes", is.median() / ipopt_base);
     scaling.object("nodes_" + std::to_string(nodes), o);
-    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%3d it, x%.1f vs 100 nodes) | ipopt %9.2f ms (%3d it, x%.1f) | ipopt/native x%.1f\n",
-                 nodes, ns.median(), a.iterations, ns.median() / native_base, is.median(), b.iterations,
-                 is.median() / ipopt_base, is.median() / ns.median());
+    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, x%.1f vs 100 nodes) | ipopt %9.2f ms (%s, %3d it, x%.1f) | ipopt/native x%.1f\n",
+                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / native_base, is.median(),
+                 mintime::to_string(b.status), b.iterations, is.median() / ipopt_base, is.median() / ns.median());
   }
 
   examples::JsonObject root;

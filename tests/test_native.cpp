@@ -18,7 +18,11 @@ using mintime::plants::VanDerPol;
 
 namespace {
 
+#ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
+const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Klu};
+#else
 const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+#endif
 
 /// The KKT matrix built independently as a dense matrix in the unpermuted order.
 Eigen::MatrixXd dense_kkt(int n, int m, const mintime::SparsityPattern& hp, const std::vector<double>& h,

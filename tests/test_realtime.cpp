@@ -162,7 +162,11 @@ TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]")
 }
 
 TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSparse", "[realtime][native]") {
+#ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
+  for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Klu}) {
+#else
   for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Cholmod, mintime::KktBackend::Klu}) {
+#endif
     INFO("backend " << mintime::to_string(backend));
     mintime::NativeOptions o;
     o.linear_solver = backend;

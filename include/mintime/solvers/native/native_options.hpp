@@ -43,7 +43,7 @@ struct NativeOptions {
   double warm_start_mu_init = 1e-6;     ///< primal-dual warm start (the controller's steps)
   double warm_start_bound_push = 1e-6;
 
-  int print_level = 0;  ///< 1: one line per iteration on stderr
+  int print_level = 0;  ///< on stderr: 1 one line per iteration, 2 also step sizes, 3 also the error components
 
   /// The independent re-simulation after every converged solve (as for Ipopt).
   VerificationOptions verification{};

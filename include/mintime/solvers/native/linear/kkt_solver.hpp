@@ -12,17 +12,23 @@
 //   Klu        KLU LU with partial pivoting, no inertia (curvature test)   (robust fallback)
 //   Umfpack    UMFPACK LU, no inertia, allocates per factorisation         (comparison)
 // The dispatch is a switch on the backend, not a virtual call.
+//
+// Defining MINTIME_WITHOUT_GPL_SUITESPARSE (CMake: -DMINTIME_GPL_SUITESPARSE=OFF) leaves out
+// the backends whose libraries carry GPL code in SuiteSparse 5.x (CHOLMOD as Debian builds
+// it, UMFPACK); build() then returns false for them.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <memory>
 
-#include "cholmod_ldlt.hpp"
 #include "eigen_ldlt.hpp"
 #include "kkt_matrix.hpp"
 #include "klu_lu.hpp"
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+#include "cholmod_ldlt.hpp"
 #include "umfpack_lu.hpp"
+#endif
 
 namespace mintime {
 
@@ -56,16 +62,20 @@ class KktSolver {
     correction_.setZero(matrix_.size());
     full_storage_ = full;
     eigen_.reset();
-    cholmod_.reset();
     klu_.reset();
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+    cholmod_.reset();
     umfpack_.reset();
+#endif
     switch (backend_) {
       case KktBackend::EigenLdlt: eigen_ = std::make_unique<EigenLdlt>(); return eigen_->analyze(matrix_.matrix());
-      case KktBackend::Cholmod: cholmod_ = std::make_unique<CholmodLdlt>(); return cholmod_->analyze(matrix_.matrix());
       case KktBackend::Klu: klu_ = std::make_unique<KluLu>(); return klu_->analyze(matrix_.matrix());
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+      case KktBackend::Cholmod: cholmod_ = std::make_unique<CholmodLdlt>(); return cholmod_->analyze(matrix_.matrix());
       case KktBackend::Umfpack: umfpack_ = std::make_unique<UmfpackLu>(); return umfpack_->analyze(matrix_.matrix());
+#endif
+      default: return false;
     }
-    return false;
   }
 
   KktMatrix& matrix() { return matrix_; }
@@ -79,11 +89,13 @@ class KktSolver {
       matrix_norm_ = std::max(matrix_norm_, std::abs(matrix_.matrix().valuePtr()[k]));
     switch (backend_) {
       case KktBackend::EigenLdlt: return eigen_->factorize(matrix_.matrix(), negative);
-      case KktBackend::Cholmod: return cholmod_->factorize(matrix_.matrix(), negative);
       case KktBackend::Klu: return klu_->factorize(matrix_.matrix(), negative);
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+      case KktBackend::Cholmod: return cholmod_->factorize(matrix_.matrix(), negative);
       case KktBackend::Umfpack: return umfpack_->factorize(matrix_.matrix(), negative);
+#endif
+      default: return false;
     }
-    return false;
   }
 
   /// Solves K·step = rhs after factorize(); both vectors in the unpermuted order
@@ -109,9 +121,12 @@ class KktSolver {
   void backend_solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
     switch (backend_) {
       case KktBackend::EigenLdlt: eigen_->solve(matrix_.matrix(), b, x); break;
-      case KktBackend::Cholmod: cholmod_->solve(matrix_.matrix(), b, x); break;
       case KktBackend::Klu: klu_->solve(matrix_.matrix(), b, x); break;
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+      case KktBackend::Cholmod: cholmod_->solve(matrix_.matrix(), b, x); break;
       case KktBackend::Umfpack: umfpack_->solve(matrix_.matrix(), b, x); break;
+#endif
+      default: break;
     }
   }
 
@@ -137,9 +152,11 @@ class KktSolver {
   KktMatrix matrix_;
   Eigen::VectorXd rhs_, solution_;
   std::unique_ptr<EigenLdlt> eigen_;
-  std::unique_ptr<CholmodLdlt> cholmod_;
   std::unique_ptr<KluLu> klu_;
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+  std::unique_ptr<CholmodLdlt> cholmod_;
   std::unique_ptr<UmfpackLu> umfpack_;
+#endif
 };
 
 }  // namespace mintime
