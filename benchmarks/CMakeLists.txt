@@ -14,3 +14,6 @@ mintime_add_benchmark(closed_loop)
 mintime_add_benchmark(multi_stage)
 mintime_add_benchmark(stress)
 mintime_add_benchmark(native_solver)
+# The stress suite again on the native solver.
+add_test(NAME bench_stress_native COMMAND stress --native --out ${CMAKE_CURRENT_BINARY_DIR}/stress_native.json)
+set_tests_properties(bench_stress_native PROPERTIES LABELS benchmark TIMEOUT 1800)

@@ -1,6 +1,9 @@
 // benchmarks/stress — every answer verified or refused, on random problems.
 //
-//   build/benchmarks/stress [--cases N] [--closed-loop-runs N] [--seed S] [--out FILE.json]
+//   build/benchmarks/stress [--cases N] [--closed-loop-runs N] [--seed S] [--native] [--out FILE.json]
+//
+// --native runs everything on the native interior-point solver (controller: 0.8 ms step and
+// cold budgets) instead of Ipopt.
 //
 // For the rocket, Van der Pol, the servo and a held-out double integrator with a velocity
 // bound: N random start/target pairs from a seeded generator (inside the bounds, near them,
@@ -64,13 +67,16 @@ double draw(std::mt19937& rng, double lo, double hi) {
   return uniform(rng, lo, hi);
 }
 
+/// The solver under test (--native: the native interior point; default Ipopt).
+mintime::SolverOptions solver_options;
+
 template <class Plant, class Make>
 std::pair<Tally, Tally> open_loop(Make make, int cases, int multi_stage_cases, std::mt19937& rng) {
   Tally single, multi;
-  mintime::IpoptSolver<Plant> solver;
+  mintime::Solver<Plant> solver(solver_options);
   mintime::MultiStageOptions staged_options;
   staged_options.max_wall_seconds = 10.0;  // the cap a real application would set
-  mintime::MultiStageSolver<Plant> staged({}, staged_options);
+  mintime::MultiStageSolver<Plant> staged(solver_options, staged_options);
   for (int i = 0; i < cases; ++i) {
     mintime::Problem<Plant> p = make(rng);
     if (i % 10 == 9) p.interval_max = 0.05;  // unreachable within 3 intervals of 0.05 s
@@ -96,6 +102,9 @@ examples::JsonObject closed_loop(const char* name, Make make, int runs, std::mt1
   for (int r = 0; r < runs; ++r) {
     try {
       auto setup = make(rng);  // {problem, options, truth, sim, x0, commands, tolerance}
+      setup.options.solver = solver_options.backend;
+      if (solver_options.backend == mintime::SolverBackend::Native)  // the native real-time budgets
+        setup.options.step_budget_seconds = setup.options.cold_budget_seconds = 0.8e-3;
       mintime::Controller<Plant> controller(setup.problem, setup.options);
       const auto log = mintime::simulate_closed_loop(setup.truth, controller, setup.x0, setup.commands, setup.sim);
       for (std::size_t i = 1; i < log.size(); ++i) {
@@ -146,11 +155,14 @@ void print(const char* name, const Tally& t) {
 
 int main(int argc, char** argv) {
   int cases = 300, cl_runs = 50, ms_cases = 20, seed_option = 2026;
+  bool native = false;
   std::string out;
   if (!bench::parse(argc, argv,
-                    {{"--cases", &cases}, {"--multi-stage-cases", &ms_cases}, {"--closed-loop-runs", &cl_runs}, {"--seed", &seed_option}},
+                    {{"--cases", &cases}, {"--multi-stage-cases", &ms_cases}, {"--closed-loop-runs", &cl_runs}, {"--seed", &seed_option},
+                     {"--native", nullptr, nullptr, &native}},
                     out))
     return 2;
+  if (native) solver_options.backend = mintime::SolverBackend::Native;
   cases = std::max(1, cases);
   const unsigned seed = static_cast<unsigned>(seed_option);
   mintime::tune_allocator_for_solver();
@@ -186,7 +198,7 @@ int main(int argc, char** argv) {
   double_integrator_problem(1.0, 1.0);  // the held-out plant is checked against its closed form below
 
   examples::JsonObject root, open;
-  root.string("benchmark", "stress").integer("seed", static_cast<long long>(seed));
+  root.string("benchmark", "stress").integer("seed", static_cast<long long>(seed)).string("solver", mintime::to_string(solver_options.backend));
   auto [r1, r2] = open_loop<Rocket>(rocket, cases, ms_cases, rng);
   auto [v1, v2] = open_loop<VanDerPol>(vdp, cases, ms_cases, rng);
   auto [s1, s2] = open_loop<Servo>(servo, cases, ms_cases, rng);
@@ -199,7 +211,7 @@ int main(int argc, char** argv) {
 
   // Held out: the double integrator with a velocity bound has a closed-form optimum.
   Tally di;
-  mintime::IpoptSolver<DoubleIntegrator> di_solver;
+  mintime::Solver<DoubleIntegrator> di_solver(solver_options);
   for (int i = 0; i < cases; ++i) {
     const double d = uniform(rng, -6, 6), vmax = uniform(rng, 0.5, 2.0);
     if (std::abs(d) < 0.05) continue;

@@ -23,12 +23,17 @@
 //   - Step: fraction-to-the-boundary rule (τ = max(0.99, 1 - mu)) for primal and dual
 //     variables, then a backtracking filter line search on (θ = |c|₁, barrier objective φ)
 //     with Ipopt's switching condition and Armijo rule.
-//   - Restoration: when the line search fails, minimum-norm Gauss–Newton steps on the
-//     constraints (the same KKT matrix with W = 0 and no objective) reduce θ until the
-//     filter accepts the point. If θ cannot be reduced the problem is reported locally
-//     infeasible.
+//   - When the line search fails: first re-centring (mu raised, z = mu / slack, least-squares
+//     λ; up to 4 times per solve), which rescues warm starts stuck at bounds whose active set
+//     changed; then restoration, minimum-norm Gauss–Newton steps on the constraints (the same
+//     KKT matrix with W = 0 and no objective) until the filter accepts the point. If θ cannot
+//     be reduced the problem is reported locally infeasible.
 //   - Starting multipliers: least squares (one extra factorisation) for a cold start, or the
-//     warm start's.
+//     warm start's (slack multipliers rebuilt consistently with λ). A primal-dual warm start
+//     lowers mu one step per iteration.
+//   - The Lagrangian Hessian is evaluated only when a Newton step is taken: the convergence
+//     test needs first derivatives only (ShootingNlp::set_defer_hessians).
+//   - Every KKT solve is iteratively refined (KktSolver::solve).
 // Everything is allocated in setup(); solve() allocates nothing (the KKT backend permitting,
 // see linear/kkt_solver.hpp).
 
