@@ -1,9 +1,14 @@
 #pragma once
 // mintime/solvers/solve_common.hpp — what every solver adapter does around its algorithm.
 //
-//   switch (mintime::warm_start_kind(warm, problem, nlp, options.warm_start_multipliers)) { ... }
-//   ...run the algorithm...
-//   mintime::finish_solution(nlp, x_final, problem, options.verification, sol);
+//   class MySolver : public mintime::SolveByValue<MySolver, Plant> {   // solve() by value
+//     void solve_into(const Problem<Plant>& p, const Solution<Plant>* warm, Solution<Plant>& sol) {
+//       if (!mintime::begin_solve(p, sol)) return;                     // InvalidProblem
+//       switch (mintime::warm_start_kind(warm, p, nlp, use_multipliers)) { ... }
+//       ...run the algorithm until mintime::deadline_after(t0, max_wall_seconds)...
+//       mintime::finish_solution(nlp, x_final, p, verification, sol);
+//     }
+//   };
 //
 // The same rules for every solver, so a plan from one warm-starts the other and both report
 // alike: a warm start is used primal-dual when its layout matches the NLP (same grid,
@@ -11,11 +16,51 @@
 // intervals matches, and ignored otherwise. A converged solution is re-simulated
 // independently; failing that check turns success into Status::SolvedInaccurate.
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
 #include "../grids/shooting_nlp.hpp"
 #include "../simulation/verification.hpp"
 #include "../solution.hpp"
 
 namespace mintime {
+
+/// solve(problem) and solve(problem, warm_start) by value, for a solver with solve_into().
+template <class Derived, class Plant>
+struct SolveByValue {
+  Solution<Plant> solve(const Problem<Plant>& problem) {
+    Solution<Plant> sol;
+    static_cast<Derived&>(*this).solve_into(problem, nullptr, sol);
+    return sol;
+  }
+  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
+    Solution<Plant> sol;
+    static_cast<Derived&>(*this).solve_into(problem, &warm_start, sol);
+    return sol;
+  }
+};
+
+/// The start of every solve_into(): empties `sol` (keeping its buffers), sets its grid and
+/// validates the problem. False, with `sol` reporting Status::InvalidProblem, if invalid.
+template <class Plant>
+bool begin_solve(const Problem<Plant>& problem, Solution<Plant>& sol) {
+  clear_keeping_capacity(sol);
+  sol.grid = problem.grid;
+  if (std::string error = validate(problem); !error.empty()) {
+    sol.status = Status::InvalidProblem;
+    sol.message = "invalid problem: " + error;
+    return false;
+  }
+  return true;
+}
+
+/// The steady-clock time `seconds` after `start`; never for an infinite budget.
+inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds) {
+  if (!std::isfinite(seconds)) return std::chrono::steady_clock::time_point::max();
+  return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::max(0.0, seconds)));
+}
 
 enum class WarmStart { None, Primal, PrimalDual };
 

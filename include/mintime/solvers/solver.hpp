@@ -37,7 +37,7 @@ struct SolverOptions {
 };
 
 template <class Plant>
-class Solver {
+class Solver : public SolveByValue<Solver<Plant>, Plant> {
  public:
   explicit Solver(SolverOptions options = {})
       : backend_(options.backend), ipopt_(options.ipopt), native_(options.native) {}
@@ -74,16 +74,7 @@ class Solver {
     return backend_ == SolverBackend::Native ? native_.options().max_iterations : ipopt_.options().max_iterations;
   }
 
-  Solution<Plant> solve(const Problem<Plant>& problem) {
-    Solution<Plant> sol;
-    solve_into(problem, nullptr, sol);
-    return sol;
-  }
-  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
-    Solution<Plant> sol;
-    solve_into(problem, &warm_start, sol);
-    return sol;
-  }
+  // solve(problem) and solve(problem, warm_start): see SolveByValue.
   /// See IpoptSolver::solve_into: reuses `sol`'s buffers; `warm` may be null, not `&sol`.
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     if (backend_ == SolverBackend::Native) native_.solve_into(problem, warm, sol);

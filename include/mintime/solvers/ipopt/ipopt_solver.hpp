@@ -78,7 +78,7 @@ inline const char* describe_ipopt(Ipopt::ApplicationReturnStatus code) {
 }
 
 template <class Plant>
-class IpoptSolver {
+class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
  public:
   explicit IpoptSolver(IpoptOptions options = {}) : options_(std::move(options)) {}
 
@@ -86,16 +86,7 @@ class IpoptSolver {
   /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode changes.
   void set_options(const IpoptOptions& options) { options_ = options; }
 
-  Solution<Plant> solve(const Problem<Plant>& problem) {
-    Solution<Plant> sol;
-    solve_into(problem, nullptr, sol);
-    return sol;
-  }
-  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
-    Solution<Plant> sol;
-    solve_into(problem, &warm_start, sol);
-    return sol;
-  }
+  // solve(problem) and solve(problem, warm_start): see SolveByValue.
 
   /// The same solve, writing into `sol` and reusing its buffers: once `sol` has held a
   /// solution of this size, a successful solve of the same structure allocates nothing in
@@ -103,17 +94,10 @@ class IpoptSolver {
   /// be `&sol`.
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     const auto t0 = std::chrono::steady_clock::now();
-    clear_keeping_capacity(sol);
-    sol.grid = problem.grid;
     auto finish = [&]() {
       sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
-    if (std::string error = validate(problem); !error.empty()) {
-      sol.status = Status::InvalidProblem;
-      sol.message = "invalid problem: " + error;
-      finish();
-      return;
-    }
+    if (!begin_solve(problem, sol)) return finish();
     try {
       // Reuse the NLP, its patterns and Ipopt's algorithm objects while the structure stays
       // the same (the closed-loop case): only values change, and Ipopt re-optimises.
@@ -153,16 +137,10 @@ class IpoptSolver {
         const double start_objective = nlp.objective();
         if (std::isfinite(start_objective) && start_objective > 0.0) objective_scale = 1.0 / start_objective;
       }
-      if (!configure(primal_dual, primal_only, objective_scale, sol)) {
-        finish();
-        return;
-      }
+      if (!configure(primal_dual, primal_only, objective_scale, sol)) return finish();
       const ForeignCodeScope ipopt;  // until the end of the solve; the callbacks are marked as ours
 
-      tnlp_->begin(std::isfinite(options_.max_wall_seconds)
-                       ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(std::max(0.0, options_.max_wall_seconds)))
-                       : std::chrono::steady_clock::time_point::max());
+      tnlp_->begin(deadline_after(t0, options_.max_wall_seconds));
       const Ipopt::SmartPtr<Ipopt::TNLP> as_tnlp(GetRawPtr(tnlp_));
       const Ipopt::ApplicationReturnStatus code =
           (reuse && optimized_once_) ? app_->ReOptimizeTNLP(as_tnlp) : app_->OptimizeTNLP(as_tnlp);

@@ -52,7 +52,7 @@ inline const char* describe_native(IpmOutcome outcome) {
 }
 
 template <class Plant>
-class NativeSolver {
+class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
  public:
   explicit NativeSolver(NativeOptions options = {}) : options_(options) {}
 
@@ -61,31 +61,16 @@ class NativeSolver {
   /// the KKT backend changes.
   void set_options(const NativeOptions& options) { options_ = options; }
 
-  Solution<Plant> solve(const Problem<Plant>& problem) {
-    Solution<Plant> sol;
-    solve_into(problem, nullptr, sol);
-    return sol;
-  }
-  Solution<Plant> solve(const Problem<Plant>& problem, const Solution<Plant>& warm_start) {
-    Solution<Plant> sol;
-    solve_into(problem, &warm_start, sol);
-    return sol;
-  }
+  // solve(problem) and solve(problem, warm_start): see SolveByValue.
 
   /// The same solve into `sol`, reusing its buffers (see IpoptSolver::solve_into). `warm`
   /// may be null and must not be `&sol`.
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     const auto t0 = std::chrono::steady_clock::now();
-    clear_keeping_capacity(sol);
-    sol.grid = problem.grid;
     auto finish = [&]() {
       sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
-    if (std::string error = validate(problem); !error.empty()) {
-      sol.status = Status::InvalidProblem;
-      sol.message = "invalid problem: " + error;
-      return finish();
-    }
+    if (!begin_solve(problem, sol)) return finish();
     if (options_.derivatives == Derivatives::LimitedMemory) {
       sol.status = Status::InvalidProblem;
       sol.message = "the native solver needs second derivatives: use Derivatives::Exact or FiniteDifference";
@@ -133,11 +118,7 @@ class NativeSolver {
         const double f0 = nlp.objective();
         if (std::isfinite(f0) && f0 > 0.0) objective_scale = 1.0 / f0;
       }
-      const auto deadline = std::isfinite(options_.max_wall_seconds)
-                                ? t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                           std::chrono::duration<double>(std::max(0.0, options_.max_wall_seconds)))
-                                : std::chrono::steady_clock::time_point::max();
-      const IpmOutcome outcome = ipm_.solve(nlp, start, options_, objective_scale, deadline);
+      const IpmOutcome outcome = ipm_.solve(nlp, start, options_, objective_scale, deadline_after(t0, options_.max_wall_seconds));
       sol.status = status_from_native(outcome);
       sol.message = describe_native(outcome);
       sol.iterations = ipm_.iterations();
