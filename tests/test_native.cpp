@@ -8,6 +8,8 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 
+#include "broken_plant.hpp"
+
 using mintime::Grid;
 using mintime::Integrator;
 using mintime::KktBackend;
@@ -175,17 +177,6 @@ TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross
   CHECK(from_ipopt.T == Approx(cold.T).epsilon(1e-7));
 }
 
-namespace {
-struct NanPlant {
-  static constexpr int nx = 1;
-  static constexpr int nu = 1;
-  template <class T>
-  void operator()(const Eigen::Matrix<T, 1, 1>& x, const Eigen::Matrix<T, 1, 1>& u, Eigen::Matrix<T, 1, 1>& dx) const {
-    dx(0) = x(0) * std::numeric_limits<double>::quiet_NaN() + u(0);
-  }
-};
-}  // namespace
-
 TEST_CASE("native failures end with the documented statuses", "[native][status]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   mintime::NativeOptions o;
@@ -232,13 +223,7 @@ TEST_CASE("native failures end with the documented statuses", "[native][status]"
     CHECK((mintime::is_success(sol.status) || sol.status == Status::Infeasible));
   }
   SECTION("a plant that returns NaN stops cleanly") {
-    mintime::Problem<NanPlant> q;
-    q.start << 0;
-    q.target << 1;
-    q.control_lower << -1;
-    q.control_upper << 1;
-    q.intervals = 2;
-    const auto sol = mintime::NativeSolver<NanPlant>(o).solve(q);
+    const auto sol = mintime::NativeSolver<BrokenPlant>(o).solve(broken_plant_problem());
     CHECK(sol.status == Status::EvaluationError);
   }
   SECTION("limited-memory Hessians are refused") {

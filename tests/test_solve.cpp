@@ -7,6 +7,8 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 
+#include "broken_plant.hpp"
+
 using mintime::Derivatives;
 using mintime::Grid;
 using mintime::Integrator;
@@ -170,17 +172,6 @@ TEST_CASE("bad input is refused with a status and a message, never solved", "[so
   { auto q = p; q.interval_max = 0.0; refused(q); }
 }
 
-namespace {
-struct BrokenPlant {  // returns NaN everywhere, like a model evaluated outside its domain
-  static constexpr int nx = 1;
-  static constexpr int nu = 1;
-  template <class T>
-  void operator()(const Eigen::Matrix<T, 1, 1>& x, const Eigen::Matrix<T, 1, 1>& u, Eigen::Matrix<T, 1, 1>& dx) const {
-    dx(0) = x(0) * std::numeric_limits<double>::quiet_NaN() + u(0);
-  }
-};
-}  // namespace
-
 TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   SECTION("iteration limit") {
@@ -201,13 +192,7 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
     CHECK(sol.iterations <= 1);
   }
   SECTION("a plant that returns NaN stops cleanly") {
-    mintime::Problem<BrokenPlant> q;
-    q.start << 0;
-    q.target << 1;
-    q.control_lower << -1;
-    q.control_upper << 1;
-    q.intervals = 2;
-    const auto sol = solve(q);
+    const auto sol = solve(broken_plant_problem());
     INFO(sol.message);
     CHECK(sol.status == Status::EvaluationError);
   }
