@@ -120,7 +120,8 @@ class InteriorPoint {
     // Starting point strictly inside the bounds.
     for (int i = 0; i < n_; ++i)
       x_[idx(i)] = fixed_[idx(i)] ? xl_[idx(i)] : push_inside(start.x[i], xl_[idx(i)], xu_[idx(i)], start.bound_push);
-    if (!evaluate(nlp, x_.data(), /*derivatives=*/false)) return IpmOutcome::EvaluationError;
+    // One evaluation with first derivatives serves the slacks, the multipliers and the first test.
+    if (!evaluate(nlp, x_.data(), /*derivatives=*/true)) return IpmOutcome::EvaluationError;
     for (int r = 0; r < m_; ++r)
       s_[idx(r)] = inequality_[idx(r)] ? push_inside(g_[idx(r)], gl_[idx(r)], gu_[idx(r)], start.bound_push) : 0.0;
     mu_ = start.mu;
@@ -132,7 +133,6 @@ class InteriorPoint {
       zl_[idx(i)] = has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
       zu_[idx(i)] = has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
     }
-    if (!evaluate(nlp, x_.data(), /*derivatives=*/true)) return IpmOutcome::EvaluationError;
     if (start.lambda) {
       for (int r = 0; r < m_; ++r) lambda_[idx(r)] = start.lambda[r] * scale_;
     } else if (!least_squares_multipliers()) {
