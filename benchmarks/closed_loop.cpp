@@ -29,12 +29,15 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
                                const std::vector<bool>& reached) {
   bench::Samples step_ms, iterations, first_ms;
   std::map<std::string, long long> counts;
+  mintime::ControlStep<Plant> slowest;
+  slowest.step_ms = -1.0;
   for (const auto& log : runs)
     for (std::size_t i = 0; i < log.size(); ++i) {
       if (i == 0) {
         first_ms.add(log[i].step.step_ms);
         continue;
       }
+      if (log[i].step.step_ms > slowest.step_ms) slowest = log[i].step;
       step_ms.add(log[i].step.step_ms);
       iterations.add(log[i].step.iterations);
       ++counts[mintime::to_string(log[i].step.status)];
@@ -47,9 +50,14 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
   o.integer("runs", static_cast<long long>(runs.size())).integer("runs_reaching_all_targets", ok);
   o.object("step_ms", step_ms.json()).object("iterations_per_step", iterations.json());
   o.object("first_step_ms", first_ms.json()).object("status_counts", status);
-  std::fprintf(stderr, "%-28s step ms: median %.2f, p99 %.2f, max %.2f | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
-               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), iterations.median(), iterations.max(),
-               first_ms.median(), ok, runs.size());
+  // What the slowest step did: tells a solve that overran its budget from a machine hiccup.
+  examples::JsonObject slow;
+  slow.number("ms", slowest.step_ms).string("status", mintime::to_string(slowest.status));
+  slow.string("solver_status", mintime::to_string(slowest.solver_status)).integer("iterations", slowest.iterations);
+  o.object("slowest_step", slow);
+  std::fprintf(stderr, "%-28s step ms: median %.3f, p99 %.2f, max %.2f (%s, %d it) | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
+               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
+               slowest.iterations, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
   return o;
 }
 
@@ -69,9 +77,6 @@ examples::JsonObject servo_case(const char* name, SolverBackend solver, double r
     options.state_scale << 1.0, 5.0;
     options.sample_time = period;
     options.step_budget_seconds = budget;
-    // The native solver's cold restarts (after repeated failures) get the step budget too:
-    // they continue over the next steps from the interrupted iterate instead of blocking one.
-    if (solver == SolverBackend::Native) options.cold_budget_seconds = budget;
     mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
     Servo truth;
     truth.J *= 1.15;
@@ -107,7 +112,6 @@ examples::JsonObject rocket_case(const char* name, SolverBackend solver, double 
     options.state_scale << 10.0, 1.7, 1.0;
     options.sample_time = 0.1;
     options.step_budget_seconds = budget;
-    if (solver == SolverBackend::Native) options.cold_budget_seconds = budget;
     mintime::Controller<Rocket> controller(problem, options);
     mintime::ClosedLoopOptions<Rocket> sim;
     sim.sample_time = 0.1;

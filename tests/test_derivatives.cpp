@@ -245,3 +245,49 @@ TEST_CASE("Jet2 elementary functions match their closed-form derivatives", "[der
   CHECK(f.h(0, 1) == Approx(mixed).epsilon(1e-5));
   CHECK(f.h(1, 0) == f.h(0, 1));
 }
+
+TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start columns zero", "[derivatives]") {
+  // Independent truth: Eigen's nested AutoDiff over all of z.
+  using Plant = mintime::plants::Rocket;
+  using Eval = mintime::IntervalEvaluation<Plant>;
+  constexpr int nx = Plant::nx, nz = Eval::nz;
+  Eval tail(1), full(1), first(1);
+  Eval::Z z;
+  z << 0.4, 0.9, 0.8, -0.6, 1.7;
+  REQUIRE(mintime::evaluate_interval(Plant{}, Integrator::RK4, 10, z, mintime::DerivativeOrder::Second,
+                                     mintime::Derivatives::Exact, tail, /*fixed_start=*/true));
+  REQUIRE(mintime::evaluate_interval(Plant{}, Integrator::RK4, 10, z, mintime::DerivativeOrder::First,
+                                     mintime::Derivatives::Exact, first, /*fixed_start=*/true));
+  REQUIRE(mintime::second_order_eigen_autodiff(Plant{}, Integrator::RK4, 10, z, full));
+  for (int p = 0; p <= 1; ++p) {
+    CHECK((tail.point(p).x - full.point(p).x).cwiseAbs().maxCoeff() < 1e-14);
+    CHECK(tail.point(p).jac.leftCols<nx>().isZero(0.0));
+    CHECK(first.point(p).jac.leftCols<nx>().isZero(0.0));
+    CHECK((tail.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>()).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((first.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>()).cwiseAbs().maxCoeff() < 1e-12);
+    for (int i = 0; i < nx; ++i) {
+      const auto& h = tail.point(p).hess[static_cast<std::size_t>(i)];
+      const auto& truth = full.point(p).hess[static_cast<std::size_t>(i)];
+      CHECK(h.topRows<nx>().isZero(0.0));
+      CHECK(h.leftCols<nx>().isZero(0.0));
+      CHECK((h.bottomRightCorner<nz - nx, nz - nx>() - truth.bottomRightCorner<nz - nx, nz - nx>()).cwiseAbs().maxCoeff() < 1e-10);
+    }
+  }
+}
+
+TEST_CASE("Jet2 products by a sub-step factor equal general products", "[derivatives]") {
+  using J = mintime::Jet2<4>;
+  J b = J::variable(0.7, 0) * J::variable(-1.3, 2) + sin(J::variable(0.2, 3));
+  // One gradient entry, no curvature: the fast path. Two entries: the general fallback.
+  for (const J& h : {J::variable(0.05, 3) / 7.0, J::variable(0.05, 1) + J::variable(0.2, 2)}) {
+    const J fast = mintime::step_factor(h) * b, general = h * b;
+    CHECK(fast.v == general.v);
+    CHECK((fast.g - general.g).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((fast.hp - general.hp).cwiseAbs().maxCoeff() == 0.0);
+  }
+  // Squares take their own path; they must equal the product of two distinct copies.
+  const J copy = b;
+  const J sq = b * b, product = b * copy;
+  CHECK((sq.hp - product.hp).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((sq.g - product.g).cwiseAbs().maxCoeff() == 0.0);
+}

@@ -21,7 +21,10 @@
 // at the target control instead of chattering.
 //
 // Re-initialisation policy: after `reinit_after_failures` consecutive failed steps the plan is
-// discarded and the next step starts from the paper's initial guess (a cold solve).
+// discarded and the next step starts from the paper's initial guess (a cold solve). Such a
+// restart runs within restart_budget_seconds (default: the step budget) and, if the budget
+// runs out, continues over the following steps; only the first step and steps after an
+// explicit reset() get cold_budget_seconds.
 //
 // Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
 // library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
@@ -77,6 +80,11 @@ struct ControllerOptions {
   /// the controller waits for one (call step() once before the loop starts to pay it early).
   double cold_budget_seconds = 1.0;
   int cold_max_iterations = 3000;  ///< iteration cap of a cold solve
+  /// Budget of a cold restart inside the loop (after reinit_after_failures failed steps);
+  /// negative: the step budget. A restart that runs out of budget is continued by the next
+  /// steps like any interrupted solve, so no step overruns its period (a 1 kHz servo's cold
+  /// solve takes ~0.8 ms with the native solver, with Ipopt ~20 ms).
+  double restart_budget_seconds = -1.0;
   int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
   MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
   /// Sampling period. u_0 is held for one period whatever the plan says, so the first
@@ -197,6 +205,7 @@ class Controller {
     clear_keeping_capacity(plan_);  // the buffers are kept for reuse
     clear_keeping_capacity(warm_);
     has_plan_ = false;
+    restarting_ = false;
     failures_ = early_ = 0;
   }
 
@@ -260,7 +269,11 @@ class Controller {
     } else if (has_plan_) {
       solver_.solve_into(problem_, &warm_, sol);
     } else {
-      solver_.set_budget(options_.cold_budget_seconds, options_.cold_max_iterations);
+      const double budget = !restarting_ ? options_.cold_budget_seconds
+                            : options_.restart_budget_seconds < 0.0 ? options_.step_budget_seconds
+                                                                    : options_.restart_budget_seconds;
+      restarting_ = false;
+      solver_.set_budget(budget, options_.cold_max_iterations);
       solver_.solve_into(problem_, nullptr, sol);
       solver_.set_options(with_budget(options_));  // the cold path may allocate
     }
@@ -296,7 +309,7 @@ class Controller {
       std::swap(warm_, sol);
       has_plan_ = true;
       out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
-      if (early_ >= options_.reinit_after_early_terminations) reset();
+      if (early_ >= options_.reinit_after_early_terminations) restart();
       return finish(StepStatus::EarlyTerminated);
     }
     ++failures_;
@@ -309,11 +322,17 @@ class Controller {
       out.u = safe_target_control();
     }
     const StepStatus status = has_plan_ ? StepStatus::Fallback : StepStatus::NoPlan;
-    if (failures_ >= options_.reinit_after_failures) reset();
+    if (failures_ >= options_.reinit_after_failures) restart();
     return finish(status);
   }
 
  private:
+  /// A reset inside the loop: the next cold solve gets the restart budget.
+  void restart() {
+    reset();
+    restarting_ = true;
+  }
+
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
     SolverOptions s;
     s.backend = o.solver;
@@ -361,6 +380,7 @@ class Controller {
   Solution<Plant> shifted_;  ///< the previous plan shifted to now (the fallback)
   Solution<Plant> result_;   ///< this step's solve
   bool has_plan_ = false;
+  bool restarting_ = false;  ///< the next cold solve is a restart inside the loop
   bool started_ = false;
   double last_time_ = 0.0;
   Control last_u_ = Control::Zero();

@@ -94,24 +94,38 @@ void stacked_values(const Plant& plant, Integrator method, int substeps, int che
 
 }  // namespace detail
 
-/// Exact second order with the hand-written Jet2 (the default; see jet2.hpp for why).
-template <class Plant>
-bool second_order_jet(const Plant& plant, Integrator method, int substeps,
-                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+namespace detail {
+
+/// Exact second order with Jet2 seeded on the last D components of z only. D = nz: every
+/// component; D = nu + 1: the start node is fixed (every first interval: s_0 is the
+/// measured or given start), so its columns of the Jacobian and Hessian are zero and a
+/// jet over [u, ΔT] alone carries them (rocket: 6 instead of 21 numbers per jet).
+template <int D, class Plant>
+bool second_order_jet_tail(const Plant& plant, Integrator method, int substeps,
+                           const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
   using Eval = IntervalEvaluation<Plant>;
-  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz;
-  using J = Jet2<nz>;
+  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz, offset = nz - D;
+  using J = Jet2<D>;
+  auto seed = [&](int j) { return j < offset ? J(z(j)) : J::variable(z(j), j - offset); };
   Eigen::Matrix<J, nx, 1> s;
   Eigen::Matrix<J, nu, 1> u;
-  for (int j = 0; j < nx; ++j) s(j) = J::variable(z(j), j);
-  for (int j = 0; j < nu; ++j) u(j) = J::variable(z(nx + j), nx + j);
-  const J dt = J::variable(z(nz - 1), nz - 1);
+  for (int j = 0; j < nx; ++j) s(j) = seed(j);
+  for (int j = 0; j < nu; ++j) u(j) = seed(nx + j);
+  const J dt = seed(nz - 1);
   bool ok = true;
   auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<J, nx, 1>& x) {
     for (int i = 0; i < nx; ++i) {
       pt.x(i) = x(i).v;
-      pt.jac.row(i) = x(i).g.transpose();
-      pt.hess[static_cast<std::size_t>(i)] = x(i).hessian();
+      auto& hess = pt.hess[static_cast<std::size_t>(i)];
+      if constexpr (offset == 0) {
+        pt.jac.row(i) = x(i).g.transpose();
+        hess = x(i).hessian();
+      } else {
+        pt.jac.row(i).template head<offset>().setZero();
+        pt.jac.row(i).template tail<D>() = x(i).g.transpose();
+        hess.setZero();
+        hess.template bottomRightCorner<D, D>() = x(i).hessian();
+      }
       ok = ok && isfinite(x(i));
     }
   };
@@ -120,6 +134,51 @@ bool second_order_jet(const Plant& plant, Integrator method, int substeps,
       [&](int p, const Eigen::Matrix<J, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
   store(eval.end, x_end);
   return ok;
+}
+
+/// First order with Eigen's AutoDiffScalar, seeded like second_order_jet_tail.
+template <int D, class Plant>
+bool first_order_tail(const Plant& plant, Integrator method, int substeps,
+                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+  using Eval = IntervalEvaluation<Plant>;
+  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz, offset = nz - D;
+  using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, D, 1>>;
+  auto seed = [&](int j) {
+    return j < offset ? D1(z(j), Eigen::Matrix<double, D, 1>::Zero()) : D1(z(j), D, j - offset);
+  };
+  Eigen::Matrix<D1, nx, 1> s;
+  Eigen::Matrix<D1, nu, 1> u;
+  for (int j = 0; j < nx; ++j) s(j) = seed(j);
+  for (int j = 0; j < nu; ++j) u(j) = seed(nx + j);
+  const D1 dt = seed(nz - 1);
+  bool ok = true;
+  auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<D1, nx, 1>& x) {
+    for (int i = 0; i < nx; ++i) {
+      pt.x(i) = x(i).value();
+      if constexpr (offset > 0) pt.jac.row(i).template head<offset>().setZero();
+      pt.jac.row(i).template tail<D>() = x(i).derivatives().transpose();
+    }
+    ok = ok && pt.x.allFinite() && pt.jac.allFinite();
+  };
+  const Eigen::Matrix<D1, nx, 1> x_end = integrate_interval(
+      plant, method, s, u, dt, substeps, eval.interior_checks(),
+      [&](int p, const Eigen::Matrix<D1, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
+  store(eval.end, x_end);
+  return ok;
+}
+
+}  // namespace detail
+
+/// Exact second order with the hand-written Jet2 (the default; see jet2.hpp for why).
+/// `fixed_start`: the start node s_k is not a decision variable, so its derivative
+/// columns are left zero and the jets carry [u, ΔT] only (about 4x cheaper for the rocket).
+template <class Plant>
+bool second_order_jet(const Plant& plant, Integrator method, int substeps,
+                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval,
+                      bool fixed_start = false) {
+  using Eval = IntervalEvaluation<Plant>;
+  if (fixed_start) return detail::second_order_jet_tail<Eval::nu + 1>(plant, method, substeps, z, eval);
+  return detail::second_order_jet_tail<Eval::nz>(plant, method, substeps, z, eval);
 }
 
 /// Exact second order with Eigen's AutoDiffScalar nested once (forward over forward). Same
@@ -162,10 +221,12 @@ bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int subs
 
 /// Evaluates the interval at z up to `order`; returns false if any value or derivative is
 /// NaN or Inf (the plant left its domain), so the caller can reject the point.
+/// `fixed_start`: the derivatives with respect to the start node are not needed (exact
+/// mode leaves them zero and skips their work).
 template <class Plant>
 bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
                        const typename IntervalEvaluation<Plant>::Z& z, DerivativeOrder order, Derivatives mode,
-                       IntervalEvaluation<Plant>& eval) {
+                       IntervalEvaluation<Plant>& eval, bool fixed_start = false) {
   using Eval = IntervalEvaluation<Plant>;
   constexpr int nx = Eval::nx;
   constexpr int nu = Eval::nu;
@@ -229,27 +290,11 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
   }
 
   if (order == DerivativeOrder::First) {
-    using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, nz, 1>>;
-    Eigen::Matrix<D1, nx, 1> s;
-    Eigen::Matrix<D1, nu, 1> u;
-    for (int j = 0; j < nx; ++j) s(j) = D1(z(j), nz, j);
-    for (int j = 0; j < nu; ++j) u(j) = D1(z(nx + j), nz, nx + j);
-    const D1 dt(z(nz - 1), nz, nz - 1);
-    auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<D1, nx, 1>& x) {
-      for (int i = 0; i < nx; ++i) {
-        pt.x(i) = x(i).value();
-        pt.jac.row(i) = x(i).derivatives().transpose();
-      }
-      ok = ok && pt.x.allFinite() && pt.jac.allFinite();
-    };
-    const Eigen::Matrix<D1, nx, 1> x_end = integrate_interval(
-        plant, method, s, u, dt, substeps, checks,
-        [&](int p, const Eigen::Matrix<D1, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
-    store(eval.end, x_end);
-    return ok;
+    if (fixed_start) return detail::first_order_tail<nu + 1>(plant, method, substeps, z, eval);
+    return detail::first_order_tail<nz>(plant, method, substeps, z, eval);
   }
 
-  return second_order_jet(plant, method, substeps, z, eval);
+  return second_order_jet(plant, method, substeps, z, eval, fixed_start);
 }
 
 }  // namespace mintime

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace mintime {
 
@@ -38,6 +39,9 @@ struct Jet2 {
   Packed hp = Packed::Zero();
 
   Jet2() = default;
+  struct Uninitialized {};
+  /// Every member left for the caller to write (the operations below write each entry once).
+  explicit Jet2(Uninitialized) : g(), hp() {}
   Jet2(double value) : v(value) {}  // NOLINT: implicit, constants mix freely with jets
   Jet2(double value, const Vector& grad, const Packed& hess) : v(value), g(grad), hp(hess) {}
   /// The i-th independent variable with the given value.
@@ -57,6 +61,21 @@ struct Jet2 {
     return m;
   }
   static constexpr int packed_index(int i, int j) { return i * N - i * (i - 1) / 2 + (j - i); }
+  /// Row and column of each packed entry: flat loops over these unroll completely.
+  struct PackedPairs {
+    int row[P], col[P];
+  };
+  static constexpr PackedPairs pairs() {
+    PackedPairs p{};
+    int k = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j, ++k) {
+        p.row[k] = i;
+        p.col[k] = j;
+      }
+    return p;
+  }
+  static constexpr PackedPairs kPairs = pairs();
 
   Jet2& operator+=(const Jet2& b) { v += b.v; g += b.g; hp += b.hp; return *this; }
   Jet2& operator-=(const Jet2& b) { v -= b.v; g -= b.g; hp -= b.hp; return *this; }
@@ -69,15 +88,12 @@ struct Jet2 {
 
   /// f(a) given f(a.v), f'(a.v), f''(a.v).
   friend Jet2 chain(const Jet2& a, double f, double df, double d2f) {
-    Jet2 r;
+    // Every entry is written exactly once: accumulating into r after a vectorised store
+    // stalls on store forwarding and cost more than the arithmetic.
+    Jet2 r(Uninitialized{});
     r.v = f;
-    r.g.noalias() = df * a.g;
-    r.hp.noalias() = df * a.hp;
-    int k = 0;
-    for (int i = 0; i < N; ++i) {
-      const double gi = d2f * a.g[i];
-      for (int j = i; j < N; ++j) r.hp[k++] += gi * a.g[j];
-    }
+    for (int i = 0; i < N; ++i) r.g[i] = df * a.g[i];
+    for (int k = 0; k < P; ++k) r.hp[k] = df * a.hp[k] + (d2f * a.g[kPairs.row[k]]) * a.g[kPairs.col[k]];
     return r;
   }
 
@@ -93,13 +109,23 @@ struct Jet2 {
   friend Jet2 operator*(double a, Jet2 b) { return b *= a; }
   friend Jet2 operator/(Jet2 a, double b) { return a /= b; }
   friend Jet2 operator*(const Jet2& a, const Jet2& b) {
-    Jet2 r;
+    if (&a == &b) return square(a);
+    Jet2 r(Uninitialized{});
     r.v = a.v * b.v;
-    r.g.noalias() = a.v * b.g + b.v * a.g;
-    r.hp.noalias() = a.v * b.hp + b.v * a.hp;
-    int k = 0;
-    for (int i = 0; i < N; ++i)
-      for (int j = i; j < N; ++j) r.hp[k++] += a.g[i] * b.g[j] + b.g[i] * a.g[j];
+    for (int i = 0; i < N; ++i) r.g[i] = a.v * b.g[i] + b.v * a.g[i];
+    for (int k = 0; k < P; ++k) {
+      const int i = kPairs.row[k], j = kPairs.col[k];
+      r.hp[k] = (a.v * b.hp[k] + b.v * a.hp[k]) + (a.g[i] * b.g[j] + b.g[i] * a.g[j]);
+    }
+    return r;
+  }
+  /// a·a: half the Hessian work of a general product (plants write x * x for squares).
+  friend Jet2 square(const Jet2& a) {
+    Jet2 r(Uninitialized{});
+    const double twice_v = 2.0 * a.v;
+    r.v = a.v * a.v;
+    for (int i = 0; i < N; ++i) r.g[i] = twice_v * a.g[i];
+    for (int k = 0; k < P; ++k) r.hp[k] = twice_v * a.hp[k] + (2.0 * a.g[kPairs.row[k]]) * a.g[kPairs.col[k]];
     return r;
   }
   friend Jet2 reciprocal(const Jet2& b) {
@@ -162,6 +188,61 @@ struct Jet2 {
   }
   friend bool isfinite(const Jet2& a) { return std::isfinite(a.v) && a.g.allFinite() && a.hp.allFinite(); }
 };
+
+/// A fixed factor that multiplies many jets, such as the integrator's sub-step h = ΔT/N.
+/// When the factor has no curvature and one gradient entry (h depends on ΔT alone), a
+/// product only adds to one Hessian row and column: about a fifth of a general product's
+/// work. Otherwise it falls back to the general product. Same numbers either way.
+///
+///   const auto h_times = mintime::step_factor(h);   // once per interval
+///   k = h_times * k;                                 // per stage and state
+template <int N>
+class Jet2Factor {
+ public:
+  explicit Jet2Factor(const Jet2<N>& a) : a_(a) {
+    if (!a.hp.isZero(0.0)) return;
+    int nonzeros = 0;
+    for (int i = 0; i < N; ++i)
+      if (a.g[i] != 0.0) {
+        ++nonzeros;
+        index_ = i;
+      }
+    if (nonzeros != 1) index_ = -1;
+  }
+  friend Jet2<N> operator*(const Jet2Factor& f, const Jet2<N>& b) {
+    if (f.index_ < 0) return f.a_ * b;
+    return f.dispatch(b, std::make_integer_sequence<int, N>{});
+  }
+
+ private:
+  template <int... L>
+  Jet2<N> dispatch(const Jet2<N>& b, std::integer_sequence<int, L...>) const {
+    Jet2<N> r;
+    ((index_ == L ? (r = times_unit<L>(b), true) : false) || ...);
+    return r;
+  }
+  /// a·b for a = (v, c e_l, 0): (a.g b.gᵀ + b.g a.gᵀ) has row and column l only.
+  template <int l>
+  Jet2<N> times_unit(const Jet2<N>& b) const {
+    const double v = a_.v, c = a_.g[l];
+    Jet2<N> r;
+    r.v = v * b.v;
+    for (int j = 0; j < N; ++j) r.g[j] = v * b.g[j] + (j == l ? b.v * c : 0.0);
+    int k = 0;
+    for (int i = 0; i < N; ++i)
+      for (int j = i; j < N; ++j, ++k)
+        r.hp[k] = v * b.hp[k] + (i == l ? (j == l ? 2.0 * c * b.g[l] : c * b.g[j]) : (j == l ? c * b.g[i] : 0.0));
+    return r;
+  }
+
+  Jet2<N> a_;
+  int index_ = -1;
+};
+
+template <int N>
+Jet2Factor<N> step_factor(const Jet2<N>& h) {
+  return Jet2Factor<N>(h);
+}
 
 }  // namespace mintime
 

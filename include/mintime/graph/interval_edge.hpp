@@ -71,7 +71,11 @@ class IntervalEdge {
 
   /// Integrates the interval at the current vertex values; false on NaN/Inf.
   bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
-    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_);
+    // A start node without free components (the first interval's s_0) needs no derivative
+    // columns: the jets then carry [u, ΔT] only.
+    bool fixed_start = true;
+    for (int i = 0; i < nx; ++i) fixed_start = fixed_start && !from_->is_free(i);
+    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start);
   }
 
   /// Writes this edge's constraint values into g (global row indexing).

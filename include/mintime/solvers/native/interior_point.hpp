@@ -189,7 +189,11 @@ class InteriorPoint {
       if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
       if (o.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
       if (line_search(nlp)) {
-        if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+        // Newton's quadratic convergence: from an error e with the barrier at its floor the
+        // next error is about e², so below sqrt(tol) the next point probably converges and
+        // needs first derivatives only. A wrong guess costs time, never accuracy.
+        const bool converging = mu_ <= mu_floor && error <= std::sqrt(o.tolerance);
+        if (!evaluate(nlp, x_.data(), true, !converging)) return IpmOutcome::EvaluationError;
       } else {
         if (recenterings < kMaxRecenterings) {
           // Stuck at the bounds (typically a warm start whose active set changed: tiny mu,
@@ -255,7 +259,10 @@ class InteriorPoint {
     return v;
   }
 
-  bool evaluate(Nlp& nlp, const double* x, bool derivatives) {
+  /// `hessian_expected`: integrate at second order right away, because a Newton step from
+  /// this point will need the Hessian (a first-order pass first would be wasted).
+  bool evaluate(Nlp& nlp, const double* x, bool derivatives, bool hessian_expected = true) {
+    nlp.set_defer_hessians(!hessian_expected);
     nlp.set_point(x);
     f_ = scale_ * nlp.objective();
     if (!std::isfinite(f_) || !nlp.constraints(g_.data())) return false;
