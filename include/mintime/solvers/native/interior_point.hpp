@@ -164,6 +164,8 @@ class InteriorPoint {
     theta_max_ = 1e4 * std::max(1.0, theta0);
     theta_min_ = 1e-4 * std::max(1.0, theta0);
     int acceptable_count = 0, recenterings = 0;
+    std::chrono::steady_clock::duration longest_iteration{0};
+    auto iteration_start = std::chrono::steady_clock::now();
 
     for (;;) {
       // Convergence, then the barrier update.
@@ -174,7 +176,12 @@ class InteriorPoint {
                              ? acceptable_count + 1 : 0;
       if (acceptable_count >= o.acceptable_iterations) return IpmOutcome::Acceptable;
       if (iterations_ >= o.max_iterations) return IpmOutcome::MaxIterations;
-      if (std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
+      // Stop when the next iteration would probably end past the deadline (the longest one
+      // so far as the estimate), not when it has passed: a real-time step must not overrun.
+      const auto now = std::chrono::steady_clock::now();
+      if (now + longest_iteration >= deadline) return IpmOutcome::TimeLimit;
+      if (iterations_ > 0) longest_iteration = std::max(longest_iteration, now - iteration_start);
+      iteration_start = now;
       const double mu_floor = o.tolerance / 10.0;
       for (int updates = 0; updates < max_mu_updates_ && mu_ > mu_floor && optimality_error(mu_) <= 10.0 * mu_; ++updates) {
         const double next = std::max(mu_floor, std::min(0.2 * mu_, std::pow(mu_, 1.5)));

@@ -25,8 +25,9 @@ struct NativeOptions {
   double acceptable_tolerance = 1e-6;
   int acceptable_iterations = 15;
   int max_iterations = 3000;
-  /// Wall-clock budget per solve, checked after every iteration (an iteration costs tens of
-  /// microseconds on the paper's problems, so the overrun is small); infinite by default.
+  /// Wall-clock budget per solve; infinite by default. Before each iteration the solver
+  /// stops (Status::TimeLimit) if the longest iteration so far would end past the budget,
+  /// so a solve normally ends inside it (tens of microseconds per iteration here).
   double max_wall_seconds = std::numeric_limits<double>::infinity();
   /// Exact or FiniteDifference; the method needs second derivatives, so LimitedMemory is
   /// refused with Status::InvalidProblem.
