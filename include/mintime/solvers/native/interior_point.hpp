@@ -84,10 +84,10 @@ class InteriorPoint {
     jac_rows_ = nlp.jacobian_pattern().rows;
     jac_cols_ = nlp.jacobian_pattern().cols;
     for (auto* v : {&xl_, &xu_, &x_, &zl_, &zu_, &grad_, &jtl_, &sigma_x_, &primal_diag_, &dx_, &dzl_, &dzu_, &x_trial_,
-                    &r_x_})
+                    &r_x_, &saved_x_, &saved_zl_, &saved_zu_})
       v->assign(idx(n_), 0.0);
     for (auto* v : {&gl_, &gu_, &s_, &lambda_, &vl_, &vu_, &g_, &sigma_s_, &dual_diag_, &dlambda_, &ds_, &dvl_, &dvu_,
-                    &s_trial_, &g_trial_, &r_s_})
+                    &s_trial_, &g_trial_, &r_s_, &saved_s_, &saved_lambda_, &saved_vl_, &saved_vu_})
       v->assign(idx(m_), 0.0);
     rhs_.assign(idx(n_ + m_), 0.0);
     step_.assign(idx(n_ + m_), 0.0);
@@ -163,7 +163,8 @@ class InteriorPoint {
     const double theta0 = theta(g_.data(), s_.data());
     theta_max_ = 1e4 * std::max(1.0, theta0);
     theta_min_ = 1e-4 * std::max(1.0, theta0);
-    int acceptable_count = 0, recenterings = 0;
+    int acceptable_count = 0, recenterings = 0, tiny_steps = 0;
+    bool escape_crawl = true;
     std::chrono::steady_clock::duration longest_iteration{0};
     auto iteration_start = std::chrono::steady_clock::now();
 
@@ -201,6 +202,25 @@ class InteriorPoint {
         // needs first derivatives only. A wrong guess costs time, never accuracy.
         const bool converging = mu_ <= mu_floor && error <= std::sqrt(o.tolerance);
         if (!evaluate(nlp, x_.data(), true, !converging)) return IpmOutcome::EvaluationError;
+        tiny_steps = alpha_last_ < kTinyStep ? tiny_steps + 1 : 0;
+        if (escape_crawl && tiny_steps >= kTinyStepsBeforeRestoration && theta(g_.data(), s_.data()) > o.constraint_tolerance) {
+          // Crawling: the filter accepts only tiny steps along a poor direction, far from
+          // feasibility (Van der Pol, dynamic grid: 20 iterations of alpha ~ 1e-3). A few
+          // restoration steps move to a better-conditioned point, as Ipopt's watchdog and
+          // restoration do. If restoration fails from here, the crawl resumes where it was
+          // (it still may get through), and this shortcut is not tried again in this solve.
+          tiny_steps = 0;
+          if (o.print_level > 0) std::fprintf(stderr, "native it %3d  tiny steps: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
+          save_iterate();
+          const IpmOutcome restoration = restore(nlp, deadline);
+          if (restoration == IpmOutcome::TimeLimit || restoration == IpmOutcome::MaxIterations) return restoration;
+          if (restoration != IpmOutcome::Converged) {
+            escape_crawl = false;
+            restore_iterate();
+            if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+          }
+          alpha_last_ = 1.0;
+        }
       } else {
         if (recenterings < kMaxRecenterings) {
           // Stuck at the bounds (typically a warm start whose active set changed: tiny mu,
@@ -219,8 +239,8 @@ class InteriorPoint {
       for (int i = 0; i < n_; ++i)
         if (!(std::abs(x_[idx(i)]) < 1e20)) return IpmOutcome::NumericalFailure;  // diverging
       if (o.print_level > 0)
-        std::fprintf(stderr, "native it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e\n", iterations_, mu_,
-                     theta(g_.data(), s_.data()), f_ / scale_, optimality_error(0.0), delta_w_last_);
+        std::fprintf(stderr, "native it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", iterations_, mu_,
+                     theta(g_.data(), s_.data()), f_ / scale_, optimality_error(0.0), delta_w_last_, alpha_last_);
     }
   }
 
@@ -238,6 +258,8 @@ class InteriorPoint {
   static constexpr double kDamping = 1e-5;  // Ipopt's kappa_d: linear damping of one-sided bounds
   static constexpr int kFilterCapacity = 64;
   static constexpr int kMaxRecenterings = 4;  // per solve, before restoration
+  static constexpr double kTinyStep = 0.05;          // accepted primal step counted as crawling
+  static constexpr int kTinyStepsBeforeRestoration = 4;
   static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
 
   static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
@@ -524,6 +546,7 @@ class InteriorPoint {
   }
 
   void take_step(double alpha, double alpha_dual) {
+    alpha_last_ = alpha;
     for (int i = 0; i < n_; ++i) {
       x_[idx(i)] = x_trial_[idx(i)];
       zl_[idx(i)] += alpha_dual * dzl_[idx(i)];
@@ -648,6 +671,22 @@ class InteriorPoint {
     return IpmOutcome::Infeasible;
   }
 
+  /// Keeps the primal-dual iterate, the barrier parameter and the filter (preallocated).
+  void save_iterate() {
+    saved_x_ = x_, saved_s_ = s_, saved_lambda_ = lambda_;
+    saved_zl_ = zl_, saved_zu_ = zu_, saved_vl_ = vl_, saved_vu_ = vu_;
+    saved_mu_ = mu_;
+    saved_filter_ = filter_;
+    saved_filter_size_ = filter_size_;
+  }
+  void restore_iterate() {
+    x_ = saved_x_, s_ = saved_s_, lambda_ = saved_lambda_;
+    zl_ = saved_zl_, zu_ = saved_zu_, vl_ = saved_vl_, vu_ = saved_vu_;
+    mu_ = saved_mu_;
+    filter_ = saved_filter_;
+    filter_size_ = saved_filter_size_;
+  }
+
   /// A larger barrier parameter with primal-dual centred bound multipliers (z = mu / slack),
   /// least-squares λ and an empty filter.
   void recenter(double mu) {
@@ -675,6 +714,7 @@ class InteriorPoint {
   int n_ = 0, m_ = 0;
   KktSolver kkt_;
   const NativeOptions* options_ = nullptr;
+  double alpha_last_ = 0.0;  ///< primal step of the last accepted line-search point (for the log)
   double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
   int iterations_ = 0;
   int max_mu_updates_ = 1;
@@ -686,8 +726,10 @@ class InteriorPoint {
   std::vector<double> sigma_x_, sigma_s_, primal_diag_, dual_diag_, r_x_, r_s_, rhs_, step_;
   std::vector<double> dx_, ds_, dlambda_, dzl_, dzu_, dvl_, dvu_;
   std::vector<double> x_trial_, s_trial_, g_trial_;
-  std::array<std::array<double, 2>, kFilterCapacity> filter_{};
-  int filter_size_ = 0;
+  std::array<std::array<double, 2>, kFilterCapacity> filter_{}, saved_filter_{};
+  int filter_size_ = 0, saved_filter_size_ = 0;
+  std::vector<double> saved_x_, saved_s_, saved_lambda_, saved_zl_, saved_zu_, saved_vl_, saved_vu_;
+  double saved_mu_ = 0.0;
 };
 
 }  // namespace mintime
