@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <mintime/integrators/integrator.hpp>
+#include <mintime/integrators/lockstep.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/problem.hpp>
 #include <vector>
@@ -105,4 +106,34 @@ TEST_CASE("problem validation names the offending field", "[validation]") {
   { auto q = p; q.interior_checks = 3; q.substeps = 50; expect(q, "multiple of interior_checks + 1"); }
   { auto q = p; q.time_guess = 0.0; expect(q, "time_guess"); }
   { auto q = p; q.target(2) = std::nan(""); CHECK(mintime::validate(q).empty()); }  // free component: ignored
+}
+
+TEST_CASE("intervals integrated in lockstep equal one-by-one integration bit for bit", "[integrators]") {
+  using Plant = mintime::plants::Servo;  // tanh: a latency-bound plant
+  using State = mintime::StateOf<Plant>;
+  using Control = mintime::ControlOf<Plant>;
+  const Plant plant;
+  for (const auto method : {mintime::Integrator::Euler, mintime::Integrator::RK4, mintime::Integrator::RK5}) {
+    for (int lanes = 1; lanes <= mintime::kLockstepLanes; ++lanes) {
+      State x[mintime::kLockstepLanes], start[mintime::kLockstepLanes];
+      Control u[mintime::kLockstepLanes];
+      double dt[mintime::kLockstepLanes];
+      std::vector<State> checks[mintime::kLockstepLanes];
+      for (int l = 0; l < lanes; ++l) {
+        start[l] = x[l] = State(0.1 * l, -0.3 + 0.2 * l);
+        u[l] = Control(0.5 - 0.4 * l);
+        dt[l] = 0.2 + 0.05 * l;
+      }
+      mintime::integrate_in_lockstep(plant, method, lanes, x, u, dt, 12, 2,
+                                     [&](int lane, int, const State& xs) { checks[lane].push_back(xs); });
+      for (int l = 0; l < lanes; ++l) {
+        std::vector<State> expected_checks;
+        const State expected = mintime::integrate_interval(plant, method, start[l], u[l], dt[l], 12, 2,
+                                                           [&](int, const State& xs) { expected_checks.push_back(xs); });
+        CHECK((x[l] - expected).cwiseAbs().maxCoeff() == 0.0);
+        REQUIRE(checks[l].size() == 2);
+        for (int p = 0; p < 2; ++p) CHECK((checks[l][p] - expected_checks[p]).cwiseAbs().maxCoeff() == 0.0);
+      }
+    }
+  }
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../derivatives/interval_derivatives.hpp"
+#include "../integrators/lockstep.hpp"
 #include "sparsity.hpp"
 #include "vertex.hpp"
 
@@ -76,6 +77,32 @@ class IntervalEdge {
     bool fixed_start = true;
     for (int i = 0; i < nx; ++i) fixed_start = fixed_start && !from_->is_free(i);
     return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start);
+  }
+
+  /// Values only of `count` (1 .. kLockstepLanes) consecutive edges, integrated in lockstep
+  /// (the same numbers as evaluate(..., Values, ...), faster: see integrators/lockstep.hpp).
+  /// False on NaN/Inf.
+  static bool evaluate_values(const Plant& plant, Integrator method, int substeps, IntervalEdge* edges, int count) {
+    StateOf<Plant> x[kLockstepLanes];
+    ControlOf<Plant> u[kLockstepLanes];
+    double dt[kLockstepLanes];
+    for (int l = 0; l < count; ++l) {
+      x[l] = edges[l].from_->value;
+      u[l] = edges[l].control_->value;
+      dt[l] = edges[l].length_->value[0];
+    }
+    integrate_in_lockstep(plant, method, count, x, u, dt, substeps, edges[0].eval_.interior_checks(),
+                          [&](int lane, int point, const StateOf<Plant>& xs) {
+                            edges[lane].eval_.checks[static_cast<std::size_t>(point)].x = xs;
+                          });
+    bool ok = true;
+    for (int l = 0; l < count; ++l) {
+      Eval& e = edges[l].eval_;
+      e.end.x = x[l];
+      ok = ok && x[l].allFinite();
+      for (const auto& c : e.checks) ok = ok && c.x.allFinite();
+    }
+    return ok;
   }
 
   /// Writes this edge's constraint values into g (global row indexing).

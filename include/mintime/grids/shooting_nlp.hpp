@@ -301,8 +301,17 @@ class ShootingNlp {
       order = DerivativeOrder::Second;
     if (computed_ >= static_cast<int>(order)) return finite_;
     finite_ = true;
-    for (auto& e : edges_)
-      finite_ = e.evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_) && finite_;
+    if (order == DerivativeOrder::Values) {
+      // The line search's trial points: intervals in lockstep groups (bit-identical values).
+      const int count = static_cast<int>(edges_.size());
+      for (int first = 0; first < count; first += kLockstepLanes)
+        finite_ = IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator, problem_.substeps,
+                                                       &edges_[idx(first)], std::min(kLockstepLanes, count - first)) &&
+                  finite_;
+    } else {
+      for (auto& e : edges_)
+        finite_ = e.evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_) && finite_;
+    }
     computed_ = static_cast<int>(order);
     return finite_;
   }
