@@ -151,6 +151,22 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
   SECTION("servo controller problem (RK5 x 10)") { same_optimum_as_ipopt(mintime::plants::servo_controller_problem()); }
 }
 
+TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges", "[native][solve]") {
+  // The shared ΔT's pivot is a Schur complement over 2000 intervals whose sign rounding
+  // flips; treated as a wrong inertia it regularised the whole Hessian: 146 iterations.
+  auto p = mintime::plants::rocket_problem(1999, Grid::Uniform);
+  p.integrator = Integrator::Euler;
+  p.substeps = 1;
+  mintime::NativeSolver<Rocket> solver;
+  const auto s = solver.solve(p);
+  INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
+  CHECK(mintime::is_success(s.status));
+  CHECK(s.iterations < 80);
+  // Independent truth: the continuous optimum, which RK4 x 50 on the dynamic grid reaches
+  // to 1e-8 (7.554110); Euler's first-order error at ΔT = 3.8 ms is of order 1e-4.
+  CHECK(std::abs(s.T - 7.55411) < 5e-4);
+}
+
 TEST_CASE("every KKT backend gives the same rocket optimum", "[native][solve]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   for (KktBackend backend : all_backends) {

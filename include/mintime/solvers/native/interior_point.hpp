@@ -441,10 +441,17 @@ class InteriorPoint {
       kkt_.matrix().assemble(hessian, jac_.data(), primal_diag_.data(), dual_diag_.data());
       int negative = 0;
       const bool factored = kkt_.factorize(negative);
-      bool good = factored && (negative < 0 || negative == m_);
+      // The inertia decides when the backend reports it, with one exception: one negative
+      // eigenvalue too many, sitting in the last pivot, the uniform grid's shared ΔT. That
+      // pivot is a Schur complement summing every interval's terms, and on long grids
+      // rounding flips its sign; the inertia-free curvature test (as on the LU backends)
+      // decides then. Regularising the whole Hessian for it cost the 5000-node grid its
+      // fast local convergence (1440 iterations instead of 56).
+      const bool inertia_known = negative >= 0 && !(negative == m_ + 1 && kkt_.dense_pivot_negative());
+      bool good = factored && (!inertia_known || negative == m_);
       if (good) {
         solve_reduced(delta_w + zeta, objective);
-        if (negative < 0) good = curvature_ok();
+        if (!inertia_known) good = curvature_ok();
       }
       if (good) {
         if (objective) delta_w_last_ = delta_w;

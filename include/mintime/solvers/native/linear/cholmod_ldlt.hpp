@@ -67,6 +67,11 @@ class CholmodLdlt {
     }
     return true;
   }
+  /// The last pivot of the factorisation (elimination order) after factorize().
+  double last_pivot() const {
+    const auto* p = static_cast<const int*>(factor_->p);
+    return static_cast<const double*>(factor_->x)[p[factor_->n - 1]];
+  }
   void solve(const Matrix&, const Eigen::VectorXd& rhs, Eigen::VectorXd& out) {
     const auto* p = static_cast<const int*>(factor_->p);
     const auto* i = static_cast<const int*>(factor_->i);

@@ -40,6 +40,8 @@ class EigenLdlt {
     return true;
   }
   void solve(const Matrix&, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) { x = ldlt_.solve(rhs); }
+  /// The last pivot of the factorisation (elimination order) after factorize().
+  double last_pivot() const { return ldlt_.diagonal()[ldlt_.diagonal().size() - 1]; }
 
  private:
   struct Factorization : Eigen::SimplicialLDLT<Matrix, Eigen::Upper, Eigen::NaturalOrdering<int>> {

@@ -106,6 +106,9 @@ class KktMatrix {
   int variables() const { return n_; }
   int constraints() const { return m_; }
 
+  /// True if the last unknown in elimination order is a dense variable (one coupling most
+  /// rows, such as the uniform grid's shared ΔT; see order()).
+  bool last_is_dense_variable() const { return last_dense_; }
   /// Unknown k (variables first, then rows) sits at position(k) of the permuted system.
   int position(int k) const { return position_[idx(k)]; }
   /// out[position(k)] = in[k]
@@ -144,14 +147,19 @@ class KktMatrix {
       for (int r : rows_before[idx(c)]) position_[idx(n_ + r)] = next++;
       position_[idx(c)] = next++;
     }
+    last_dense_ = false;
     for (int c = 0; c < n_; ++c)
-      if (is_dense(c)) position_[idx(c)] = next++;
+      if (is_dense(c)) {
+        position_[idx(c)] = next++;
+        last_dense_ = next == n_ + m_;
+      }
     for (int r : trailing_rows) position_[idx(n_ + r)] = next++;
   }
 
   int n_ = 0, m_ = 0;
   Matrix matrix_;
   std::vector<int> position_;
+  bool last_dense_ = false;
   std::vector<int> diagonal_, hessian_slot_, hessian_mirror_, jacobian_slot_, jacobian_mirror_;
 };
 

@@ -98,6 +98,20 @@ class KktSolver {
     }
   }
 
+  /// After factorize() on an LDLᵀ backend: true if the last pivot is negative and belongs to
+  /// a dense variable (the uniform grid's shared ΔT). Its Schur complement sums every
+  /// interval's contribution, so on long grids rounding can flip its sign.
+  bool dense_pivot_negative() const {
+    if (!matrix_.last_is_dense_variable()) return false;
+    switch (backend_) {
+      case KktBackend::EigenLdlt: return eigen_->last_pivot() < 0.0;
+#ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
+      case KktBackend::Cholmod: return cholmod_->last_pivot() < 0.0;
+#endif
+      default: return false;
+    }
+  }
+
   /// Solves K·step = rhs after factorize(); both vectors in the unpermuted order
   /// (variables, then rows). `rhs` and `step` may not alias.
   ///
