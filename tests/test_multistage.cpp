@@ -149,3 +149,25 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
   CHECK_FALSE(r.converged);
   CHECK(r.message.find("interval_max") != std::string::npos);
 }
+
+TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 50, the multi-stage step reaches 5 nodes",
+          "[multistage][vdp][native]") {
+  // The example's setting (9 checks, RK4 x 50). With RK4 x 10 (the case above) the native
+  // solver's warm-started resized solves land in another local minimum at 18 nodes
+  // (T = 1.8365 s) and the procedure stops at 19: a known difference from Ipopt.
+  auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
+  p.interior_checks = 9;
+  mintime::MultiStageOptions options;
+  options.value_tolerance = 5e-3;
+  options.parallel = false;
+  mintime::SolverOptions solver;
+  solver.backend = mintime::SolverBackend::Native;
+  const auto r = mintime::MultiStageSolver<VanDerPol>(solver, options).solve(p);
+  CHECK(r.converged);
+  REQUIRE(mintime::is_success(r.solution.status));
+  CHECK(r.solution.nodes() == 5);
+  CHECK(r.solution.T == Approx(1.7959).margin(2e-3));
+  const auto report = mintime::resimulate(p, r.solution);
+  CHECK(report.target_error < 1e-3);
+  CHECK(report.bound_violation < 1e-6);
+}
