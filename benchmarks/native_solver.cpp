@@ -130,9 +130,13 @@ examples::JsonObject solves_per_backend(const char* name, const mintime::Problem
   for (KktBackend backend : backends) {
     mintime::NativeOptions options;
     options.linear_solver = backend;
+    // KLU re-pivots on nearly every iteration of the large uniform grid (one solve took
+    // 170 s): a 20 s cap, and one repeat once a solve is that slow, keep the run bounded.
+    options.max_wall_seconds = 20.0;
     mintime::NativeSolver<Plant> solver(options);
-    mintime::Solution<Plant> first;
-    const bench::Samples s = cold_solves(solver, p, repeats, first);
+    const mintime::Solution<Plant> first = solver.solve(p);  // set-up, as in cold_solves
+    bench::Samples s;
+    for (int r = 0; r < (first.solve_ms > 1e3 ? 1 : repeats); ++r) s.add(solver.solve(p).solve_ms);
     examples::JsonObject b;
     b.string("status", mintime::to_string(first.status)).number("T", first.T).integer("iterations", first.iterations);
     b.object("cold_ms", s.json());
