@@ -27,6 +27,22 @@ mintime::Solution<Rocket> toy_plan() {
   return plan;
 }
 
+/// From 20 nodes with value_tolerance 5e-3 (see the Van der Pol test case): 5 nodes, the
+/// paper's T, and a plan that passes the independent re-simulation.
+void check_van_der_pol_reaches_5_nodes(const mintime::Problem<VanDerPol>& p, const mintime::SolverOptions& solver) {
+  mintime::MultiStageOptions options;
+  options.value_tolerance = 5e-3;
+  options.parallel = false;
+  const auto r = mintime::MultiStageSolver<VanDerPol>(solver, options).solve(p);
+  CHECK(r.converged);
+  REQUIRE(mintime::is_success(r.solution.status));
+  CHECK(r.solution.nodes() == 5);
+  CHECK(r.solution.T == Approx(1.7959).margin(2e-3));
+  const auto report = mintime::resimulate(p, r.solution);
+  CHECK(report.target_error < 1e-3);
+  CHECK(report.bound_violation < 1e-6);
+}
+
 }  // namespace
 
 TEST_CASE("grow splits the longest interval: first-order hold for node and length, zero-order for control", "[resize]") {
@@ -128,17 +144,7 @@ TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5
   // little T (6 nodes: 1.79096 s, 5 nodes: 1.79585 s, 4 nodes: 1.8365 s). With the default
   // value_tolerance (1e-4) the procedure stops at 6 nodes; accepting 0.5% of T per removed
   // intervention reproduces the paper's 5 nodes, and the 4-node solution (+2.5%) is refused.
-  mintime::MultiStageOptions options;
-  options.value_tolerance = 5e-3;
-  options.parallel = false;
-  const auto r = mintime::MultiStageSolver<VanDerPol>({}, options).solve(p);
-  CHECK(r.converged);
-  REQUIRE(mintime::is_success(r.solution.status));
-  CHECK(r.solution.nodes() == 5);
-  CHECK(r.solution.T == Approx(1.7959).margin(2e-3));
-  const auto report = mintime::resimulate(p, r.solution);
-  CHECK(report.target_error < 1e-3);
-  CHECK(report.bound_violation < 1e-6);
+  check_van_der_pol_reaches_5_nodes(p, {});
 }
 
 TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage][validation]") {
@@ -157,17 +163,7 @@ TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 50, the multi-
   // (T = 1.8365 s) and the procedure stops at 19: a known difference from Ipopt.
   auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
   p.interior_checks = 9;
-  mintime::MultiStageOptions options;
-  options.value_tolerance = 5e-3;
-  options.parallel = false;
   mintime::SolverOptions solver;
   solver.backend = mintime::SolverBackend::Native;
-  const auto r = mintime::MultiStageSolver<VanDerPol>(solver, options).solve(p);
-  CHECK(r.converged);
-  REQUIRE(mintime::is_success(r.solution.status));
-  CHECK(r.solution.nodes() == 5);
-  CHECK(r.solution.T == Approx(1.7959).margin(2e-3));
-  const auto report = mintime::resimulate(p, r.solution);
-  CHECK(report.target_error < 1e-3);
-  CHECK(report.bound_violation < 1e-6);
+  check_van_der_pol_reaches_5_nodes(p, solver);
 }
