@@ -19,7 +19,9 @@
 //   - Inertia correction: with an LDLᵀ backend the factorisation must show exactly m negative
 //     eigenvalues, otherwise δ_w grows (1e-4, then x100 / x8; later iterations start from a
 //     third of the last δ_w). LU backends give no inertia: the step must then pass the
-//     curvature test dxᵀ(W + Σ + δ_w)dx >= 1e-10 |dx|² (inertia-free, Chiang & Zavala).
+//     curvature test dxᵀ(W + Σ + δ_w)dx >= 1e-10 |dx|² (inertia-free, Chiang & Zavala). So
+//     does a step whose only extra negative eigenvalue is the last pivot of a dense variable
+//     (the uniform grid's shared ΔT), whose sign rounding flips on long grids.
 //   - Step: fraction-to-the-boundary rule (τ = max(0.99, 1 - mu)) for primal and dual
 //     variables, then a backtracking filter line search on (θ = |c|₁, barrier objective φ)
 //     with Ipopt's switching condition and Armijo rule.
@@ -27,12 +29,17 @@
 //     λ; up to 4 times per solve), which rescues warm starts stuck at bounds whose active set
 //     changed; then restoration, minimum-norm Gauss–Newton steps on the constraints (the same
 //     KKT matrix with W = 0 and no objective) until the filter accepts the point. If θ cannot
-//     be reduced the problem is reported locally infeasible.
+//     be reduced the problem is reported locally infeasible. Four accepted steps shorter
+//     than 0.05 far from feasibility (crawling) also go to restoration; if it fails, the
+//     saved iterate is restored and the crawl goes on.
+//   - Deadline: no iteration is started that would probably end past it (the longest
+//     iteration so far is the estimate).
 //   - Starting multipliers: least squares (one extra factorisation) for a cold start, or the
 //     warm start's (slack multipliers rebuilt consistently with λ). A primal-dual warm start
 //     lowers mu one step per iteration.
-//   - The Lagrangian Hessian is evaluated only when a Newton step is taken: the convergence
-//     test needs first derivatives only (ShootingNlp::set_defer_hessians).
+//   - Derivatives: a point that will take a Newton step is integrated at second order once
+//     (values, Jacobian, Hessian blocks); a point predicted to converge (error below
+//     sqrt(tol), mu at its floor) at first order only (ShootingNlp::set_defer_hessians).
 //   - Every KKT solve is iteratively refined (KktSolver::solve).
 // Everything is allocated in setup(); solve() allocates nothing (the KKT backend permitting,
 // see linear/kkt_solver.hpp).
