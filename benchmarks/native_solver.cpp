@@ -35,7 +35,8 @@ template <class Solver, class Plant>
 bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int repeats, mintime::Solution<Plant>& first) {
   bench::Samples s;
   first = solver.solve(p);  // set-up of the solver object, like a long-running process
-  for (int r = 0; r < repeats; ++r) s.add(solver.solve(p).solve_ms);
+  // One repeat once a solve takes seconds (KLU on the large uniform grid took 170 s).
+  for (int r = 0; r < (first.solve_ms > 1e3 ? 1 : repeats); ++r) s.add(solver.solve(p).solve_ms);
   return s;
 }
 
@@ -131,12 +132,11 @@ examples::JsonObject solves_per_backend(const char* name, const mintime::Problem
     mintime::NativeOptions options;
     options.linear_solver = backend;
     // KLU re-pivots on nearly every iteration of the large uniform grid (one solve took
-    // 170 s): a 20 s cap, and one repeat once a solve is that slow, keep the run bounded.
+    // 170 s): a 20 s cap keeps the run bounded.
     options.max_wall_seconds = 20.0;
     mintime::NativeSolver<Plant> solver(options);
-    const mintime::Solution<Plant> first = solver.solve(p);  // set-up, as in cold_solves
-    bench::Samples s;
-    for (int r = 0; r < (first.solve_ms > 1e3 ? 1 : repeats); ++r) s.add(solver.solve(p).solve_ms);
+    mintime::Solution<Plant> first;
+    const bench::Samples s = cold_solves(solver, p, repeats, first);
     examples::JsonObject b;
     b.string("status", mintime::to_string(first.status)).number("T", first.T).integer("iterations", first.iterations);
     b.object("cold_ms", s.json());

@@ -32,7 +32,11 @@ class IntervalEdge {
   IntervalEdge(const Vertex<nx>* from, const Vertex<nu>* control, const Vertex<1>* length, const Vertex<nx>* to,
                int first_row, int interior_checks, const std::vector<int>& checked_components)
       : from_(from), control_(control), length_(length), to_(to), first_row_(first_row),
-        checked_(&checked_components), eval_(interior_checks) {}
+        checked_(&checked_components), eval_(interior_checks) {
+    // A start node without free components (the first interval's s_0) needs no derivative
+    // columns: the jets then carry [u, ΔT] only.
+    for (int i = 0; i < nx; ++i) fixed_start_ = fixed_start_ && !from_->is_free(i);
+  }
 
   /// Number of constraint rows this edge owns.
   int rows() const { return nx + eval_.interior_checks() * static_cast<int>(checked_->size()); }
@@ -72,11 +76,7 @@ class IntervalEdge {
 
   /// Integrates the interval at the current vertex values; false on NaN/Inf.
   bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
-    // A start node without free components (the first interval's s_0) needs no derivative
-    // columns: the jets then carry [u, ΔT] only.
-    bool fixed_start = true;
-    for (int i = 0; i < nx; ++i) fixed_start = fixed_start && !from_->is_free(i);
-    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start);
+    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
   }
 
   /// Values only of `count` (1 .. kLockstepLanes) consecutive edges, integrated in lockstep
@@ -168,6 +168,7 @@ class IntervalEdge {
   const Vertex<nx>* to_;
   int first_row_;
   const std::vector<int>* checked_;  ///< state components with a finite bound (owned by the NLP)
+  bool fixed_start_ = true;          ///< no component of the start node is a decision variable
   Eval eval_;
   std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
   std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)

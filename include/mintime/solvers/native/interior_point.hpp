@@ -685,20 +685,19 @@ class InteriorPoint {
     return IpmOutcome::Infeasible;
   }
 
-  /// Keeps the primal-dual iterate, the barrier parameter and the filter (preallocated).
+  /// Keeps the primal-dual iterate, the barrier parameter and the filter (preallocated),
+  /// and puts them back.
   void save_iterate() {
-    saved_x_ = x_, saved_s_ = s_, saved_lambda_ = lambda_;
-    saved_zl_ = zl_, saved_zu_ = zu_, saved_vl_ = vl_, saved_vu_ = vu_;
-    saved_mu_ = mu_;
-    saved_filter_ = filter_;
-    saved_filter_size_ = filter_size_;
+    for_each_saved([](auto& live, auto& saved) { saved = live; });
   }
   void restore_iterate() {
-    x_ = saved_x_, s_ = saved_s_, lambda_ = saved_lambda_;
-    zl_ = saved_zl_, zu_ = saved_zu_, vl_ = saved_vl_, vu_ = saved_vu_;
-    mu_ = saved_mu_;
-    filter_ = saved_filter_;
-    filter_size_ = saved_filter_size_;
+    for_each_saved([](auto& live, auto& saved) { live = saved; });
+  }
+  template <class Copy>
+  void for_each_saved(Copy copy) {
+    copy(x_, saved_x_), copy(s_, saved_s_), copy(lambda_, saved_lambda_);
+    copy(zl_, saved_zl_), copy(zu_, saved_zu_), copy(vl_, saved_vl_), copy(vu_, saved_vu_);
+    copy(mu_, saved_mu_), copy(filter_, saved_filter_), copy(filter_size_, saved_filter_size_);
   }
 
   /// A larger barrier parameter with primal-dual centred bound multipliers (z = mu / slack),
