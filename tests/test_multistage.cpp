@@ -156,13 +156,14 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
   CHECK(r.message.find("interval_max") != std::string::npos);
 }
 
-TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 50, the multi-stage step reaches 5 nodes",
+TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 10, the multi-stage step reaches 5 nodes",
           "[multistage][vdp][native]") {
-  // The example's setting (9 checks, RK4 x 50). With RK4 x 10 (the case above) the native
-  // solver's warm-started resized solves land in another local minimum at 18 nodes
-  // (T = 1.8365 s) and the procedure stops at 19: a known difference from Ipopt.
+  // The same setting as the Ipopt case above. The resized solves start from the resized plan
+  // without multipliers; the native solver centres their bound multipliers (z = mu / slack),
+  // which keeps it from climbing out of the plan's basin.
   auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
   p.interior_checks = 9;
+  p.substeps = 10;
   mintime::SolverOptions solver;
   solver.backend = mintime::SolverBackend::Native;
   check_van_der_pol_reaches_5_nodes(p, solver);

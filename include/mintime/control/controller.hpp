@@ -93,6 +93,10 @@ struct ControllerOptions {
   /// time elapsed since the previous step.
   double sample_time = 0.0;
   int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
+  /// A warm-started step whose solve fails (infeasible, numerical failure; not a budget
+  /// limit) retries from the paper's guess within the rest of the step budget. If that cold
+  /// solve runs out of budget, the next steps continue it like any interrupted solve.
+  bool cold_retry_on_failure = true;
   /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
   /// so they are allowed to run much longer than failures).
   int reinit_after_early_terminations = 200;
@@ -268,14 +272,22 @@ class Controller {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
       solver_.solve_into(problem_, &warm_, sol);
+      // A warm start that ends infeasible or in numerical trouble sits in the basin of a
+      // plan whose switching structure no longer fits (model mismatch pushed the state past
+      // where the plan can stop): the next warm starts from the same shifted plan fail the
+      // same way. A cold solve with the rest of this step's budget finds the new structure
+      // (servo, 200 Hz: 27 such steps per run, each had to wait for three failures before).
+      const double left = options_.step_budget_seconds - seconds_since(t0);
+      if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 0.0) {
+        problem_.first_interval_min = 0.0;
+        cold_solve(left, sol);
+      }
     } else {
       const double budget = !restarting_ ? options_.cold_budget_seconds
                             : options_.restart_budget_seconds < 0.0 ? options_.step_budget_seconds
                                                                     : options_.restart_budget_seconds;
       restarting_ = false;
-      solver_.set_budget(budget, options_.cold_max_iterations);
-      solver_.solve_into(problem_, nullptr, sol);
-      solver_.set_options(with_budget(options_));  // the cold path may allocate
+      cold_solve(budget, sol);
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
@@ -331,6 +343,21 @@ class Controller {
   void restart() {
     reset();
     restarting_ = true;
+  }
+
+  void cold_solve(double budget_seconds, Solution<Plant>& sol) {
+    solver_.set_budget(budget_seconds, options_.cold_max_iterations);
+    solver_.solve_into(problem_, nullptr, sol);
+    solver_.set_options(with_budget(options_));  // the cold path may allocate
+  }
+
+  static double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// The solve ended without a usable result for a reason other than its budget.
+  static bool is_failure(Status s) {
+    return s == Status::Infeasible || s == Status::NumericalFailure || s == Status::EvaluationError || s == Status::SolverError;
   }
 
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {

@@ -76,6 +76,8 @@ struct IpmStart {
   const double* z_upper = nullptr;
   double mu = 0.1;
   double bound_push = 1e-2;
+  /// Without z_lower/z_upper: z = mu / slack (centred) instead of 1.
+  bool centred_bound_multipliers = false;
 };
 
 template <class Nlp>
@@ -137,8 +139,10 @@ class InteriorPoint {
     // Newton step to move them by orders of magnitude (Van der Pol: 17 iterations instead of 1).
     max_mu_updates_ = start.lambda ? 1 : std::numeric_limits<int>::max();
     for (int i = 0; i < n_; ++i) {
-      zl_[idx(i)] = has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
-      zu_[idx(i)] = has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * scale_, kMultiplierFloor) : 1.0) : 0.0;
+      const double free_l = start.centred_bound_multipliers ? mu_ / std::max(x_[idx(i)] - xl_[idx(i)], kTiny) : 1.0;
+      const double free_u = start.centred_bound_multipliers ? mu_ / std::max(xu_[idx(i)] - x_[idx(i)], kTiny) : 1.0;
+      zl_[idx(i)] = has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * scale_, kMultiplierFloor) : free_l) : 0.0;
+      zu_[idx(i)] = has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * scale_, kMultiplierFloor) : free_u) : 0.0;
     }
     if (start.lambda) {
       for (int r = 0; r < m_; ++r) lambda_[idx(r)] = start.lambda[r] * scale_;

@@ -104,6 +104,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
         nlp.from_trajectory(warm->s, warm->u, warm->dt, x0_.data());
         start.mu = options_.trajectory_mu_init;
         start.bound_push = options_.trajectory_bound_push;
+        start.centred_bound_multipliers = true;
       }
       if (kind == WarmStart::PrimalDual) {
         start.lambda = warm->constraint_multipliers.data();
