@@ -2,8 +2,9 @@
 //
 //   build/benchmarks/derivatives [--repeats N] [--out FILE.json]
 //
-// Compares the second-order backends on the paper's plants: the hand-written Jet2 (the
-// library's default), Eigen's nested AutoDiffScalar and central finite differences; first
+// Compares the second-order backends on the paper's plants: the hand-written Jet2, the
+// second-order adjoint (forward tangents + weighted backward sweep; the library's choice
+// from nz = 5 on), Eigen's nested AutoDiffScalar and central finite differences; first
 // order (Eigen AutoDiff) and plain values for scale. Medians of batches, in microseconds.
 #include <chrono>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <string>
+#include <vector>
 
 #include "bench_stats.hpp"
 
@@ -47,14 +49,26 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   const auto jet = run([&] { return mintime::second_order_jet(p.plant, p.integrator, p.substeps, z, eval); });
   const auto eigen = run([&] { return mintime::second_order_eigen_autodiff(p.plant, p.integrator, p.substeps, z, eval); });
   const auto fd = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Second, Derivatives::FiniteDifference, eval); });
-  std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
-               name, values.median(), first.median(), jet.median(), eigen.median(), eigen.median() / jet.median(), fd.median());
+  // The second-order adjoint: tangents and tape forward, then the weighted backward sweep.
+  mintime::IntervalAdjoint<Plant> adjoint;
+  using State = typename Eval::State;
+  const State weights = State::Constant(0.5);
+  const std::vector<State> check_weights(static_cast<std::size_t>(p.interior_checks), State::Constant(0.1));
+  typename Eval::Hessian H;
+  const auto adj = run([&] {
+    const bool finite = adjoint.forward(p.plant, p.integrator, p.substeps, z, eval);
+    adjoint.hessian(weights, check_weights.empty() ? nullptr : check_weights.data(), H);
+    return finite;
+  });
+  std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, adjoint %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
+               name, values.median(), first.median(), jet.median(), adj.median(), eigen.median(), eigen.median() / jet.median(), fd.median());
   examples::JsonObject o;
   o.boolean("all_finite", ok).string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
   o.integer("interior_checks", p.interior_checks);
   o.object("values_us", values.json()).object("first_order_eigen_autodiff_us", first.json());
   o.object("second_order_jet2_us", jet.json()).object("second_order_eigen_nested_autodiff_us", eigen.json());
   o.object("second_order_finite_difference_us", fd.json());
+  o.object("second_order_adjoint_us", adj.json()).number("jet2_over_adjoint", jet.median() / adj.median());
   o.number("eigen_over_jet2", eigen.median() / jet.median());
   return o;
 }

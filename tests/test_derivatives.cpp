@@ -291,3 +291,59 @@ TEST_CASE("Jet2 products by a sub-step factor equal general products", "[derivat
   CHECK((sq.hp - product.hp).cwiseAbs().maxCoeff() == 0.0);
   CHECK((sq.g - product.g).cwiseAbs().maxCoeff() == 0.0);
 }
+
+namespace {
+
+// The weighted Hessian from the second-order adjoint against Eigen's nested AutoDiff
+// (independent truth: per-state Hessians of the whole interval, contracted afterwards).
+template <class Plant>
+void check_adjoint(Integrator method, int substeps, int checks, const typename mintime::IntervalEvaluation<Plant>::Z& z) {
+  using Eval = mintime::IntervalEvaluation<Plant>;
+  constexpr int nx = Plant::nx;
+  Eval truth(checks), eval(checks);
+  REQUIRE(mintime::second_order_eigen_autodiff(Plant{}, method, substeps, z, truth));
+  mintime::IntervalAdjoint<Plant> adjoint;
+  REQUIRE(adjoint.forward(Plant{}, method, substeps, z, eval));
+  using State = typename Eval::State;
+  const State w_end = State::LinSpaced(-0.7, 1.3);
+  std::vector<State> w_checks;
+  for (int p = 0; p < checks; ++p) w_checks.push_back(State::Constant(0.1 * (p + 1)));
+  typename Eval::Hessian expected = Eval::Hessian::Zero(), H;
+  for (int i = 0; i < nx; ++i) {
+    expected += w_end(i) * truth.end.hess[static_cast<std::size_t>(i)];
+    for (int p = 0; p < checks; ++p)
+      expected += w_checks[static_cast<std::size_t>(p)](i) * truth.checks[static_cast<std::size_t>(p)].hess[static_cast<std::size_t>(i)];
+  }
+  adjoint.hessian(w_end, checks > 0 ? w_checks.data() : nullptr, H);
+  const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
+  INFO(mintime::to_string(method) << " x" << substeps << ", " << checks << " checks; max |H| " << scale);
+  CHECK((H - expected).cwiseAbs().maxCoeff() < 1e-12 * scale);
+  CHECK((H - H.transpose()).cwiseAbs().maxCoeff() == 0.0);
+  for (int p = 0; p <= checks; ++p) {
+    CHECK((eval.point(p).x - truth.point(p).x).cwiseAbs().maxCoeff() < 1e-13);
+    CHECK((eval.point(p).jac - truth.point(p).jac).cwiseAbs().maxCoeff() < 1e-12);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("the second-order adjoint gives the weighted Hessian of nested AutoDiff", "[derivatives][adjoint]") {
+  Eigen::Matrix<double, 5, 1> zr;
+  zr << 0.4, 0.9, 0.8, -0.6, 1.7;
+  Eigen::Matrix<double, 4, 1> z2;
+  z2 << 0.3, -0.5, 0.7, 0.4;
+  check_adjoint<mintime::plants::Rocket>(Integrator::RK4, 10, 1, zr);
+  check_adjoint<mintime::plants::Rocket>(Integrator::Euler, 4, 3, zr);
+  check_adjoint<mintime::plants::VanDerPol>(Integrator::RK4, 10, 4, z2);
+  check_adjoint<mintime::plants::Servo>(Integrator::RK5, 6, 0, z2);
+  check_adjoint<mintime::plants::Servo>(Integrator::RK5, 6, 2, z2);
+}
+
+TEST_CASE("the second-order adjoint reports a plant's NaN", "[derivatives][adjoint]") {
+  using Eval = mintime::IntervalEvaluation<mintime::plants::Rocket>;
+  Eval eval(0);
+  Eval::Z z;
+  z << 0.0, 0.5, 0.0, 1.0, 1.0;  // mass 0: the plant divides by it
+  mintime::IntervalAdjoint<mintime::plants::Rocket> adjoint;
+  CHECK_FALSE(adjoint.forward(mintime::plants::Rocket{}, Integrator::RK4, 10, z, eval));
+}

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "../derivatives/interval_derivatives.hpp"
+#include "../derivatives/second_order_adjoint.hpp"
 #include "../integrators/lockstep.hpp"
 #include "sparsity.hpp"
 #include "vertex.hpp"
@@ -32,7 +33,8 @@ class IntervalEdge {
   IntervalEdge(const Vertex<nx>* from, const Vertex<nu>* control, const Vertex<1>* length, const Vertex<nx>* to,
                int first_row, int interior_checks, const std::vector<int>& checked_components)
       : from_(from), control_(control), length_(length), to_(to), first_row_(first_row),
-        checked_(&checked_components), eval_(interior_checks) {
+        checked_(&checked_components), eval_(interior_checks),
+        check_weights_(static_cast<std::size_t>(interior_checks), StateOf<Plant>::Zero()) {
     // A start node without free components (the first interval's s_0) needs no derivative
     // columns: the jets then carry [u, ΔT] only.
     for (int i = 0; i < nx; ++i) fixed_start_ = fixed_start_ && !from_->is_free(i);
@@ -74,8 +76,20 @@ class IntervalEdge {
       }
   }
 
-  /// Integrates the interval at the current vertex values; false on NaN/Inf.
+  /// Exact second order through the second-order adjoint (add_hessian then sweeps back with
+  /// the multipliers) once z has 5 or more components: there a jet's Hessian, nz(nz+1)/2
+  /// entries per operation, dominates. Measured in whole native solves: rocket (nz = 5) 13%
+  /// faster; servo and Van der Pol (nz = 4) 5–10% slower, so they keep Jet2. (Timed alone,
+  /// the adjoint wins on those too; inside a solve its tape, read back in add_hessian after
+  /// the other intervals, no longer sits in the cache.)
+  static constexpr bool kAdjointHessians = nz >= 5;
+
+  /// Integrates the interval at the current vertex values; false on NaN/Inf. A fixed start
+  /// keeps the Jet2 pass: over [u, ΔT] alone it is cheaper than tangents over all of z.
   bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
+    hessian_by_adjoint_ =
+        kAdjointHessians && order == DerivativeOrder::Second && mode == Derivatives::Exact && !fixed_start_;
+    if (hessian_by_adjoint_) return adjoint_.forward(plant, method, substeps, z(), eval_);
     return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
   }
 
@@ -149,11 +163,20 @@ class IntervalEdge {
   /// Adds Σ_r lambda_r ∇²g_r over this edge's rows into the lower-triangle Hessian slots.
   void add_hessian(const double* lambda, double* values) const {
     typename Eval::Hessian h;
-    h.setZero();
-    for (int i = 0; i < nx; ++i) h.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
-    int r = first_row_ + nx;
-    for (const auto& point : eval_.checks)
-      for (int c : *checked_) h.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+    if (hessian_by_adjoint_) {
+      const StateOf<Plant> w_end = -Eigen::Map<const StateOf<Plant>>(lambda + first_row_);
+      int r = first_row_ + nx;
+      for (auto& w : check_weights_) {
+        for (int c : *checked_) w[c] = lambda[r++];
+      }
+      adjoint_.hessian(w_end, check_weights_.data(), h);
+    } else {
+      h.setZero();
+      for (int i = 0; i < nx; ++i) h.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
+      int r = first_row_ + nx;
+      for (const auto& point : eval_.checks)
+        for (int c : *checked_) h.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+    }
     for (int a = 0; a < nz; ++a)
       for (int b = 0; b <= a; ++b) {
         const int slot = hess_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
@@ -170,6 +193,9 @@ class IntervalEdge {
   const std::vector<int>* checked_;  ///< state components with a finite bound (owned by the NLP)
   bool fixed_start_ = true;          ///< no component of the start node is a decision variable
   Eval eval_;
+  IntervalAdjoint<Plant> adjoint_;
+  bool hessian_by_adjoint_ = false;            ///< the last evaluation left a tape, not eval_.hess
+  mutable std::vector<StateOf<Plant>> check_weights_;  ///< per check point, multipliers by component (scratch)
   std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
   std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
   std::array<std::array<int, nz>, nz> hess_{};  ///< lower-triangle slots over z (-1: fixed)

@@ -1,0 +1,195 @@
+#pragma once
+// mintime/derivatives/second_order_adjoint.hpp — the interval's Lagrangian Hessian by a
+// forward tangent pass and a weighted backward sweep (second-order adjoint).
+//
+//   mintime::IntervalAdjoint<Rocket> adjoint;
+//   IntervalEvaluation<Rocket> eval(/*interior_checks=*/0);
+//   adjoint.forward(rocket, mintime::Integrator::RK4, 50, z, eval);  // eval.end.x, eval.end.jac
+//   Eigen::Vector3d w = lambda_of_the_continuity_rows;
+//   IntervalEvaluation<Rocket>::Hessian H;
+//   adjoint.hessian(w, /*check_weights=*/nullptr, H);               // H = ∇²(wᵀ Φ(z))
+//
+// Why: the NLP needs only the weighted sum Σ_i w_i ∇²Φ_i, never the nx Hessians apart. The
+// forward pass carries first-order tangents W = ∂x/∂z through the stages (nx·nz numbers per
+// state instead of a Jet2's nx·(1 + nz + nz(nz+1)/2)) and records, per stage, the plant's
+// own derivatives in its local inputs (x, u): Jacobian and Hessians from a Jet2 over nx + nu
+// variables, seeded afresh at every stage. The backward sweep runs the adjoints of the
+// weights through the stages and sums the only curved pieces of the computation:
+//   H = Σ_stages  Ŵᵀ (Σ_c F̄_c ∇²f_c) Ŵ  +  (∂h ⊗ ḟᵀK̄ + transpose),
+// where Ŵ = ∂(x_stage, u)/∂z, F̄ and K̄ are the adjoints of the stage's f and of k = h·f, and
+// h = ΔT/N is the only other non-linear factor. The stage sums of Runge–Kutta are linear.
+// Same numbers as the Jet2 pass up to rounding (tests compare them to 1e-12). The work per
+// operation grows with nz instead of a jet's nz², so the gap widens with the plant's size;
+// in whole native solves the rocket (nz = 5) gains 13%, while on the servo and Van der Pol
+// (nz = 4) Jet2 is as fast or faster, so IntervalEdge uses the adjoint from nz = 5 on
+// (benchmarks/derivatives times both per interval).
+//
+// Memory: a tape of substeps × stages records (rocket, RK4 x 50: 200 records of 72 numbers,
+// 115 kB per interval), sized at the first evaluation and reused after.
+
+#include <Eigen/Core>
+#include <cmath>
+#include <vector>
+
+#include "../integrators/integrator.hpp"
+#include "interval_derivatives.hpp"
+#include "jet2.hpp"
+
+namespace mintime {
+
+template <class Plant>
+class IntervalAdjoint {
+ public:
+  static constexpr int nx = Plant::nx;
+  static constexpr int nu = Plant::nu;
+  static constexpr int nz = nx + nu + 1;
+  static constexpr int L = nx + nu;  ///< the plant's local inputs (x, u)
+  static constexpr int PL = L * (L + 1) / 2;
+  using Eval = IntervalEvaluation<Plant>;
+  using Z = typename Eval::Z;
+  using State = typename Eval::State;
+  using Tangent = Eigen::Matrix<double, nx, nz>;
+  using Hessian = typename Eval::Hessian;
+
+  /// Values and Jacobians of the end and check points into `eval`, and the tape for
+  /// hessian(). False on NaN/Inf in any value or plant derivative.
+  bool forward(const Plant& plant, Integrator method, int substeps, const Z& z, Eval& eval) {
+    method_ = method;
+    switch (method) {
+      case Integrator::Euler: return forward_with<tableau::Euler>(plant, substeps, z, eval);
+      case Integrator::RK4: return forward_with<tableau::RK4>(plant, substeps, z, eval);
+      case Integrator::RK5: break;
+    }
+    return forward_with<tableau::DormandPrince5>(plant, substeps, z, eval);
+  }
+
+  /// H = ∇²(w_endᵀ x_end(z) + Σ_p w_checks[p]ᵀ x_p(z)) at the point of the last forward().
+  /// `check_weights` has one nx-vector per interior check point, or is null (all zero).
+  void hessian(const State& w_end, const State* check_weights, Hessian& H) const {
+    switch (method_) {
+      case Integrator::Euler: return backward_with<tableau::Euler>(w_end, check_weights, H);
+      case Integrator::RK4: return backward_with<tableau::RK4>(w_end, check_weights, H);
+      case Integrator::RK5: break;
+    }
+    backward_with<tableau::DormandPrince5>(w_end, check_weights, H);
+  }
+
+ private:
+  struct Stage {
+    Tangent x_tangent;                   ///< ∂(stage input)/∂z
+    Eigen::Matrix<double, nx, L> jac;    ///< ∂f/∂(x, u) at the stage
+    Eigen::Matrix<double, PL, nx> hess;  ///< ∇²f_c in (x, u), packed, one column per output
+    Tangent f_tangent;                   ///< ∂f/∂z = jac · Ŵ
+  };
+
+  template <class Method>
+  bool forward_with(const Plant& plant, int substeps, const Z& z, Eval& eval) {
+    constexpr int S = Method::stages;
+    using LJ = Jet2<L>;
+    substeps_ = substeps;
+    checks_ = eval.interior_checks();
+    tape_.resize(static_cast<std::size_t>(S * substeps));  // allocates at the first evaluation only
+    h_ = z(nz - 1) / double(substeps);
+    inv_n_ = 1.0 / double(substeps);
+    const int steps_per_segment = substeps / (checks_ + 1);
+
+    State x = z.template head<nx>();
+    Tangent w = Tangent::Zero();
+    w.template leftCols<nx>().setIdentity();
+    Eigen::Matrix<LJ, nx, 1> x_jet, f_jet;
+    Eigen::Matrix<LJ, nu, 1> u_jet;
+    for (int c = 0; c < nu; ++c) u_jet(c) = LJ::variable(z(nx + c), nx + c);
+    State k[S];
+    Tangent k_tangent[S];
+    bool ok = true;
+    double plant_sums = 0.0;
+    for (int step = 0; step < substeps; ++step) {
+      for (int i = 0; i < S; ++i) {
+        Stage& st = tape_[static_cast<std::size_t>(step * S + i)];
+        State xi = x;
+        st.x_tangent = w;
+        for (int j = 0; j < i; ++j)
+          if (Method::a[i][j] != 0.0) {
+            xi += Method::a[i][j] * k[j];
+            st.x_tangent += Method::a[i][j] * k_tangent[j];
+          }
+        for (int c = 0; c < nx; ++c) x_jet(c) = LJ::variable(xi(c), c);
+        plant(x_jet, u_jet, f_jet);
+        State f;
+        for (int c = 0; c < nx; ++c) {
+          f(c) = f_jet(c).v;
+          st.jac.row(c) = f_jet(c).g.transpose();
+          st.hess.col(c) = f_jet(c).hp;
+        }
+        st.f_tangent.noalias() = st.jac.template leftCols<nx>() * st.x_tangent;
+        st.f_tangent.template middleCols<nu>(nx) += st.jac.template rightCols<nu>();
+        k[i] = h_ * f;
+        k_tangent[i] = h_ * st.f_tangent;
+        k_tangent[i].col(nz - 1) += inv_n_ * f;
+        // One sum per stage instead of tests of every entry: NaN and Inf survive addition.
+        plant_sums += f.sum() + st.hess.sum() + st.jac.sum();
+      }
+      for (int i = 0; i < S; ++i)
+        if (Method::b[i] != 0.0) {
+          x += Method::b[i] * k[i];
+          w += Method::b[i] * k_tangent[i];
+        }
+      const int done = step + 1;
+      if (done % steps_per_segment == 0 && done < substeps) {
+        auto& point = eval.checks[static_cast<std::size_t>(done / steps_per_segment - 1)];
+        point.x = x;
+        point.jac = w;
+        ok = ok && x.allFinite() && w.allFinite();
+      }
+    }
+    eval.end.x = x;
+    eval.end.jac = w;
+    return ok && std::isfinite(plant_sums) && x.allFinite() && w.allFinite();
+  }
+
+  template <class Method>
+  void backward_with(const State& w_end, const State* check_weights, Hessian& H) const {
+    constexpr int S = Method::stages;
+    const int steps_per_segment = substeps_ / (checks_ + 1);
+    H.setZero();
+    State x_bar = w_end;
+    State stage_bar[S];
+    Eigen::Matrix<double, nz, 1> cross = Eigen::Matrix<double, nz, 1>::Zero();
+    Eigen::Matrix<double, L, nz> w_hat = Eigen::Matrix<double, L, nz>::Zero();
+    w_hat.template bottomRows<nu>().template middleCols<nu>(nx).setIdentity();
+    Eigen::Matrix<double, L, L> m;
+    for (int step = substeps_ - 1; step >= 0; --step) {
+      const int done = step + 1;  // x_bar is the adjoint of the state after this step
+      if (check_weights != nullptr && done % steps_per_segment == 0 && done < substeps_)
+        x_bar += check_weights[done / steps_per_segment - 1];
+      State next_bar = x_bar;
+      for (int i = S - 1; i >= 0; --i) {
+        const Stage& st = tape_[static_cast<std::size_t>(step * S + i)];
+        State k_bar = Method::b[i] * x_bar;
+        for (int later = i + 1; later < S; ++later)
+          if (Method::a[later][i] != 0.0) k_bar += Method::a[later][i] * stage_bar[later];
+        const State f_bar = h_ * k_bar;
+        stage_bar[i].noalias() = st.jac.template leftCols<nx>().transpose() * f_bar;
+        next_bar += stage_bar[i];
+        const Eigen::Matrix<double, PL, 1> packed = st.hess * f_bar;
+        for (int p = 0, r = 0; r < L; ++r)
+          for (int q = r; q < L; ++q, ++p) m(r, q) = m(q, r) = packed(p);
+        w_hat.template topRows<nx>() = st.x_tangent;
+        H.noalias() += w_hat.transpose() * (m * w_hat);
+        cross.noalias() += st.f_tangent.transpose() * k_bar;
+      }
+      x_bar = next_bar;
+    }
+    H.col(nz - 1) += inv_n_ * cross;
+    H.row(nz - 1) += inv_n_ * cross.transpose();
+    // The congruences above are symmetric only up to rounding; return one triangle, mirrored.
+    H.template triangularView<Eigen::StrictlyUpper>() = H.transpose();
+  }
+
+  std::vector<Stage> tape_;
+  Integrator method_ = Integrator::RK4;
+  int substeps_ = 0, checks_ = 0;
+  double h_ = 0.0, inv_n_ = 0.0;
+};
+
+}  // namespace mintime
