@@ -7,6 +7,7 @@
 // from nz = 5 on), Eigen's nested AutoDiffScalar and central finite differences; first
 // order (Eigen AutoDiff) and plain values for scale. Medians of batches, in microseconds.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -58,7 +59,7 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   const auto adj = run([&] {
     const bool finite = adjoint.forward(p.plant, p.integrator, p.substeps, z, eval);
     adjoint.hessian(weights, check_weights.empty() ? nullptr : check_weights.data(), H);
-    return finite;
+    return finite && std::isfinite(H(0, 0));  // H used: the sweep cannot be optimised away
   });
   std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, adjoint %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
                name, values.median(), first.median(), jet.median(), adj.median(), eigen.median(), eigen.median() / jet.median(), fd.median());

@@ -20,6 +20,10 @@
 // the scaled distance to the target falls below `regulation_radius`, so the plant settles
 // at the target control instead of chattering.
 //
+// Cold retry: a warm solve that fails outright (infeasible, numerical failure; not a budget
+// limit) is retried from the paper's guess with what is left of the step's budget; if that
+// runs out, the next steps continue it. Multi-stage steps are not retried.
+//
 // Re-initialisation policy: after `reinit_after_failures` consecutive failed steps the plan is
 // discarded and the next step starts from the paper's initial guess (a cold solve). Such a
 // restart runs within restart_budget_seconds (default: the step budget) and, if the budget
@@ -29,7 +33,8 @@
 // Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
 // library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
 // Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. A
-// multi-stage step changes the grid size and allocates.
+// multi-stage step changes the grid size and allocates; with Ipopt, a cold retry may too
+// (setting its options copies their strings).
 //
 // Common mistake: calling step() with `now` going backwards; the step is then refused
 // (StepStatus::InvalidInput) and the previous control is returned.
@@ -50,7 +55,7 @@ namespace mintime {
 enum class StepStatus {
   Optimal,          ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the verification); u is the first control of the new plan
   EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
-  Fallback,         ///< the solve failed (infeasible, numerical trouble); u from the previous shifted plan
+  Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
 };
@@ -94,8 +99,9 @@ struct ControllerOptions {
   double sample_time = 0.0;
   int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
   /// A warm-started step whose solve fails (infeasible, numerical failure; not a budget
-  /// limit) retries from the paper's guess within the rest of the step budget. If that cold
-  /// solve runs out of budget, the next steps continue it like any interrupted solve.
+  /// limit) retries from the paper's guess within the rest of the step's wall time and
+  /// iterations. If that cold solve runs out of budget, the next steps continue it like any
+  /// interrupted solve. Multi-stage steps are not retried.
   bool cold_retry_on_failure = true;
   /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
   /// so they are allowed to run much longer than failures).
@@ -149,8 +155,9 @@ template <class Plant>
 struct ControlStep {
   ControlOf<Plant> u = ControlOf<Plant>::Zero();
   StepStatus status = StepStatus::NoPlan;
-  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve
-  int iterations = 0;
+  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve (of the cold retry, if one ran)
+  int iterations = 0;               ///< NLP iterations of the step, the cold retry's included
+  bool cold_retry = false;          ///< the warm solve failed and a cold solve was tried within the step
   int nodes = 0;                    ///< nodes of the plan after this step
   double T = 0.0;                   ///< remaining time of the plan after this step
   double step_ms = 0.0;             ///< wall time of the whole step
@@ -277,17 +284,26 @@ class Controller {
       // where the plan can stop): the next warm starts from the same shifted plan fail the
       // same way. A cold solve with the rest of this step's budget finds the new structure
       // (servo, 200 Hz: 27 such steps per run, each had to wait for three failures before).
+      // The retry gets what is left of the step's wall time and iterations, and starts only
+      // if that covers a few iterations at the warm solve's pace (a cold start also pays
+      // one evaluation and a factorisation before its first iteration). It keeps the
+      // first-interval floor: its plan is applied at once, and u_0 is held for the period.
       const double left = options_.step_budget_seconds - seconds_since(t0);
-      if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 0.0) {
-        problem_.first_interval_min = 0.0;
-        cold_solve(left, sol);
+      const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
+      const int iterations_left = step_iterations() - sol.iterations;
+      if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 3.0 * per_iteration &&
+          iterations_left > 0) {
+        out.cold_retry = true;
+        const int warm_iterations = sol.iterations;
+        cold_solve(left, iterations_left, sol);
+        sol.iterations += warm_iterations;
       }
     } else {
       const double budget = !restarting_ ? options_.cold_budget_seconds
                             : options_.restart_budget_seconds < 0.0 ? options_.step_budget_seconds
                                                                     : options_.restart_budget_seconds;
       restarting_ = false;
-      cold_solve(budget, sol);
+      cold_solve(budget, options_.cold_max_iterations, sol);
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
@@ -345,14 +361,19 @@ class Controller {
     restarting_ = true;
   }
 
-  void cold_solve(double budget_seconds, Solution<Plant>& sol) {
-    solver_.set_budget(budget_seconds, options_.cold_max_iterations);
+  void cold_solve(double budget_seconds, int max_iterations, Solution<Plant>& sol) {
+    solver_.set_budget(budget_seconds, max_iterations);
     solver_.solve_into(problem_, nullptr, sol);
     solver_.set_options(with_budget(options_));  // the cold path may allocate
   }
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  /// The iteration cap of a warm step's solve.
+  int step_iterations() const {
+    return options_.solver == SolverBackend::Native ? options_.native.max_iterations : options_.ipopt.max_iterations;
   }
 
   /// The solve ended without a usable result for a reason other than its budget.

@@ -240,7 +240,9 @@ class InteriorPoint {
           ++recenterings;
           if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: re-centring\n", iterations_);
           recenter(std::max(10.0 * mu_, std::min(0.1, max_violation())));
-          update_jtl();
+          // The NLP still holds the last rejected trial point: back to x_, so that the next
+          // Hessian is taken where the step starts.
+          if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
           continue;
         }
         if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
