@@ -286,14 +286,17 @@ class Controller {
       // (servo, 200 Hz: 27 such steps per run, each had to wait for three failures before).
       // The retry gets what is left of the step's wall time and iterations, and starts only
       // if that covers a few iterations at the warm solve's pace (a cold start also pays
-      // one evaluation and a factorisation before its first iteration). It keeps the
-      // first-interval floor: its plan is applied at once, and u_0 is held for the period.
+      // one evaluation and a factorisation before its first iteration). Like every cold
+      // solve it drops the first-interval floor, so its plan may switch inside the held
+      // period; the next step corrects that. With the floor kept, the stress suite's servo
+      // loop had 12 no-plan steps and a 2 ms step instead of none and 0.93 ms.
       const double left = options_.step_budget_seconds - seconds_since(t0);
       const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
       const int iterations_left = step_iterations() - sol.iterations;
       if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 3.0 * per_iteration &&
           iterations_left > 0) {
         out.cold_retry = true;
+        problem_.first_interval_min = 0.0;
         const int warm_iterations = sol.iterations;
         cold_solve(left, iterations_left, sol);
         sol.iterations += warm_iterations;
