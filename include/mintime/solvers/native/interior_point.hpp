@@ -33,7 +33,8 @@
 //     than 0.05 far from feasibility (crawling) also go to restoration; if it fails, the
 //     saved iterate is restored and the crawl goes on.
 //   - Deadline: no iteration is started that would probably end past it (the longest
-//     iteration so far is the estimate).
+//     iteration so far is the estimate), and a line search stops between trial points
+//     once it has passed.
 //   - Starting multipliers: least squares (one extra factorisation) for a cold start, or the
 //     warm start's (slack multipliers rebuilt consistently with λ). A primal-dual warm start
 //     lowers mu one step per iteration.
@@ -112,6 +113,7 @@ class InteriorPoint {
                    std::chrono::steady_clock::time_point deadline) {
     options_ = &o;
     scale_ = objective_scale;
+    deadline_ = deadline;
     iterations_ = 0;
     delta_w_last_ = 0.0;
     filter_size_ = 0;
@@ -233,6 +235,7 @@ class InteriorPoint {
           alpha_last_ = 1.0;
         }
       } else {
+        if (line_search_timed_out_) return IpmOutcome::TimeLimit;
         if (recenterings < kMaxRecenterings) {
           // Stuck at the bounds (typically a warm start whose active set changed: tiny mu,
           // huge multipliers, fraction-to-boundary steps of 1e-2): raise the barrier and
@@ -623,7 +626,14 @@ class InteriorPoint {
     if (slope < 0.0)
       alpha_min = std::min({gamma_theta, gamma_phi * th / -slope, th <= theta_min_ ? delta * std::pow(th, s_theta) / std::pow(-slope, s_phi) : 1.0});
     alpha_min *= 0.05;
-    for (; alpha >= alpha_min; alpha *= 0.5) {
+    line_search_timed_out_ = false;
+    for (bool first = true; alpha >= alpha_min; alpha *= 0.5, first = false) {
+      // A long backtracking (20 halvings, each integrating every interval) can outlast a
+      // real-time budget on its own: the deadline is checked between trial points too.
+      if (!first && std::chrono::steady_clock::now() >= deadline_) {
+        line_search_timed_out_ = true;
+        return false;
+      }
       make_trial(alpha);
       double f_trial = 0.0;
       if (!evaluate_trial(nlp, f_trial)) continue;  // NaN/Inf at the trial point: a shorter step
@@ -661,7 +671,9 @@ class InteriorPoint {
       double alpha = fraction_to_boundary_primal(tau);
       const double th = theta(g_.data(), s_.data());
       bool moved = false;
-      for (; alpha > 1e-10; alpha *= 0.5) {
+      for (bool first = true; alpha > 1e-10; alpha *= 0.5, first = false) {
+        // As in line_search: up to 33 halvings; an exhausted budget is not infeasibility.
+        if (!first && std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
         make_trial(alpha);
         double f_trial = 0.0;
         if (!evaluate_trial(nlp, f_trial)) continue;
@@ -736,6 +748,8 @@ class InteriorPoint {
   double alpha_last_ = 0.0;  ///< primal step of the last accepted line-search point (for the log)
   double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
   int iterations_ = 0;
+  std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
+  bool line_search_timed_out_ = false;  ///< the last line search stopped at the deadline
   int max_mu_updates_ = 1;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<char> inequality_, fixed_;
