@@ -279,17 +279,10 @@ class Controller {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
       solver_.solve_into(problem_, &warm_, sol);
-      // A warm start that ends infeasible or in numerical trouble sits in the basin of a
-      // plan whose switching structure no longer fits (model mismatch pushed the state past
-      // where the plan can stop): the next warm starts from the same shifted plan fail the
-      // same way. A cold solve with the rest of this step's budget finds the new structure
-      // (servo, 200 Hz: 27 such steps per run, each had to wait for three failures before).
-      // The retry gets what is left of the step's wall time and iterations, and starts only
-      // if that covers a few iterations at the warm solve's pace (a cold start also pays
-      // one evaluation and a factorisation before its first iteration). Like every cold
-      // solve it drops the first-interval floor, so its plan may switch inside the held
-      // period; the next step corrects that. With the floor kept, the stress suite's servo
-      // loop had 12 no-plan steps and a 2 ms step instead of none and 0.93 ms.
+      // A failed warm start sits in the basin of a plan that no longer fits (see
+      // cold_retry_on_failure). The retry needs room for a few iterations at the warm
+      // solve's pace, and drops the first-interval floor like every cold solve (with the
+      // floor the stress suite's servo loop had no-plan steps and 2 ms steps).
       const double left = options_.step_budget_seconds - seconds_since(t0);
       const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
       const int iterations_left = step_iterations() - sol.iterations;

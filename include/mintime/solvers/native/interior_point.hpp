@@ -193,7 +193,7 @@ class InteriorPoint {
       // Stop when the next iteration would probably end past the deadline (the longest one
       // so far as the estimate), not when it has passed: a real-time step must not overrun.
       const auto now = std::chrono::steady_clock::now();
-      if (now + longest_iteration >= deadline) return IpmOutcome::TimeLimit;
+      if (now + longest_iteration >= deadline_) return IpmOutcome::TimeLimit;
       if (iterations_ > 0) longest_iteration = std::max(longest_iteration, now - iteration_start);
       iteration_start = now;
       const double mu_floor = o.tolerance / 10.0;
@@ -225,7 +225,7 @@ class InteriorPoint {
           tiny_steps = 0;
           if (o.print_level > 0) std::fprintf(stderr, "native it %3d  tiny steps: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
           save_iterate();
-          const IpmOutcome restoration = restore(nlp, deadline);
+          const IpmOutcome restoration = restore(nlp);
           if (restoration == IpmOutcome::TimeLimit || restoration == IpmOutcome::MaxIterations) return restoration;
           if (restoration != IpmOutcome::Converged) {
             escape_crawl = false;
@@ -249,7 +249,7 @@ class InteriorPoint {
           continue;
         }
         if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
-        const IpmOutcome restoration = restore(nlp, deadline);  // leaves the point evaluated
+        const IpmOutcome restoration = restore(nlp);  // leaves the point evaluated
         if (restoration != IpmOutcome::Converged) return restoration;
       }
       for (int i = 0; i < n_; ++i)
@@ -659,12 +659,12 @@ class InteriorPoint {
 
   /// Feasibility restoration: Gauss–Newton steps on the constraints until the filter accepts
   /// the point. Converged: back to normal iterations; Infeasible: θ cannot be reduced.
-  IpmOutcome restore(Nlp& nlp, std::chrono::steady_clock::time_point deadline) {
+  IpmOutcome restore(Nlp& nlp) {
     const double theta_entry = theta(g_.data(), s_.data());
     filter_add(theta_entry, barrier(f_, x_.data(), s_.data()));
     for (int k = 0; k < 100; ++k) {
       if (iterations_ >= options_->max_iterations) return IpmOutcome::MaxIterations;
-      if (std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
+      if (std::chrono::steady_clock::now() >= deadline_) return IpmOutcome::TimeLimit;
       ++iterations_;
       if (!newton_step(zero_hess_.data(), /*objective=*/false)) return IpmOutcome::NumericalFailure;
       const double tau = std::max(0.99, 1.0 - mu_);
@@ -673,7 +673,7 @@ class InteriorPoint {
       bool moved = false;
       for (bool first = true; alpha > 1e-10; alpha *= 0.5, first = false) {
         // As in line_search: up to 33 halvings; an exhausted budget is not infeasibility.
-        if (!first && std::chrono::steady_clock::now() >= deadline) return IpmOutcome::TimeLimit;
+        if (!first && std::chrono::steady_clock::now() >= deadline_) return IpmOutcome::TimeLimit;
         make_trial(alpha);
         double f_trial = 0.0;
         if (!evaluate_trial(nlp, f_trial)) continue;
