@@ -4,12 +4,15 @@
 //
 // 1. Table I (and the servo): cold solves from the paper's guess and warm re-solves from the
 //    cold solution, Ipopt and native (exact derivatives, default KKT backend), medians of
-//    --repeats solves; the ratio Ipopt / native; both optima.
+//    --repeats solves; the ratio Ipopt / native; both optima. Then both with two evaluation
+//    threads (`threads = 2`, same numbers bit for bit), the ratio against the faster of
+//    Ipopt's two configurations.
 // 2. KKT backends: assemble + factorise + solve of one KKT system at the initial point
 //    (rocket, dynamic and uniform grids, 4 to 5000 nodes), and whole native solves, per
 //    backend. This is how the default backend was chosen.
 // 3. Scaling: rocket on the uniform grid with forward Euler (the paper's reference setting),
 //    100 -> 1000 -> 2000 -> 5000 nodes (up to --max-nodes), native and Ipopt, with statuses.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <mintime/mintime.hpp>
@@ -63,12 +66,29 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   const bench::Samples ipopt_warm = warm_solves(ipopt, p, ipopt_first, repeats, ipopt_warm_it);
   const bench::Samples native_warm = warm_solves(native, p, native_first, repeats, native_warm_it);
   const double relative_T = std::abs(native_first.T - ipopt_first.T) / ipopt_first.T;
+  // Both again with two evaluation threads (NativeOptions/IpoptOptions::threads): the same
+  // numbers, bit for bit; the ratio takes Ipopt's faster configuration.
+  mintime::NativeOptions native_options2;
+  native_options2.threads = 2;
+  mintime::IpoptOptions ipopt_options2;
+  ipopt_options2.threads = 2;
+  mintime::NativeSolver<Plant> native2(native_options2);
+  mintime::IpoptSolver<Plant> ipopt2(ipopt_options2);
+  mintime::Solution<Plant> native2_first, ipopt2_first;
+  const bench::Samples native2_cold = cold_solves(native2, p, repeats, native2_first);
+  const bench::Samples ipopt2_cold = cold_solves(ipopt2, p, repeats, ipopt2_first);
+  int native2_warm_it = 0;
+  const bench::Samples native2_warm = warm_solves(native2, p, native2_first, repeats, native2_warm_it);
+  const double best_ipopt_cold = std::min(ipopt_cold.median(), ipopt2_cold.median());
   std::fprintf(stderr,
                "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f (%d / %d it) | warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
                name, ipopt_first.T, native_first.T, relative_T, ipopt_cold.median(), native_cold.median(),
                ipopt_cold.median() / native_cold.median(), ipopt_first.iterations, native_first.iterations,
                ipopt_warm.median(), native_warm.median(), ipopt_warm.median() / native_warm.median(), ipopt_warm_it,
                native_warm_it);
+  std::fprintf(stderr, "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms) | warm %.3f ms\n",
+               "", ipopt2_cold.median(), native2_cold.median(), best_ipopt_cold / native2_cold.median(), best_ipopt_cold,
+               native2_warm.median());
   examples::JsonObject o;
   o.string("grid", mintime::to_string(p.grid)).integer("nodes", p.nodes());
   o.string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
@@ -80,6 +100,15 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   o.integer("ipopt_warm_iterations", ipopt_warm_it).integer("native_warm_iterations", native_warm_it);
   o.object("ipopt_warm_ms", ipopt_warm.json()).object("native_warm_ms", native_warm.json());
   o.number("warm_speedup", ipopt_warm.median() / native_warm.median());
+  examples::JsonObject two;
+  two.boolean("native_same_primal", native2_first.primal == native_first.primal);
+  two.boolean("ipopt_same_primal", ipopt2_first.primal == ipopt_first.primal);
+  two.object("ipopt_cold_ms", ipopt2_cold.json()).object("native_cold_ms", native2_cold.json());
+  two.object("native_warm_ms", native2_warm.json());
+  two.number("best_ipopt_cold_ms", best_ipopt_cold);
+  two.number("cold_speedup_vs_best_ipopt", best_ipopt_cold / native2_cold.median());
+  two.number("native_speedup_over_one_thread", native_cold.median() / native2_cold.median());
+  o.object("two_threads", two);
   return o;
 }
 

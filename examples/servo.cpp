@@ -55,6 +55,7 @@ std::string usage() {
          "                    integrated with RK5 at ~1 ms\n"
          "  --solver ipopt|native  NLP solver of the controller (default ipopt); native runs\n"
          "                    1 kHz: --solver native --rate 1000\n"
+         "  --threads T       threads that integrate the intervals, T >= 1 (default 1)\n"
          "  --mismatch F      model mismatch of the simulated plant, 0 < F < 2: inertia J x F,\n"
          "                    Coulomb friction Fc x (2 - F) (default 1.15; 1: exact model)\n"
          "  --noise           measurement noise, standard deviation 1e-4 rad and 1e-3 rad/s\n"
@@ -72,7 +73,8 @@ ServoSettings parse_servo_cli(int argc, char** argv) {
   ServoSettings s;
   s.output.mode = examples::Mode::ClosedLoop;
   const auto arity = [](const std::string& flag) {
-    if (flag == "--rate" || flag == "--mismatch" || flag == "--csv" || flag == "--plot" || flag == "--solver")
+    if (flag == "--rate" || flag == "--mismatch" || flag == "--csv" || flag == "--plot" || flag == "--solver" ||
+        flag == "--threads")
       return examples::Arity::Value;
     if (flag == "--noise" || flag == "--json" || flag == "--help" || flag == "-h") return examples::Arity::None;
     return examples::Arity::Unknown;
@@ -92,6 +94,8 @@ ServoSettings parse_servo_cli(int argc, char** argv) {
         if (value == "ipopt") s.output.solver = mintime::SolverBackend::Ipopt;
         else if (value == "native") s.output.solver = mintime::SolverBackend::Native;
         else throw examples::ArgumentError("bad value '" + value + "' for --solver (expected ipopt or native)");
+      } else if (flag == "--threads") {
+        s.output.threads = examples::parse_int(flag, value, 1);
       } else if (flag == "--json") {
         s.output.json = true;
       } else if (flag == "--csv") {

@@ -364,3 +364,64 @@ TEST_CASE("parallel multi-stage steps on the native solver match the sequential 
   CHECK(a.solution.T == b.solution.T);  // bit-identical
   CHECK(a.solution.u == b.solution.u);
 }
+
+namespace {
+/// A cold and a warm solve with `threads` evaluation threads.
+template <class Solver, class Options, class Plant>
+std::pair<mintime::Solution<Plant>, mintime::Solution<Plant>> solve_with_threads(const mintime::Problem<Plant>& p,
+                                                                                int threads) {
+  Options o;
+  o.threads = threads;
+  Solver solver(o);
+  auto cold = solver.solve(p);
+  auto moved = p;
+  moved.start = p.start + 0.01 * Eigen::Matrix<double, Plant::nx, 1>::Ones();
+  auto warm = solver.solve(moved, cold);
+  return {cold, warm};
+}
+
+template <class Plant>
+void same_solves_on_one_and_two_threads(const mintime::Problem<Plant>& p) {
+  using Native = mintime::NativeSolver<Plant>;
+  const auto one = solve_with_threads<Native, mintime::NativeOptions>(p, 1);
+  const auto two = solve_with_threads<Native, mintime::NativeOptions>(p, 2);
+  for (const auto* s : {&one.first, &one.second})  // coarse Euler grids fail the re-simulation check
+    REQUIRE((mintime::is_success(s->status) || s->status == Status::SolvedInaccurate));
+  CHECK(two.first.status == one.first.status);
+  CHECK(two.first.iterations == one.first.iterations);
+  CHECK(two.first.primal == one.first.primal);  // bit-identical: same code, same summation order
+  CHECK(two.second.iterations == one.second.iterations);
+  CHECK(two.second.primal == one.second.primal);
+}
+}  // namespace
+
+TEST_CASE("evaluation threads change nothing but the time: bit-identical solves", "[native][parallel]") {
+  // Every interval on its own thread-safe edge, the Hessian blocks summed in interval order:
+  // threads = 2 must reproduce threads = 1 exactly (run under TSan in CI).
+  SECTION("rocket, dynamic grid (adjoint Hessians, a fixed-start interval)") {
+    same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3));
+  }
+  SECTION("rocket, uniform grid (every interval writes the shared length's Hessian slot)") {
+    same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3, Grid::Uniform));
+  }
+  SECTION("rocket, 300-node uniform Euler grid (chunks of intervals)") {
+    auto p = mintime::plants::rocket_problem(299, Grid::Uniform);
+    p.integrator = Integrator::Euler;
+    p.substeps = 1;
+    same_solves_on_one_and_two_threads(p);
+  }
+  SECTION("Van der Pol with interior checks (Jet2 Hessians, check rows)") {
+    auto p = mintime::plants::van_der_pol_problem(4);
+    p.interior_checks = 9;
+    p.substeps = 20;
+    same_solves_on_one_and_two_threads(p);
+  }
+  SECTION("Ipopt with two evaluation threads") {
+    using Ipopt = mintime::IpoptSolver<Rocket>;
+    const auto one = solve_with_threads<Ipopt, mintime::IpoptOptions>(mintime::plants::rocket_problem(3), 1);
+    const auto two = solve_with_threads<Ipopt, mintime::IpoptOptions>(mintime::plants::rocket_problem(3), 2);
+    REQUIRE(mintime::is_success(one.first.status));
+    CHECK(two.first.iterations == one.first.iterations);
+    CHECK(two.first.primal == one.first.primal);
+  }
+}

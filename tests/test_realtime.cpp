@@ -10,9 +10,8 @@
 #include <cstdlib>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <atomic>
 #include <new>
-#include <execinfo.h>
-#include <unistd.h>
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
@@ -23,6 +22,14 @@ thread_local bool counting = false;
 thread_local long own_allocations = 0;
 thread_local long foreign_allocations = 0;
 thread_local long malloc_calls = 0;  // every malloc/calloc/realloc, operator new included
+// The same count over every thread (the evaluation pool's helpers included).
+std::atomic<bool> counting_all_threads{false};
+std::atomic<long> all_threads_malloc_calls{0};
+
+void count_malloc() {
+  if (counting) ++malloc_calls;
+  if (counting_all_threads.load(std::memory_order_relaxed)) all_threads_malloc_calls.fetch_add(1, std::memory_order_relaxed);
+}
 
 void* counted(std::size_t size) {
   if (counting) (mintime::in_foreign_code() ? foreign_allocations : own_allocations)++;
@@ -37,18 +44,26 @@ struct AllocationWindow {
   }
   ~AllocationWindow() { counting = false; }
 };
+
+struct AllThreadsAllocationWindow {
+  AllThreadsAllocationWindow() {
+    all_threads_malloc_calls = 0;
+    counting_all_threads = true;
+  }
+  ~AllThreadsAllocationWindow() { counting_all_threads = false; }
+};
 }  // namespace
 
 extern "C" void* malloc(std::size_t size) {
-  if (counting) { ++malloc_calls; if (std::getenv("TRACE") && malloc_calls < 4) { counting = false; void* b[12]; int n = backtrace(b, 12); backtrace_symbols_fd(b, n, 2); write(2, "----\n", 5); counting = true; } }
+  count_malloc();
   return __libc_malloc(size);
 }
 extern "C" void* calloc(std::size_t count, std::size_t size) {
-  if (counting) ++malloc_calls;
+  count_malloc();
   return __libc_calloc(count, size);
 }
 extern "C" void* realloc(void* p, std::size_t size) {
-  if (counting) ++malloc_calls;
+  count_malloc();
   return __libc_realloc(p, size);
 }
 
@@ -187,6 +202,35 @@ TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSpars
     CHECK(out.iterations >= 1);
     CHECK(calls == 0);
   }
+}
+
+TEST_CASE("a warm-started native solve on two evaluation threads allocates nothing on any thread", "[realtime][native]") {
+  {  // the all-threads counter sees allocations wherever the pool runs them
+    mintime::ParallelFor pool(2);
+    std::atomic<long> made{0};
+    AllThreadsAllocationWindow window;
+    pool.run(4, [&](int) { made += std::vector<int>(8, 1).size() > 0; });
+    CHECK(all_threads_malloc_calls.load() >= made.load());
+    CHECK(made.load() == 4);
+  }
+  mintime::NativeOptions o;
+  o.threads = 2;  // the pool's helper starts here, in the constructor's first solve
+  mintime::NativeSolver<Rocket> solver(o);
+  auto problem = mintime::plants::rocket_problem(3);
+  const mintime::Solution<Rocket> first = solver.solve(problem);
+  REQUIRE(mintime::is_success(first.status));
+  mintime::Solution<Rocket> out;
+  solver.solve_into(problem, &first, out);  // sizes `out`
+  problem.start << 0.05, 0.02, 0.999;
+  long calls = 0;
+  {
+    AllThreadsAllocationWindow window;
+    solver.solve_into(problem, &first, out);
+    calls = all_threads_malloc_calls.load();
+  }
+  CHECK(mintime::is_success(out.status));
+  CHECK(out.iterations >= 1);
+  CHECK(calls == 0);
 }
 
 TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][native][servo]") {

@@ -62,6 +62,7 @@ struct Settings {
   int checks = 0;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
   mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
+  int threads = 1;        ///< evaluation threads of the NLP (NativeOptions/IpoptOptions::threads)
   bool json = false;
   std::string plot_file;  ///< empty: no figure
   Mode mode = Mode::Solve;
@@ -103,6 +104,8 @@ inline std::string usage(const ExampleInfo& info) {
       << "  --derivatives exact|finite-difference|lbfgs   (default: exact)\n"
       << "  --solver ipopt|native    NLP solver: Ipopt + MUMPS, or the library's interior\n"
       << "                           point on SuiteSparse/Eigen KKT factorisations (default: ipopt)\n"
+      << "  --threads T              threads that integrate the intervals, T >= 1 (default: 1;\n"
+      << "                           2 shortens native iterations on 2 cores)\n"
       << "  --multi-stage            reduce the grid with the paper's multi-stage procedure\n"
       << "                           (MULTISTAGESTEP until n stops changing), starting from\n"
       << "                           the requested grid\n"
@@ -208,6 +211,7 @@ struct RawArguments {
   std::optional<mintime::Integrator> integrator;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
   mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
+  int threads = 1;
   bool json = false;
   std::string plot_file;
   std::optional<Mode> mode;
@@ -239,6 +243,8 @@ inline void set_option(RawArguments& raw, const std::string& flag, const std::st
     raw.substeps = parse_int(flag, value, 1);
   } else if (flag == "--checks") {
     raw.checks = parse_int(flag, value, 0);
+  } else if (flag == "--threads") {
+    raw.threads = parse_int(flag, value, 1);
   } else if (flag == "--plot") {
     raw.plot_file = output_file(flag, value, ".png");  // always rendered with the pngcairo terminal
   } else if (flag == "--csv") {
@@ -248,7 +254,8 @@ inline void set_option(RawArguments& raw, const std::string& flag, const std::st
 
 inline bool takes_value(const std::string& flag) {
   return flag == "--grid" || flag == "--nodes" || flag == "--integrator" || flag == "--substeps" ||
-         flag == "--checks" || flag == "--derivatives" || flag == "--solver" || flag == "--plot" || flag == "--csv";
+         flag == "--checks" || flag == "--derivatives" || flag == "--solver" || flag == "--threads" || flag == "--plot" ||
+         flag == "--csv";
 }
 
 inline std::optional<Mode> mode_flag(const ExampleInfo& info, const std::string& flag) {
@@ -276,6 +283,7 @@ inline Settings resolve(const ExampleInfo& info, const RawArguments& raw) {
   s.checks = raw.checks.value_or(d.checks);
   s.derivatives = raw.derivatives;
   s.solver = raw.solver;
+  s.threads = raw.threads;
   if (s.solver == mintime::SolverBackend::Native && s.derivatives == mintime::Derivatives::LimitedMemory)
     throw ArgumentError("--solver native needs second derivatives (--derivatives exact or finite-difference)");
   s.json = raw.json;

@@ -55,6 +55,7 @@ struct ClosedLoopSummary {
   std::string description;  ///< one line: the scenario
   std::string controller;   ///< one line: the controller's grid, integrator, budgets
   std::string solver;       ///< "ipopt" or "native"
+  int threads = 1;          ///< evaluation threads of the controller's solver
   std::string plant;        ///< one line: the simulated plant's integration and duration
   std::vector<TargetOutcome> targets;
   int targets_reached = 0;
@@ -97,6 +98,7 @@ ClosedLoopSummary summarize(const ExampleInfo& info, const mintime::ClosedLoopLo
   s.duration = simulation.duration;
   s.step_budget_ms = controller.step_budget_seconds * 1e3;
   s.solver = mintime::to_string(controller.solver);
+  s.threads = controller.solver == mintime::SolverBackend::Native ? controller.native.threads : controller.ipopt.threads;
   s.measurement_noise = to_vector(simulation.measurement_noise);
   for (const auto& c : info.states) s.state_names.push_back(c.name);
   s.controller = std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes, " +
@@ -291,6 +293,7 @@ inline JsonObject closed_loop_json(const ExampleInfo& info, const ClosedLoopSumm
       .numbers("measurement_noise", s.measurement_noise)
       .string("controller", s.controller)
       .string("solver", s.solver)
+      .integer("threads", s.threads)
       .string("plant", s.plant);
   for (const ExtraValue& e : s.extras) json.number(e.key, e.value);
   return json;

@@ -36,6 +36,7 @@ int run_open_loop(const ExampleInfo& info, const Settings& settings, const minti
   mintime::SolverOptions options;
   options.backend = settings.solver;
   options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
+  options.ipopt.threads = options.native.threads = settings.threads;
   mintime::Problem<Plant> problem = requested;
   mintime::Solution<Plant> solution;
   std::optional<mintime::MultiStageResult<Plant>> reduction;
@@ -101,6 +102,7 @@ int run_closed_loop(const ExampleInfo& info, const Settings& settings, const Clo
   mintime::ControllerOptions<Plant> options = setup.controller;
   options.solver = settings.solver;
   options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
+  options.ipopt.threads = options.native.threads = settings.threads;
   mintime::Controller<Plant> controller(setup.problem, options);
   // The first step is the cold solve (no plan yet, cold_budget_seconds); it is part of the
   // loop and reported separately as first_step_ms.

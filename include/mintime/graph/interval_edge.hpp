@@ -4,7 +4,8 @@
 //   IntervalEdge<Rocket> edge(&s[k], &u[k], &dT[k], &s[k + 1], /*first_row=*/3 * k, checks, bounded);
 //   edge.declare(jacobian_builder, hessian_builder);     // once, at set-up
 //   edge.evaluate(plant, Integrator::RK4, 50, DerivativeOrder::Second, Derivatives::Exact);
-//   edge.constraints(g);  edge.jacobian(jac_values);  edge.add_hessian(lambda, hess_values);
+//   edge.constraints(g);  edge.jacobian(jac_values);
+//   edge.compute_hessian(lambda);  edge.add_hessian(hess_values);
 //
 // Rows, in order: continuity s_{k+1} - Φ(s_k, u_k, ΔT_k) = 0 (nx rows), then for every
 // interior check point the bounded state components x_i(t_k + l·ΔT_k/(checks+1)) within
@@ -76,11 +77,11 @@ class IntervalEdge {
       }
   }
 
-  /// Exact second order through the second-order adjoint (add_hessian then sweeps back with
+  /// Exact second order through the second-order adjoint (compute_hessian then sweeps back with
   /// the multipliers) once z has 5 or more components: there a jet's Hessian, nz(nz+1)/2
   /// entries per operation, dominates. Measured in whole native solves: rocket (nz = 5) 13%
   /// faster; servo and Van der Pol (nz = 4) 5–10% slower, so they keep Jet2. (Timed alone,
-  /// the adjoint wins on those too; inside a solve its tape, read back in add_hessian after
+  /// the adjoint wins on those too; inside a solve its tape, read back in compute_hessian after
   /// the other intervals, no longer sits in the cache.)
   static constexpr bool kAdjointHessians = nz >= 5;
 
@@ -160,27 +161,32 @@ class IntervalEdge {
       }
   }
 
-  /// Adds Σ_r lambda_r ∇²g_r over this edge's rows into the lower-triangle Hessian slots.
-  void add_hessian(const double* lambda, double* values) const {
-    typename Eval::Hessian h;
+  /// Σ_r lambda_r ∇²g_r over this edge's rows, kept in the edge for add_hessian(values).
+  /// Touches only this edge, so the NLP runs it for all edges at once on a ParallelFor.
+  void compute_hessian(const double* lambda) {
     if (hessian_by_adjoint_) {
       const StateOf<Plant> w_end = -Eigen::Map<const StateOf<Plant>>(lambda + first_row_);
       int r = first_row_ + nx;
       for (auto& w : check_weights_) {
         for (int c : *checked_) w[c] = lambda[r++];
       }
-      adjoint_.hessian(w_end, check_weights_.data(), h);
+      adjoint_.hessian(w_end, check_weights_.data(), hessian_);
     } else {
-      h.setZero();
-      for (int i = 0; i < nx; ++i) h.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
+      hessian_.setZero();
+      for (int i = 0; i < nx; ++i) hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
       int r = first_row_ + nx;
       for (const auto& point : eval_.checks)
-        for (int c : *checked_) h.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+        for (int c : *checked_) hessian_.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
     }
+  }
+
+  /// Adds the block of the last compute_hessian() into the lower-triangle Hessian slots
+  /// (serially: on the uniform grid every edge writes the shared ΔT's slot).
+  void add_hessian(double* values) const {
     for (int a = 0; a < nz; ++a)
       for (int b = 0; b <= a; ++b) {
         const int slot = hess_[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
-        if (slot >= 0) values[slot] += h(a, b);
+        if (slot >= 0) values[slot] += hessian_(a, b);
       }
   }
 
@@ -195,7 +201,8 @@ class IntervalEdge {
   Eval eval_;
   IntervalAdjoint<Plant> adjoint_;
   bool hessian_by_adjoint_ = false;            ///< the last evaluation left a tape, not eval_.hess
-  mutable std::vector<StateOf<Plant>> check_weights_;  ///< per check point, multipliers by component (scratch)
+  std::vector<StateOf<Plant>> check_weights_;  ///< per check point, multipliers by component (scratch)
+  typename Eval::Hessian hessian_ = Eval::Hessian::Zero();  ///< of the last compute_hessian()
   std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
   std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
   std::array<std::array<int, nz>, nz> hess_{};  ///< lower-triangle slots over z (-1: fixed)

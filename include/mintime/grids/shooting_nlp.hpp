@@ -24,6 +24,7 @@
 // solvers do that for you.
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <vector>
 
@@ -31,6 +32,7 @@
 #include "../graph/interval_edge.hpp"
 #include "../graph/time_cost_edge.hpp"
 #include "../problem.hpp"
+#include "../support/parallel_for.hpp"
 
 namespace mintime {
 
@@ -157,7 +159,9 @@ class ShootingNlp {
   bool hessian(double objective_factor, const double* lambda, double* values) {
     if (!ensure(DerivativeOrder::Second)) return false;
     std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
-    for (const auto& e : edges_) e.add_hessian(lambda, values);
+    for_each_chunk(static_cast<int>(edges_.size()), stage_evaluations(), kMinDerivativeStagesPerChunk,
+                   [&](int k) { edges_[idx(k)].compute_hessian(lambda); });
+    for (const auto& e : edges_) e.add_hessian(values);
     for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);
     return true;
   }
@@ -166,6 +170,11 @@ class ShootingNlp {
   /// again at second order. Pays when most points need no Hessian (the convergence test of
   /// an interior-point method): first order costs ~1/9 of second order with Jet2 here.
   void set_defer_hessians(bool defer) { defer_hessians_ = defer; }
+
+  /// Integrates the intervals (and sweeps their Hessians) on `pool`'s threads; null: on the
+  /// calling thread. The numbers are the same either way, bit for bit: every interval is
+  /// computed by the same code, and the blocks are summed in interval order afterwards.
+  void set_parallel(ParallelFor* pool) { pool_ = pool; }
 
   /// True if `p` has this NLP's structure (same grid, intervals, checks, free target
   /// components and set of bounded states), so update(p) can replace the problem in place.
@@ -300,24 +309,62 @@ class ShootingNlp {
     if (order == DerivativeOrder::First && mode_ != Derivatives::LimitedMemory && !defer_hessians_)
       order = DerivativeOrder::Second;
     if (computed_ >= static_cast<int>(order)) return finite_;
-    finite_ = true;
+    std::atomic<bool> finite{true};
+    const int count = static_cast<int>(edges_.size());
     if (order == DerivativeOrder::Values) {
       // The line search's trial points: intervals in lockstep groups (bit-identical values).
-      const int count = static_cast<int>(edges_.size());
-      for (int first = 0; first < count; first += kLockstepLanes)
-        finite_ = IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator, problem_.substeps,
-                                                       &edges_[idx(first)], std::min(kLockstepLanes, count - first)) &&
-                  finite_;
+      const int groups = (count + kLockstepLanes - 1) / kLockstepLanes;
+      for_each_chunk(groups, kLockstepLanes * stage_evaluations(), kMinValueStagesPerChunk, [&](int group) {
+        const int first = group * kLockstepLanes;
+        if (!IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator, problem_.substeps,
+                                                  &edges_[idx(first)], std::min(kLockstepLanes, count - first)))
+          finite.store(false, std::memory_order_relaxed);
+      });
     } else {
-      for (auto& e : edges_)
-        finite_ = e.evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_) && finite_;
+      for_each_chunk(count, stage_evaluations(), kMinDerivativeStagesPerChunk, [&](int k) {
+        if (!edges_[idx(k)].evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_))
+          finite.store(false, std::memory_order_relaxed);
+      });
     }
+    finite_ = finite.load();
     computed_ = static_cast<int>(order);
     return finite_;
   }
 
+  /// Plant evaluations per interval (sub-steps × stages): the unit of work below.
+  int stage_evaluations() const {
+    const int stages = problem_.integrator == Integrator::Euler ? 1 : problem_.integrator == Integrator::RK4 ? 4 : 6;
+    return problem_.substeps * stages;
+  }
+
+  // A chunk must be worth a hand-over to another core (~1 µs with a spinning helper): a
+  // derivative stage costs ~0.1 µs, a value stage ~0.01 µs. Smaller jobs stay on the
+  // calling thread, e.g. the 76-node Euler grid (one stage per interval) and the lockstep
+  // values of a 4-node grid.
+  static constexpr int kMinDerivativeStagesPerChunk = 100;
+  static constexpr int kMinValueStagesPerChunk = 2000;
+
+  /// body(i) for i in [0, count), on the pool in contiguous chunks of at least `min_stages`
+  /// stage evaluations (`stages_per_item` each), at most 4 per thread.
+  template <class Body>
+  void for_each_chunk(int count, int stages_per_item, int min_stages, Body&& body) {
+    const long long total = static_cast<long long>(count) * std::max(1, stages_per_item);
+    const int chunks = pool_ == nullptr ? 1
+                                        : static_cast<int>(std::min<long long>({count, 4LL * pool_->threads(), total / min_stages}));
+    if (chunks < 2) {
+      for (int i = 0; i < count; ++i) body(i);
+      return;
+    }
+    pool_->run(chunks, [&](int chunk) {
+      const int first = static_cast<int>(static_cast<long long>(count) * chunk / chunks);
+      const int last = static_cast<int>(static_cast<long long>(count) * (chunk + 1) / chunks);
+      for (int i = first; i < last; ++i) body(i);
+    });
+  }
+
   Problem<Plant> problem_;
   Derivatives mode_;
+  ParallelFor* pool_ = nullptr;
   std::vector<Block<nx>> states_;
   std::vector<Block<nu>> controls_;
   std::vector<Block<1>> lengths_;

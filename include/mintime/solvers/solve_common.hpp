@@ -19,7 +19,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
+#include <thread>
 
 #include "../grids/shooting_nlp.hpp"
 #include "../simulation/verification.hpp"
@@ -60,6 +62,20 @@ bool begin_solve(const Problem<Plant>& problem, Solution<Plant>& sol) {
 inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds) {
   if (!std::isfinite(seconds)) return std::chrono::steady_clock::time_point::max();
   return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::max(0.0, seconds)));
+}
+
+/// The solver's pool for `threads` evaluation threads, (re)built when the count changes (at
+/// set-up, never inside a solve that keeps its options); null for a single thread.
+/// More threads than the machine has cores are clamped to the core count.
+inline ParallelFor* parallel_for(std::unique_ptr<ParallelFor>& pool, int threads, int spin_microseconds) {
+  threads = std::min(threads, std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  if (threads <= 1) {
+    pool.reset();
+    return nullptr;
+  }
+  if (!pool || pool->threads() != threads || pool->spin_microseconds() != spin_microseconds)
+    pool = std::make_unique<ParallelFor>(threads, spin_microseconds);
+  return pool.get();
 }
 
 enum class WarmStart { None, Primal, PrimalDual };

@@ -35,6 +35,10 @@ struct IpoptOptions {
   /// "adaptive" runs extra solves for its quality function and was ~2x slower per solve here.
   std::string mu_strategy = "monotone";
   Derivatives derivatives = Derivatives::Exact;  ///< exact, finite-difference or lbfgs Hessian
+  /// Threads that integrate the intervals in the callbacks, the solving thread included
+  /// (as NativeOptions::threads; the same NLP code). The helper sleeps between callbacks
+  /// (Ipopt's own work between them is long); measured here it does not make Ipopt faster.
+  int threads = 1;
   /// Divide the objective by its value at the starting point (Ipopt `obj_scaling_factor`), so
   /// Ipopt sees T / T_start ~ 1 whatever the time scale of the plant. Without it the first
   /// Newton steps of a uniform grid (objective K·ΔT) collapse ΔT and Ipopt spends many

@@ -110,6 +110,9 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
         tnlp_ = new IpoptTnlp<Plant>(*nlp_);
       }
       ShootingNlp<Plant>& nlp = *nlp_;
+      // Between callbacks Ipopt works for hundreds of microseconds, and MUMPS may start OpenMP
+      // threads of its own: a spinning helper would only compete with them.
+      nlp.set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/0));
       IpoptStartPoint& start = tnlp_->start_point();
       start.x.resize(static_cast<std::size_t>(nlp.variables()));
       const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
@@ -246,6 +249,7 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
   IpoptOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
+  std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only
   Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp_;
   bool initialized_ = false;
   bool optimized_once_ = false;

@@ -44,6 +44,15 @@ struct NativeOptions {
   double warm_start_mu_init = 1e-6;     ///< primal-dual warm start (the controller's steps)
   double warm_start_bound_push = 1e-6;
 
+  /// Threads that integrate the intervals, the solving thread included (see
+  /// support/parallel_for.hpp), clamped to the machine's cores. 1: none started. The results
+  /// are the same bit for bit; 2 on a 2-core machine makes the 4-node rocket's cold solve
+  /// ~30% faster (benchmarks/native_solver), while grids of short Euler intervals stay on
+  /// one thread (too little work per interval to hand over). Leave it at 1 where solvers
+  /// already run side by side (MultiStageOptions::parallel) or the other cores are busy:
+  /// the helper spins for 200 µs after each job.
+  int threads = 1;
+
   int print_level = 0;  ///< on stderr: 1 one line per iteration, 2 also step sizes, 3 also the error components
 
   /// The independent re-simulation after every converged solve (as for Ipopt).

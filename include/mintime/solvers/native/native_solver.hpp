@@ -93,6 +93,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
         x0_.assign(static_cast<std::size_t>(nlp_->variables()), 0.0);
       }
       ShootingNlp<Plant>& nlp = *nlp_;
+      nlp.set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/200));
       const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
       IpmStart start;
       start.x = x0_.data();
@@ -145,6 +146,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
  private:
   NativeOptions options_;
   std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
+  std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only
   InteriorPoint<ShootingNlp<Plant>> ipm_;
   KktBackend backend_ = KktBackend::EigenLdlt;
   std::vector<double> x0_;

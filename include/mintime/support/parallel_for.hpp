@@ -1,0 +1,178 @@
+#pragma once
+// mintime/support/parallel_for.hpp — a small, allocation-free parallel loop for the NLP's edges.
+//
+//   mintime::ParallelFor pool(2);                       // the caller plus one helper thread
+//   pool.run(intervals, [&](int k) { edges[k].evaluate(...); });   // every k exactly once
+//
+// Why: a shooting NLP's intervals are independent, and on the rocket's 4-node grid their
+// derivatives are 80% of a native iteration (three intervals of 11, 25 and 25 µs). Two
+// threads take the longest chain, 36 µs, instead of 61. The work items are that small, so
+// the pool is built for latency, not throughput:
+//   - The helpers are started once, in the constructor (the only allocation). run() hands
+//     them a pointer to the caller's loop body, never a std::function.
+//   - Indices are claimed one at a time from a shared ticket, the caller's from the front and
+//     the helpers' from the back. The caller works too and never waits for a helper to
+//     wake: a late helper finds nothing left, and uneven items (the fixed-start interval is
+//     cheaper) balance themselves.
+//   - After a job a helper spins for `spin_microseconds` before it sleeps. Inside a solve the
+//     next job (the next iteration) comes within that time; between the solves of a control
+//     loop the helper sleeps and the first job of the next solve pays its wake-up, tens of
+//     microseconds, during which the caller has been working alone.
+// A ticket carries the job's generation, so a helper that slept through a job can never
+// claim an index of the next one with the previous job's body.
+//
+// The body must not throw, and must be safe to run for different indices at the same time
+// (the edges own their scratch; the plant functor is called through a const reference from
+// several threads, so it must not mutate shared state). One ParallelFor serves one caller
+// thread at a time. Several solvers that run at once (the multi-stage step's parallel
+// solves) should not all use pools on a 2-core machine: their helpers would compete.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <type_traits>
+#include <vector>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace mintime {
+
+class ParallelFor {
+ public:
+  /// `threads` counts the caller: 1 runs every loop inline, 2 adds one helper thread.
+  explicit ParallelFor(int threads, int spin_microseconds = 200)
+      : spin_microseconds_(std::max(0, spin_microseconds)), spin_(std::chrono::microseconds(spin_microseconds_)) {
+    const int helpers = threads > 1 ? threads - 1 : 0;
+    helpers_.reserve(static_cast<std::size_t>(helpers));
+    for (int h = 0; h < helpers; ++h) helpers_.emplace_back([this] { helper_loop(); });
+  }
+  ~ParallelFor() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+      generation_.fetch_add(1, std::memory_order_seq_cst);
+    }
+    wake_.notify_all();
+    for (auto& t : helpers_) t.join();
+  }
+  ParallelFor(const ParallelFor&) = delete;
+  ParallelFor& operator=(const ParallelFor&) = delete;
+
+  /// Threads working on a loop, the caller included.
+  int threads() const { return static_cast<int>(helpers_.size()) + 1; }
+  int spin_microseconds() const { return spin_microseconds_; }
+
+  /// Calls body(i) once for every i in [0, count) and returns when all calls have returned.
+  template <class Body>
+  void run(int count, Body&& body) {
+    if (count <= 0) return;
+    if (helpers_.empty() || count == 1 || count > kMaxCount) {  // (a ticket holds 16-bit indices)
+      for (int i = 0; i < count; ++i) body(i);
+      return;
+    }
+    using B = std::remove_reference_t<Body>;
+    bool wake = false;
+    std::uint32_t generation = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      job_.body = const_cast<void*>(static_cast<const void*>(&body));
+      job_.call = [](void* b, int i) { (*static_cast<B*>(b))(i); };
+      job_.count = count;
+      done_.store(0, std::memory_order_relaxed);
+      generation = generation_.load(std::memory_order_relaxed) + 1;
+      job_.generation = generation;
+      ticket_.store(make_ticket(generation, count), std::memory_order_relaxed);
+      generation_.store(generation, std::memory_order_seq_cst);
+      wake = sleepers_ > 0;
+    }
+    if (wake) wake_.notify_all();
+    work_on(job_.call, job_.body, generation, /*from_front=*/true);
+    while (done_.load(std::memory_order_acquire) < count) pause();
+  }
+
+ private:
+  struct Job {
+    void* body = nullptr;
+    void (*call)(void*, int) = nullptr;
+    int count = 0;
+    std::uint32_t generation = 0;
+  };
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#else
+    std::this_thread::yield();
+#endif
+  }
+
+  /// Claims indices of `generation` until none is left: the caller from the front, helpers
+  /// from the back. The same edge then tends to land on the same core in the next loop
+  /// (forward pass, then the Hessian sweep over its tape), and the two ends meet wherever
+  /// the work says.
+  void work_on(void (*call)(void*, int), void* body, std::uint32_t generation, bool from_front) {
+    std::uint64_t ticket = ticket_.load(std::memory_order_acquire);
+    for (;;) {
+      if (ticket_generation(ticket) != generation) return;  // a later job: not ours
+      const std::uint64_t front = (ticket >> 16) & kIndexMask, back = ticket & kIndexMask;
+      if (front >= back) return;
+      const std::uint64_t claimed = from_front ? ticket + (std::uint64_t(1) << 16) : ticket - 1;
+      if (!ticket_.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+      call(body, static_cast<int>(from_front ? front : back - 1));
+      done_.fetch_add(1, std::memory_order_release);
+      ticket = ticket_.load(std::memory_order_acquire);
+    }
+  }
+  static std::uint64_t make_ticket(std::uint32_t generation, int count) {
+    return (std::uint64_t(generation) << 32) | std::uint64_t(count);
+  }
+  static std::uint32_t ticket_generation(std::uint64_t ticket) { return std::uint32_t(ticket >> 32); }
+  static constexpr int kMaxCount = 0xffff;
+  static constexpr std::uint64_t kIndexMask = 0xffff;
+
+  void helper_loop() {
+    std::uint32_t seen = 0;
+    for (;;) {
+      // Spin for a while: the next job usually comes within microseconds.
+      const auto spin_until = std::chrono::steady_clock::now() + spin_;
+      int polls = 0;
+      while (generation_.load(std::memory_order_acquire) == seen) {
+        pause();
+        if (++polls % 64 == 0 && std::chrono::steady_clock::now() >= spin_until) break;
+      }
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (generation_.load(std::memory_order_relaxed) == seen) {
+          ++sleepers_;
+          wake_.wait(lock, [&] { return generation_.load(std::memory_order_relaxed) != seen; });
+          --sleepers_;
+        }
+        if (stop_) return;
+        job = job_;  // under the lock: the caller writes it under the lock
+      }
+      seen = job.generation;
+      work_on(job.call, job.body, job.generation, /*from_front=*/false);
+    }
+  }
+
+  int spin_microseconds_;
+  std::chrono::steady_clock::duration spin_;
+  std::vector<std::thread> helpers_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  Job job_;             // guarded by mutex_
+  int sleepers_ = 0;    // guarded by mutex_
+  bool stop_ = false;   // guarded by mutex_
+  std::atomic<std::uint32_t> generation_{0};
+  std::atomic<std::uint64_t> ticket_{0};  // generation (32 bits) | front (16) | back (16)
+  std::atomic<int> done_{0};
+};
+
+}  // namespace mintime
