@@ -18,7 +18,8 @@
 // with D = δ_c on equality rows and δ_c + 1/(Σ_s + δ_w) on inequality rows.
 //   - Inertia correction: with an LDLᵀ backend the factorisation must show exactly m negative
 //     eigenvalues, otherwise δ_w grows (1e-4, then x100 / x8; later iterations start from a
-//     third of the last δ_w). LU backends give no inertia: the step must then pass the
+//     third of the last δ_w). A zero pivot first gets δ_c alone, and δ_c stays on from the
+//     first attempt for the rest of the solve (a structurally degenerate Jacobian). LU backends give no inertia: the step must then pass the
 //     curvature test dxᵀ(W + Σ + δ_w)dx >= 1e-10 |dx|² (inertia-free, Chiang & Zavala). So
 //     does a step whose only extra negative eigenvalue is the last pivot of a dense variable
 //     (the uniform grid's shared ΔT), whose sign rounding flips on long grids.
@@ -116,6 +117,7 @@ class InteriorPoint {
     deadline_ = deadline;
     iterations_ = 0;
     delta_w_last_ = 0.0;
+    jacobian_degenerate_ = false;
     filter_size_ = 0;
     nlp.variable_bounds(xl_.data(), xu_.data());
     nlp.constraint_bounds(gl_.data(), gu_.data());
@@ -449,7 +451,13 @@ class InteriorPoint {
     }
     // Restoration: a minimum-norm step in the metric Σ + ζ (ζ keeps free variables bounded).
     const double zeta = objective ? 0.0 : std::max(1e-8, std::sqrt(mu_));
-    double delta_w = 0.0, delta_c = 0.0;
+    // A Jacobian found structurally degenerate (a zero pivot at δ_c = 0) stays so within a
+    // solve: later systems start with δ_c > 0 and no δ_w, as Ipopt's perturbation handler
+    // does once it has judged the Jacobian degenerate. On the uniform grid the first
+    // interval's position rows meet only later columns and the shared ΔT, ordered last: every
+    // unperturbed factorisation failed there, and the retry also shifted the Hessian by δ_w.
+    const double delta_c_degenerate = 1e-8 * std::pow(std::max(mu_, 1e-20), 0.25);
+    double delta_w = 0.0, delta_c = jacobian_degenerate_ ? delta_c_degenerate : 0.0;
     for (int attempt = 0; attempt < 60; ++attempt) {
       for (int i = 0; i < n_; ++i) primal_diag_[idx(i)] = sigma_x_[idx(i)] + delta_w + zeta;
       for (int r = 0; r < m_; ++r)
@@ -473,7 +481,11 @@ class InteriorPoint {
         if (objective) delta_w_last_ = delta_w;
         return true;
       }
-      if (!factored && delta_c == 0.0) delta_c = 1e-8 * std::pow(std::max(mu_, 1e-20), 0.25);
+      if (!factored && delta_c == 0.0) {
+        delta_c = delta_c_degenerate;  // a zero pivot: first try δ_c alone
+        jacobian_degenerate_ = true;
+        continue;
+      }
       if (delta_w == 0.0) delta_w = delta_w_last_ == 0.0 ? 1e-4 : std::max(1e-20, delta_w_last_ / 3.0);
       else delta_w *= delta_w_last_ == 0.0 ? 100.0 : 8.0;
       if (delta_w > 1e40) return false;
@@ -750,6 +762,7 @@ class InteriorPoint {
   int iterations_ = 0;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool line_search_timed_out_ = false;  ///< the last line search stopped at the deadline
+  bool jacobian_degenerate_ = false;    ///< a zero pivot needed δ_c > 0 earlier in this solve
   int max_mu_updates_ = 1;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<char> inequality_, fixed_;
