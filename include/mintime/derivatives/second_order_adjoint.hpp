@@ -56,23 +56,13 @@ class IntervalAdjoint {
   /// hessian(). False on NaN/Inf in any value or plant derivative.
   bool forward(const Plant& plant, Integrator method, int substeps, const Z& z, Eval& eval) {
     method_ = method;
-    switch (method) {
-      case Integrator::Euler: return forward_with<tableau::Euler>(plant, substeps, z, eval);
-      case Integrator::RK4: return forward_with<tableau::RK4>(plant, substeps, z, eval);
-      case Integrator::RK5: break;
-    }
-    return forward_with<tableau::DormandPrince5>(plant, substeps, z, eval);
+    return with_tableau(method, [&](auto t) { return forward_with<decltype(t)>(plant, substeps, z, eval); });
   }
 
   /// H = ∇²(w_endᵀ x_end(z) + Σ_p w_checks[p]ᵀ x_p(z)) at the point of the last forward().
   /// `check_weights` has one nx-vector per interior check point, or is null (all zero).
   void hessian(const State& w_end, const State* check_weights, Hessian& H) const {
-    switch (method_) {
-      case Integrator::Euler: return backward_with<tableau::Euler>(w_end, check_weights, H);
-      case Integrator::RK4: return backward_with<tableau::RK4>(w_end, check_weights, H);
-      case Integrator::RK5: break;
-    }
-    backward_with<tableau::DormandPrince5>(w_end, check_weights, H);
+    with_tableau(method_, [&](auto t) { backward_with<decltype(t)>(w_end, check_weights, H); });
   }
 
  private:

@@ -332,10 +332,7 @@ class ShootingNlp {
   }
 
   /// Plant evaluations per interval (sub-steps × stages): the unit of work below.
-  int stage_evaluations() const {
-    const int stages = problem_.integrator == Integrator::Euler ? 1 : problem_.integrator == Integrator::RK4 ? 4 : 6;
-    return problem_.substeps * stages;
-  }
+  int stage_evaluations() const { return problem_.substeps * stages_of(problem_.integrator); }
 
   // A chunk must be worth a hand-over to another core (~1 µs with a spinning helper): a
   // derivative stage costs ~0.1 µs, a value stage ~0.01 µs. Smaller jobs stay on the

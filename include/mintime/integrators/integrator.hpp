@@ -42,6 +42,24 @@ inline const char* to_string(Integrator method) {
   return "unknown";
 }
 
+/// Calls `f` with the tableau of `method` as a value (`f(tableau::RK4{})`) and returns its
+/// result: the one place where the run-time choice becomes a compile-time type.
+///   int stages = with_tableau(method, [](auto t) { return decltype(t)::stages; });
+template <class F>
+decltype(auto) with_tableau(Integrator method, F&& f) {
+  switch (method) {
+    case Integrator::Euler: return f(tableau::Euler{});
+    case Integrator::RK4: return f(tableau::RK4{});
+    case Integrator::RK5: break;
+  }
+  return f(tableau::DormandPrince5{});
+}
+
+/// Plant evaluations per sub-step of `method`.
+inline int stages_of(Integrator method) {
+  return with_tableau(method, [](auto t) { return decltype(t)::stages; });
+}
+
 /// Parses "euler", "rk4" or "rk5"; returns false (leaving `out` untouched) otherwise.
 inline bool parse_integrator(const std::string& name, Integrator& out) {
   if (name == "euler") out = Integrator::Euler;
@@ -124,15 +142,9 @@ Eigen::Matrix<T, Plant::nx, 1> integrate_interval(const Plant& plant, Integrator
                                                   const Eigen::Matrix<T, Plant::nu, 1>& u, const T& dt,
                                                   int substeps, int interior_checks, OnCheck&& on_check) {
   assert(substeps >= 1 && interior_checks >= 0 && substeps % (interior_checks + 1) == 0);
-  switch (method) {
-    case Integrator::Euler:
-      return detail::integrate_with<tableau::Euler>(plant, x0, u, dt, substeps, interior_checks, on_check);
-    case Integrator::RK4:
-      return detail::integrate_with<tableau::RK4>(plant, x0, u, dt, substeps, interior_checks, on_check);
-    case Integrator::RK5:
-      break;
-  }
-  return detail::integrate_with<tableau::DormandPrince5>(plant, x0, u, dt, substeps, interior_checks, on_check);
+  return with_tableau(method, [&](auto t) {
+    return detail::integrate_with<decltype(t)>(plant, x0, u, dt, substeps, interior_checks, on_check);
+  });
 }
 
 /// Same without interior check points.

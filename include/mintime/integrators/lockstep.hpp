@@ -71,15 +71,9 @@ void integrate_in_lockstep(const Plant& plant, Integrator method, int lanes, Sta
                            OnCheck&& on_check) {
   assert(lanes >= 1 && lanes <= kLockstepLanes);
   assert(substeps >= 1 && interior_checks >= 0 && substeps % (interior_checks + 1) == 0);
-  switch (method) {
-    case Integrator::Euler:
-      return detail::lockstep_with<tableau::Euler>(plant, lanes, x, u, dt, substeps, interior_checks, on_check);
-    case Integrator::RK4:
-      return detail::lockstep_with<tableau::RK4>(plant, lanes, x, u, dt, substeps, interior_checks, on_check);
-    case Integrator::RK5:
-      break;
-  }
-  detail::lockstep_with<tableau::DormandPrince5>(plant, lanes, x, u, dt, substeps, interior_checks, on_check);
+  with_tableau(method, [&](auto t) {
+    detail::lockstep_with<decltype(t)>(plant, lanes, x, u, dt, substeps, interior_checks, on_check);
+  });
 }
 
 }  // namespace mintime
