@@ -382,6 +382,10 @@ std::pair<mintime::Solution<Plant>, mintime::Solution<Plant>> solve_with_threads
 
 template <class Plant>
 void same_solves_on_one_and_two_threads(const mintime::Problem<Plant>& p) {
+  if (mintime::effective_threads(2) < 2) {
+    WARN("one CPU available: threads = 2 runs on one thread here, nothing to compare");
+    return;
+  }
   using Native = mintime::NativeSolver<Plant>;
   const auto one = solve_with_threads<Native, mintime::NativeOptions>(p, 1);
   const auto two = solve_with_threads<Native, mintime::NativeOptions>(p, 2);

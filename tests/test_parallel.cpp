@@ -4,6 +4,7 @@
 #include <atomic>
 #include <catch2/catch.hpp>
 #include <chrono>
+#include <stdexcept>
 #include <mintime/support/parallel_for.hpp>
 #include <thread>
 #include <vector>
@@ -12,17 +13,23 @@ namespace {
 /// Runs `jobs` loops of `count` on `pool` and checks that each index ran once per loop.
 void check_each_index_once(mintime::ParallelFor& pool, int count, int jobs, std::chrono::microseconds pause = {}) {
   std::vector<std::atomic<int>> calls(static_cast<std::size_t>(count));
+  int wrong = 0;
   for (int j = 0; j < jobs; ++j) {
     pool.run(count, [&](int i) { calls[static_cast<std::size_t>(i)].fetch_add(1, std::memory_order_relaxed); });
+    // Right after run(): every index exactly once so far, none still to come.
+    for (auto& c : calls) wrong += c.load() != j + 1;
     if (pause.count() > 0) std::this_thread::sleep_for(pause);
   }
-  int wrong = 0;
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));  // a late call would land now
   for (auto& c : calls) wrong += c.load() != jobs;
   CHECK(wrong == 0);
 }
 }  // namespace
 
 TEST_CASE("ParallelFor runs every index exactly once", "[parallel]") {
+  CHECK(mintime::available_cpus() >= 1);
+  CHECK(mintime::effective_threads(0) == 1);
+  CHECK(mintime::effective_threads(1000) == mintime::available_cpus());
   for (int threads : {1, 2, 3}) {
     INFO("threads " << threads);
     mintime::ParallelFor pool(threads);
@@ -43,14 +50,37 @@ TEST_CASE("ParallelFor with sleeping helpers: late helpers take nothing twice", 
   check_each_index_once(pool, 5, 2000);
 }
 
-TEST_CASE("ParallelFor balances uneven items and waits for all of them", "[parallel]") {
+TEST_CASE("ParallelFor shares the work with its helper and waits for all items", "[parallel]") {
   mintime::ParallelFor pool(2);
-  std::atomic<int> finished{0};
-  pool.run(3, [&](int i) {
-    if (i == 2) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the helper's item
-    finished.fetch_add(1);
-  });
-  CHECK(finished.load() == 3);  // run() returned only after the slow item
+  const auto caller = std::this_thread::get_id();
+  bool helper_worked = false;
+  // The helper is not guaranteed a CPU at any given moment (CI machines are busy), so give it
+  // a number of chances: items of 2 ms leave it ample time to claim the back one.
+  for (int attempt = 0; attempt < 50 && !helper_worked; ++attempt) {
+    std::atomic<int> finished{0}, by_helper{0};
+    pool.run(2, [&](int) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (std::this_thread::get_id() != caller) by_helper.fetch_add(1);
+      finished.fetch_add(1);
+    });
+    CHECK(finished.load() == 2);  // run() returned only after both items
+    helper_worked = by_helper.load() > 0;
+  }
+  CHECK(helper_worked);
+}
+
+TEST_CASE("ParallelFor rethrows a body's exception on the caller after every index ran", "[parallel]") {
+  mintime::ParallelFor pool(2);
+  for (int thrower : {0, 5}) {  // the caller's first index, and one a helper is likely to take
+    std::atomic<int> ran{0};
+    CHECK_THROWS_AS(pool.run(6, [&](int i) {
+                      ran.fetch_add(1);
+                      if (i == thrower) throw std::runtime_error("plant failed");
+                    }),
+                    std::runtime_error);
+    CHECK(ran.load() == 6);
+  }
+  check_each_index_once(pool, 4, 10);  // and the pool still works
 }
 
 TEST_CASE("ParallelFor runs jobs beyond its ticket's range on the caller", "[parallel]") {

@@ -11,7 +11,9 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <atomic>
+#include <chrono>
 #include <new>
+#include <thread>
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
@@ -205,16 +207,31 @@ TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSpars
 }
 
 TEST_CASE("a warm-started native solve on two evaluation threads allocates nothing on any thread", "[realtime][native]") {
-  {  // the all-threads counter sees allocations wherever the pool runs them
+  {  // the all-threads counter sees an allocation made on the pool's helper thread
     mintime::ParallelFor pool(2);
-    std::atomic<long> made{0};
-    AllThreadsAllocationWindow window;
-    pool.run(4, [&](int) { made += std::vector<int>(8, 1).size() > 0; });
-    CHECK(all_threads_malloc_calls.load() >= made.load());
-    CHECK(made.load() == 4);
+    const auto caller = std::this_thread::get_id();
+    bool counted_on_helper = false;
+    for (int attempt = 0; attempt < 50 && !counted_on_helper; ++attempt) {
+      std::atomic<bool> helper_allocated{false};
+      long calls = 0;
+      {
+        AllThreadsAllocationWindow window;
+        pool.run(2, [&](int) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));  // time for the helper to claim one
+          if (std::this_thread::get_id() != caller) {
+            void* volatile p = std::malloc(64);  // volatile: the pair must not be optimised away
+            std::free(p);
+            helper_allocated = true;
+          }
+        });
+        calls = all_threads_malloc_calls.load();
+      }
+      counted_on_helper = helper_allocated && calls >= 1;
+    }
+    CHECK(counted_on_helper);
   }
   mintime::NativeOptions o;
-  o.threads = 2;  // the pool's helper starts here, in the constructor's first solve
+  o.threads = 2;  // the pool and its helper are created in the first solve
   mintime::NativeSolver<Rocket> solver(o);
   auto problem = mintime::plants::rocket_problem(3);
   const mintime::Solution<Rocket> first = solver.solve(problem);

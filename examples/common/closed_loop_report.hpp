@@ -55,7 +55,7 @@ struct ClosedLoopSummary {
   std::string description;  ///< one line: the scenario
   std::string controller;   ///< one line: the controller's grid, integrator, budgets
   std::string solver;       ///< "ipopt" or "native"
-  int threads = 1;          ///< evaluation threads of the controller's solver
+  int threads = 1;          ///< evaluation threads of the controller's solver (after clamping)
   std::string plant;        ///< one line: the simulated plant's integration and duration
   std::vector<TargetOutcome> targets;
   int targets_reached = 0;
@@ -98,7 +98,8 @@ ClosedLoopSummary summarize(const ExampleInfo& info, const mintime::ClosedLoopLo
   s.duration = simulation.duration;
   s.step_budget_ms = controller.step_budget_seconds * 1e3;
   s.solver = mintime::to_string(controller.solver);
-  s.threads = controller.solver == mintime::SolverBackend::Native ? controller.native.threads : controller.ipopt.threads;
+  s.threads = mintime::effective_threads(controller.solver == mintime::SolverBackend::Native ? controller.native.threads
+                                                                                          : controller.ipopt.threads);
   s.measurement_noise = to_vector(simulation.measurement_noise);
   for (const auto& c : info.states) s.state_names.push_back(c.name);
   s.controller = std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes, " +

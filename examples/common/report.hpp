@@ -74,7 +74,7 @@ JsonObject solution_json(const ExampleInfo& info, const Settings& settings, cons
       .integer("interior_checks", problem.interior_checks)
       .string("derivatives", mintime::to_string(settings.derivatives))
       .string("solver", mintime::to_string(settings.solver))
-      .integer("threads", settings.threads)
+      .integer("threads", mintime::effective_threads(settings.threads))
       .integer("iterations", solution.iterations)
       .number("solve_ms", solution.solve_ms)
       .number("max_violation", solution.max_violation)

@@ -159,7 +159,10 @@ class ShootingNlp {
   bool hessian(double objective_factor, const double* lambda, double* values) {
     if (!ensure(DerivativeOrder::Second)) return false;
     std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
-    for_each_chunk(static_cast<int>(edges_.size()), stage_evaluations(), kMinDerivativeStagesPerChunk,
+    // The adjoint's backward sweep costs about what its forward pass did; a Jet2 edge only
+    // sums nx stored blocks, far too little to hand over.
+    const int sweep_stages = IntervalEdge<Plant>::kAdjointHessians && mode_ == Derivatives::Exact ? stage_evaluations() : 1;
+    for_each_chunk(static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk,
                    [&](int k) { edges_[idx(k)].compute_hessian(lambda); });
     for (const auto& e : edges_) e.add_hessian(values);
     for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);

@@ -41,7 +41,7 @@
 namespace mintime {
 
 struct MultiStageOptions {
-  bool parallel = true;            ///< solve n-1 and n+1 of a step on two threads
+  bool parallel = true;            ///< solve n-1 and n+1 of a step on two threads (each with threads = 1)
   int max_stages = 40;             ///< cap on MULTISTAGESTEP calls in solve()
   double max_wall_seconds = 60.0;  ///< cap on the whole solve(); checked between stages
   int max_intervals = 128;         ///< growth cap when n is infeasible
@@ -87,7 +87,8 @@ class MultiStageSolver {
  public:
   /// `solver` picks the NLP solver (an IpoptOptions or NativeOptions converts implicitly).
   explicit MultiStageSolver(SolverOptions solver = {}, MultiStageOptions options = {})
-      : options_(options), center_(solver), fewer_(solver), more_(solver), uniform_(solver) {}
+      : options_(options), center_(solver), fewer_(side_by_side(solver, options)), more_(side_by_side(solver, options)),
+        uniform_(solver) {}
 
   const MultiStageOptions& options() const { return options_; }
 
@@ -182,6 +183,13 @@ class MultiStageSolver {
   }
 
  private:
+  /// The n-1 and n+1 solves run side by side with `parallel`: one evaluation thread each,
+  /// whatever `threads` asks (two pools would compete for the same cores).
+  static SolverOptions side_by_side(SolverOptions solver, const MultiStageOptions& options) {
+    if (options.parallel) solver.ipopt.threads = solver.native.threads = 1;
+    return solver;
+  }
+
   static Solution<Plant> record(std::vector<StageSolve>* log, const char* role, Solution<Plant> s) {
     if (log) log->push_back(StageSolve{s.nodes() > 0 ? s.nodes() : 0, s.T, s.status, s.iterations, s.solve_ms, role});
     return s;

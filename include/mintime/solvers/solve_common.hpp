@@ -21,7 +21,6 @@
 #include <cmath>
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "../grids/shooting_nlp.hpp"
 #include "../simulation/verification.hpp"
@@ -66,9 +65,9 @@ inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_
 
 /// The solver's pool for `threads` evaluation threads, (re)built when the count changes (at
 /// set-up, never inside a solve that keeps its options); null for a single thread.
-/// More threads than the machine has cores are clamped to the core count.
+/// More threads than the process may use are clamped (effective_threads).
 inline ParallelFor* parallel_for(std::unique_ptr<ParallelFor>& pool, int threads, int spin_microseconds) {
-  threads = std::min(threads, std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  threads = effective_threads(threads);
   if (threads <= 1) {
     pool.reset();
     return nullptr;

@@ -21,11 +21,15 @@
 // A ticket carries the job's generation, so a helper that slept through a job can never
 // claim an index of the next one with the previous job's body.
 //
-// The body must not throw, and must be safe to run for different indices at the same time
-// (the edges own their scratch; the plant functor is called through a const reference from
-// several threads, so it must not mutate shared state). One ParallelFor serves one caller
-// thread at a time. Several solvers that run at once (the multi-stage step's parallel
-// solves) should not all use pools on a 2-core machine: their helpers would compete.
+// The body must be safe to run for different indices at the same time (the edges own their
+// scratch; the plant functor is called through a const reference from several threads, so
+// it must not mutate shared state). If it throws, the other indices still run and run()
+// rethrows the first exception on the caller. One ParallelFor serves one caller thread at a
+// time. Helpers inherit the creating thread's CPU affinity, scheduling policy and
+// floating-point environment (rounding, flush-to-zero) at construction: change those before
+// the first solve, or results may differ from one thread's. Solvers that run at once (the
+// multi-stage step's parallel solves) should not all use pools: their helpers would
+// compete for the same cores (MultiStageSolver gives those solves one thread each).
 
 #include <algorithm>
 #include <atomic>
@@ -37,11 +41,30 @@
 #include <type_traits>
 #include <vector>
 
+#include <exception>
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #endif
+#if defined(__linux__)
+#include <sched.h>
+#endif
 
 namespace mintime {
+
+/// CPUs this process may run on (its affinity mask on Linux, so a pinned real-time thread
+/// or a 1-CPU container counts 1), at least 1.
+inline int available_cpus() {
+#if defined(__linux__)
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+#endif
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+/// The threads a pool for `requested` threads gets: clamped to available_cpus().
+inline int effective_threads(int requested) { return std::clamp(requested, 1, available_cpus()); }
 
 class ParallelFor {
  public:
@@ -93,7 +116,20 @@ class ParallelFor {
     }
     if (wake) wake_.notify_all();
     work_on(job_.call, job_.body, generation, /*from_front=*/true);
-    while (done_.load(std::memory_order_acquire) < count) pause();
+    // A helper holding the last item may have been preempted (or share the caller's CPU):
+    // after a short spin, give the CPU away between checks.
+    for (int polls = 0; done_.load(std::memory_order_acquire) < count; ++polls) {
+      if (polls < 4096) pause();
+      else std::this_thread::yield();
+    }
+    if (failure_) {
+      std::exception_ptr failure;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::swap(failure, failure_);
+      }
+      std::rethrow_exception(failure);
+    }
   }
 
  private:
@@ -124,7 +160,14 @@ class ParallelFor {
       if (front >= back) return;
       const std::uint64_t claimed = from_front ? ticket + (std::uint64_t(1) << 16) : ticket - 1;
       if (!ticket_.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
-      call(body, static_cast<int>(from_front ? front : back - 1));
+      try {
+        call(body, static_cast<int>(from_front ? front : back - 1));
+      } catch (...) {
+        // Kept for run() to rethrow on the caller, once every index has finished (the
+        // body's captures live on the caller's stack until then).
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!failure_) failure_ = std::current_exception();
+      }
       done_.fetch_add(1, std::memory_order_release);
       ticket = ticket_.load(std::memory_order_acquire);
     }
@@ -169,6 +212,7 @@ class ParallelFor {
   std::condition_variable wake_;
   Job job_;             // guarded by mutex_
   int sleepers_ = 0;    // guarded by mutex_
+  std::exception_ptr failure_;  // the first exception of the current job; guarded by mutex_
   bool stop_ = false;   // guarded by mutex_
   std::atomic<std::uint32_t> generation_{0};
   std::atomic<std::uint64_t> ticket_{0};  // generation (32 bits) | front (16) | back (16)

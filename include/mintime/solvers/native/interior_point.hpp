@@ -18,8 +18,9 @@
 // with D = δ_c on equality rows and δ_c + 1/(Σ_s + δ_w) on inequality rows.
 //   - Inertia correction: with an LDLᵀ backend the factorisation must show exactly m negative
 //     eigenvalues, otherwise δ_w grows (1e-4, then x100 / x8; later iterations start from a
-//     third of the last δ_w). A zero pivot first gets δ_c alone, and δ_c stays on from the
-//     first attempt for the rest of the solve (a structurally degenerate Jacobian). LU backends give no inertia: the step must then pass the
+//     third of the last δ_w; a zero pivot adds δ_c). After three iterations in a row whose
+//     unperturbed system was singular, the rest of the solve starts perturbed. LU backends
+//     give no inertia: the step must then pass the
 //     curvature test dxᵀ(W + Σ + δ_w)dx >= 1e-10 |dx|² (inertia-free, Chiang & Zavala). So
 //     does a step whose only extra negative eigenvalue is the last pivot of a dense variable
 //     (the uniform grid's shared ΔT), whose sign rounding flips on long grids.
@@ -117,7 +118,7 @@ class InteriorPoint {
     deadline_ = deadline;
     iterations_ = 0;
     delta_w_last_ = 0.0;
-    jacobian_degenerate_ = false;
+    singular_iterations_ = 0;
     filter_size_ = 0;
     nlp.variable_bounds(xl_.data(), xu_.data());
     nlp.constraint_bounds(gl_.data(), gu_.data());
@@ -276,6 +277,7 @@ class InteriorPoint {
   static constexpr double kDamping = 1e-5;  // Ipopt's kappa_d: linear damping of one-sided bounds
   static constexpr int kFilterCapacity = 64;
   static constexpr int kMaxRecenterings = 4;  // per solve, before restoration
+  static constexpr int kSingularIterations = 3;  // Ipopt's degen_iters_max
   static constexpr double kTinyStep = 0.05;          // accepted primal step counted as crawling
   static constexpr int kTinyStepsBeforeRestoration = 4;
   static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
@@ -451,13 +453,16 @@ class InteriorPoint {
     }
     // Restoration: a minimum-norm step in the metric Σ + ζ (ζ keeps free variables bounded).
     const double zeta = objective ? 0.0 : std::max(1e-8, std::sqrt(mu_));
-    // A Jacobian found structurally degenerate (a zero pivot at δ_c = 0) stays so within a
-    // solve: later systems start with δ_c > 0 and no δ_w, as Ipopt's perturbation handler
-    // does once it has judged the Jacobian degenerate. On the uniform grid the first
-    // interval's position rows meet only later columns and the shared ΔT, ordered last: every
-    // unperturbed factorisation failed there, and the retry also shifted the Hessian by δ_w.
-    const double delta_c_degenerate = 1e-8 * std::pow(std::max(mu_, 1e-20), 0.25);
-    double delta_w = 0.0, delta_c = jacobian_degenerate_ ? delta_c_degenerate : 0.0;
+    // The unperturbed system of the uniform grid is singular at every iteration: the first
+    // interval's position rows meet only later columns and the shared ΔT (ordered last), and
+    // nothing regularises the nodes they couple. After kSingularIterations such iterations in
+    // a row, the systems of the rest of the solve start perturbed, at δ_c and a third of the
+    // last δ_w, as Ipopt's perturbation handler does once it has judged the system
+    // degenerate: the same steps, one factorisation fewer per iteration.
+    const double delta_c_singular = 1e-8 * std::pow(std::max(mu_, 1e-20), 0.25);
+    const bool start_perturbed = objective && singular_iterations_ >= kSingularIterations && delta_w_last_ > 0.0;
+    double delta_w = start_perturbed ? std::max(1e-20, delta_w_last_ / 3.0) : 0.0;
+    double delta_c = start_perturbed ? delta_c_singular : 0.0;
     for (int attempt = 0; attempt < 60; ++attempt) {
       for (int i = 0; i < n_; ++i) primal_diag_[idx(i)] = sigma_x_[idx(i)] + delta_w + zeta;
       for (int r = 0; r < m_; ++r)
@@ -465,6 +470,7 @@ class InteriorPoint {
       kkt_.matrix().assemble(hessian, jac_.data(), primal_diag_.data(), dual_diag_.data());
       int negative = 0;
       const bool factored = kkt_.factorize(negative);
+      if (attempt == 0 && objective && !start_perturbed) singular_iterations_ = factored ? 0 : singular_iterations_ + 1;
       // The inertia decides when the backend reports it, with one exception: one negative
       // eigenvalue too many, sitting in the last pivot, the uniform grid's shared ΔT. That
       // pivot is a Schur complement summing every interval's terms, and on long grids
@@ -481,11 +487,7 @@ class InteriorPoint {
         if (objective) delta_w_last_ = delta_w;
         return true;
       }
-      if (!factored && delta_c == 0.0) {
-        delta_c = delta_c_degenerate;  // a zero pivot: first try δ_c alone
-        jacobian_degenerate_ = true;
-        continue;
-      }
+      if (!factored && delta_c == 0.0) delta_c = delta_c_singular;
       if (delta_w == 0.0) delta_w = delta_w_last_ == 0.0 ? 1e-4 : std::max(1e-20, delta_w_last_ / 3.0);
       else delta_w *= delta_w_last_ == 0.0 ? 100.0 : 8.0;
       if (delta_w > 1e40) return false;
@@ -762,7 +764,7 @@ class InteriorPoint {
   int iterations_ = 0;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool line_search_timed_out_ = false;  ///< the last line search stopped at the deadline
-  bool jacobian_degenerate_ = false;    ///< a zero pivot needed δ_c > 0 earlier in this solve
+  int singular_iterations_ = 0;  ///< consecutive iterations whose unperturbed system was singular
   int max_mu_updates_ = 1;
   std::vector<int> jac_rows_, jac_cols_;
   std::vector<char> inequality_, fixed_;

@@ -45,12 +45,14 @@ struct NativeOptions {
   double warm_start_bound_push = 1e-6;
 
   /// Threads that integrate the intervals, the solving thread included (see
-  /// support/parallel_for.hpp), clamped to the machine's cores. 1: none started. The results
+  /// support/parallel_for.hpp), clamped to the CPUs the process may use. 1: none started. The results
   /// are the same bit for bit; 2 on a 2-core machine makes the 4-node rocket's cold solve
   /// ~30% faster (benchmarks/native_solver), while grids of short Euler intervals stay on
   /// one thread (too little work per interval to hand over). Leave it at 1 where solvers
-  /// already run side by side (MultiStageOptions::parallel) or the other cores are busy:
-  /// the helper spins for 200 µs after each job.
+  /// already run side by side or the other cores are busy: the helper spins for 200 µs
+  /// after each job (MultiStageSolver gives its side-by-side solves one thread each). For a
+  /// hard real-time loop, give the helper a core of its own: a step waits for a preempted
+  /// helper's interval.
   int threads = 1;
 
   int print_level = 0;  ///< on stderr: 1 one line per iteration, 2 also step sizes, 3 also the error components
