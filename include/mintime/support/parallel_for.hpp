@@ -36,12 +36,11 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <exception>
 #include <mutex>
 #include <thread>
 #include <type_traits>
 #include <vector>
-
-#include <exception>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>

@@ -42,7 +42,7 @@
 //     lowers mu one step per iteration.
 //   - Derivatives: a point that will take a Newton step is integrated at second order once
 //     (values, Jacobian, Hessian blocks); a point predicted to converge (error below
-//     sqrt(tol), mu at its floor) at first order only (ShootingNlp::set_defer_hessians).
+//     sqrt(tol), mu at most tol) at first order only (ShootingNlp::set_defer_hessians).
 //   - Every KKT solve is iteratively refined (KktSolver::solve).
 // Everything is allocated in setup(); solve() allocates nothing (the KKT backend permitting,
 // see linear/kkt_solver.hpp).
@@ -213,10 +213,13 @@ class InteriorPoint {
       if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
       if (o.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
       if (line_search(nlp)) {
-        // Newton's quadratic convergence: from an error e with the barrier at its floor the
-        // next error is about e², so below sqrt(tol) the next point probably converges and
-        // needs first derivatives only. A wrong guess costs time, never accuracy.
-        const bool converging = mu_ <= mu_floor && error <= std::sqrt(o.tolerance);
+        // Newton's quadratic convergence: from an error e with the barrier at or below the
+        // tolerance the next error is about max(e², mu), so below sqrt(tol) the next point
+        // probably converges and needs first derivatives only. (The barrier's floor, tol/10,
+        // is seldom reached: Fiacco–McCormick's last update lands between it and tol, and
+        // the 4-node rocket converged there with a second-order pass it never used.) A wrong
+        // guess costs time, never accuracy.
+        const bool converging = mu_ <= o.tolerance && error <= std::sqrt(o.tolerance);
         if (!evaluate(nlp, x_.data(), true, !converging)) return IpmOutcome::EvaluationError;
         tiny_steps = alpha_last_ < kTinyStep ? tiny_steps + 1 : 0;
         if (escape_crawl && tiny_steps >= kTinyStepsBeforeRestoration && theta(g_.data(), s_.data()) > o.constraint_tolerance) {
