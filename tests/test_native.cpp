@@ -46,6 +46,14 @@ Eigen::MatrixXd dense_kkt(int n, int m, const mintime::SparsityPattern& hp, cons
   return k;
 }
 
+/// `problem` with the paper's forward-Euler setting: one Euler step per interval.
+template <class Plant>
+mintime::Problem<Plant> forward_euler(mintime::Problem<Plant> problem) {
+  problem.integrator = Integrator::Euler;
+  problem.substeps = 1;
+  return problem;
+}
+
 template <class Plant>
 mintime::Solution<Plant> native(const mintime::Problem<Plant>& p, KktBackend backend = KktBackend::EigenLdlt) {
   mintime::NativeOptions o;
@@ -131,16 +139,10 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
   SECTION("rocket, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Dynamic)); }
   SECTION("rocket, uniform grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Uniform)); }
   SECTION("rocket, uniform grid, 76 nodes, forward Euler (the paper's reference)") {
-    auto p = mintime::plants::rocket_problem(75, Grid::Uniform);
-    p.integrator = Integrator::Euler;
-    p.substeps = 1;
-    same_optimum_as_ipopt(p);
+    same_optimum_as_ipopt(forward_euler(mintime::plants::rocket_problem(75, Grid::Uniform)));
   }
   SECTION("Van der Pol, uniform grid, 20 nodes, forward Euler") {
-    auto p = mintime::plants::van_der_pol_problem(19, Grid::Uniform);
-    p.integrator = Integrator::Euler;
-    p.substeps = 1;
-    same_optimum_as_ipopt(p);
+    same_optimum_as_ipopt(forward_euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)));
   }
   SECTION("Van der Pol, dynamic grid, 5 nodes, 9 interior checks") {
     auto p = mintime::plants::van_der_pol_problem(4, Grid::Dynamic);
@@ -154,9 +156,7 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
 TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges", "[native][solve]") {
   // The shared ΔT's pivot is a Schur complement over 2000 intervals whose sign rounding
   // flips; treated as a wrong inertia it regularised the whole Hessian: 146 iterations.
-  auto p = mintime::plants::rocket_problem(1999, Grid::Uniform);
-  p.integrator = Integrator::Euler;
-  p.substeps = 1;
+  const auto p = forward_euler(mintime::plants::rocket_problem(1999, Grid::Uniform));
   mintime::NativeSolver<Rocket> solver;
   const auto s = solver.solve(p);
   INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
@@ -409,10 +409,7 @@ TEST_CASE("evaluation threads change nothing but the time: bit-identical solves"
     same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3, Grid::Uniform));
   }
   SECTION("rocket, 300-node uniform Euler grid (chunks of intervals)") {
-    auto p = mintime::plants::rocket_problem(299, Grid::Uniform);
-    p.integrator = Integrator::Euler;
-    p.substeps = 1;
-    same_solves_on_one_and_two_threads(p);
+    same_solves_on_one_and_two_threads(forward_euler(mintime::plants::rocket_problem(299, Grid::Uniform)));
   }
   SECTION("Van der Pol with interior checks (Jet2 Hessians, check rows)") {
     auto p = mintime::plants::van_der_pol_problem(4);

@@ -178,6 +178,22 @@ TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]")
   CHECK(own == 0);
 }
 
+/// malloc calls, as `Window` counts them, of a warm native re-solve of the 4-node rocket
+/// from a new start (after a cold solve and a warm solve that sizes `out`).
+template <class Window, class Calls>
+long warm_native_resolve_mallocs(const mintime::NativeOptions& options, Calls calls_so_far,
+                                 mintime::Solution<Rocket>& out) {
+  mintime::NativeSolver<Rocket> solver(options);
+  auto problem = mintime::plants::rocket_problem(3);
+  const mintime::Solution<Rocket> first = solver.solve(problem);
+  REQUIRE(mintime::is_success(first.status));
+  solver.solve_into(problem, &first, out);  // sizes `out`
+  problem.start << 0.05, 0.02, 0.999;       // a new measurement: a real re-solve
+  Window window;
+  solver.solve_into(problem, &first, out);
+  return calls_so_far();
+}
+
 TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSparse", "[realtime][native]") {
 #ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
   for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Klu}) {
@@ -187,19 +203,8 @@ TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSpars
     INFO("backend " << mintime::to_string(backend));
     mintime::NativeOptions o;
     o.linear_solver = backend;
-    mintime::NativeSolver<Rocket> solver(o);
-    auto problem = mintime::plants::rocket_problem(3);
-    const mintime::Solution<Rocket> first = solver.solve(problem);
-    REQUIRE(mintime::is_success(first.status));
     mintime::Solution<Rocket> out;
-    solver.solve_into(problem, &first, out);  // sizes `out`
-    problem.start << 0.05, 0.02, 0.999;       // a new measurement: a real re-solve
-    long calls = 0;
-    {
-      AllocationWindow window;
-      solver.solve_into(problem, &first, out);
-      calls = malloc_calls;
-    }
+    const long calls = warm_native_resolve_mallocs<AllocationWindow>(o, [] { return malloc_calls; }, out);
     CHECK(mintime::is_success(out.status));
     CHECK(out.iterations >= 1);
     CHECK(calls == 0);
@@ -232,19 +237,9 @@ TEST_CASE("a warm-started native solve on two evaluation threads allocates nothi
   }
   mintime::NativeOptions o;
   o.threads = 2;  // the pool and its helper are created in the first solve
-  mintime::NativeSolver<Rocket> solver(o);
-  auto problem = mintime::plants::rocket_problem(3);
-  const mintime::Solution<Rocket> first = solver.solve(problem);
-  REQUIRE(mintime::is_success(first.status));
   mintime::Solution<Rocket> out;
-  solver.solve_into(problem, &first, out);  // sizes `out`
-  problem.start << 0.05, 0.02, 0.999;
-  long calls = 0;
-  {
-    AllThreadsAllocationWindow window;
-    solver.solve_into(problem, &first, out);
-    calls = all_threads_malloc_calls.load();
-  }
+  const long calls =
+      warm_native_resolve_mallocs<AllThreadsAllocationWindow>(o, [] { return all_threads_malloc_calls.load(); }, out);
   CHECK(mintime::is_success(out.status));
   CHECK(out.iterations >= 1);
   CHECK(calls == 0);
