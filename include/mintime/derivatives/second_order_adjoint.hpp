@@ -146,8 +146,6 @@ class IntervalAdjoint {
     State x_bar = w_end;
     State stage_bar[S];
     Eigen::Matrix<double, nz, 1> cross = Eigen::Matrix<double, nz, 1>::Zero();
-    Eigen::Matrix<double, L, nz> w_hat = Eigen::Matrix<double, L, nz>::Zero();
-    w_hat.template bottomRows<nu>().template middleCols<nu>(nx).setIdentity();
     Eigen::Matrix<double, L, L> m;
     for (int step = substeps_ - 1; step >= 0; --step) {
       const int done = step + 1;  // x_bar is the adjoint of the state after this step
@@ -165,8 +163,16 @@ class IntervalAdjoint {
         const Eigen::Matrix<double, PL, 1> packed = st.hess * f_bar;
         for (int p = 0, r = 0; r < L; ++r)
           for (int q = r; q < L; ++q, ++p) m(r, q) = m(q, r) = packed(p);
-        w_hat.template topRows<nx>() = st.x_tangent;
-        H.noalias() += w_hat.transpose() * (m * w_hat);
+        // Ŵ = [X; E] with X = ∂x_stage/∂z and E the constant selector of the u columns, so
+        // Ŵᵀ M Ŵ = Xᵀ (M_xx X + M_xu E) + Eᵀ (M_ux X + M_uu E): products with E are copies.
+        Tangent y;
+        y.noalias() = m.template topLeftCorner<nx, nx>() * st.x_tangent;
+        y.template middleCols<nu>(nx) += m.template topRightCorner<nx, nu>();
+        H.noalias() += st.x_tangent.transpose() * y;
+        Eigen::Matrix<double, nu, nz> uy;
+        uy.noalias() = m.template bottomLeftCorner<nu, nx>() * st.x_tangent;
+        uy.template middleCols<nu>(nx) += m.template bottomRightCorner<nu, nu>();
+        H.template middleRows<nu>(nx) += uy;
         cross.noalias() += st.f_tangent.transpose() * k_bar;
       }
       x_bar = next_bar;

@@ -84,9 +84,11 @@ class KktSolver {
   /// eigenvalues, or -1 when the backend cannot tell (LU). False on a singular matrix.
   bool factorize(int& negative) {
     negative = -1;
-    matrix_norm_ = 0.0;
-    for (Eigen::Index k = 0; k < matrix_.matrix().nonZeros(); ++k)
-      matrix_norm_ = std::max(matrix_norm_, std::abs(matrix_.matrix().valuePtr()[k]));
+    // A local maximum: accumulating into the member would go through memory every entry.
+    const double* values = matrix_.matrix().valuePtr();
+    double norm = 0.0;
+    for (Eigen::Index k = 0, nonzeros = matrix_.matrix().nonZeros(); k < nonzeros; ++k) norm = std::max(norm, std::abs(values[k]));
+    matrix_norm_ = norm;
     switch (backend_) {
       case KktBackend::EigenLdlt: return eigen_->factorize(matrix_.matrix(), negative);
       case KktBackend::Klu: return klu_->factorize(matrix_.matrix(), negative);
