@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cmath>
 
 namespace mintime {
 
@@ -21,9 +22,17 @@ struct Vertex {
   std::array<int, Dim> index = filled(-1);  ///< decision-vector index per component, -1 = fixed
 
   bool is_free(int i) const { return index[static_cast<std::size_t>(i)] >= 0; }
-  void read(const double* x) {
+  /// True if any free component changed.
+  bool read(const double* x) {
+    bool changed = false;
     for (int i = 0; i < Dim; ++i)
-      if (is_free(i)) value[i] = x[index[static_cast<std::size_t>(i)]];
+      if (is_free(i)) {
+        const double v = x[index[static_cast<std::size_t>(i)]];
+        // Bitwise, not ==: -0.0 and 0.0 are not the same point for the cache, NaN is never kept.
+        changed = changed || !(v == value[i]) || std::signbit(v) != std::signbit(value[i]);
+        value[i] = v;
+      }
+    return changed;
   }
   void write(double* x) const {
     for (int i = 0; i < Dim; ++i)

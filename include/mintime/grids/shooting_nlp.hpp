@@ -18,7 +18,7 @@
 // Evaluation caching: set_point() marks a new point; the first request for values or
 // derivatives integrates every interval once at the highest order that will be needed at
 // that point (with exact Hessians a Jacobian request already computes second derivatives),
-// and later requests at the same point reuse it.
+// and later requests at the same point reuse it (also across set_point() of the same point).
 //
 // Common mistake: the problem must be valid (mintime::validate) before construction; the
 // solvers do that for you.
@@ -120,11 +120,14 @@ class ShootingNlp {
   // ---- evaluation ---------------------------------------------------------------------------
 
   /// Takes x as the current point. Cheap: copies the free components into the vertices.
+  /// The point already set keeps what was computed there: the native solver sets the
+  /// accepted trial point again, whose values the line search has just integrated.
   void set_point(const double* x) {
-    for (auto& v : states_) v.read(x);
-    for (auto& v : controls_) v.read(x);
-    for (auto& v : lengths_) v.read(x);
-    computed_ = -1;
+    bool changed = false;
+    for (auto& v : states_) changed = v.read(x) || changed;
+    for (auto& v : controls_) changed = v.read(x) || changed;
+    for (auto& v : lengths_) changed = v.read(x) || changed;
+    if (changed) computed_ = -1;
   }
 
   double objective() const {
