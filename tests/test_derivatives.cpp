@@ -314,7 +314,7 @@ void check_adjoint(Integrator method, int substeps, int checks, const typename m
     for (int p = 0; p < checks; ++p)
       expected += w_checks[static_cast<std::size_t>(p)](i) * truth.checks[static_cast<std::size_t>(p)].hess[static_cast<std::size_t>(i)];
   }
-  adjoint.hessian(w_end, checks > 0 ? w_checks.data() : nullptr, H);
+  REQUIRE(adjoint.hessian(w_end, checks > 0 ? w_checks.data() : nullptr, H));
   const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
   INFO(mintime::to_string(method) << " x" << substeps << ", " << checks << " checks; max |H| " << scale);
   CHECK((H - expected).cwiseAbs().maxCoeff() < 1e-12 * scale);
@@ -346,4 +346,33 @@ TEST_CASE("the second-order adjoint reports a plant's NaN", "[derivatives][adjoi
   z << 0.0, 0.5, 0.0, 1.0, 1.0;  // mass 0: the plant divides by it
   mintime::IntervalAdjoint<mintime::plants::Rocket> adjoint;
   CHECK_FALSE(adjoint.forward(mintime::plants::Rocket{}, Integrator::RK4, 10, z, eval));
+}
+
+namespace {
+// Finite value and first derivative at x0 = 0, infinite second derivative (x^1.5).
+struct CuspPlant {
+  static constexpr int nx = 2;
+  static constexpr int nu = 1;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+    using std::pow;
+    dx(0) = pow(x(0), 1.5);
+    dx(1) = u(0);
+  }
+};
+}  // namespace
+
+TEST_CASE("the second-order adjoint reports an infinite plant Hessian in hessian(), not forward()", "[derivatives][adjoint]") {
+  using Eval = mintime::IntervalEvaluation<CuspPlant>;
+  Eval eval(0);
+  Eval::Z z;
+  z << 0.0, 0.0, 0.5, 1.0;  // x0 stays 0: every stage sits on the cusp
+  mintime::IntervalAdjoint<CuspPlant> adjoint;
+  REQUIRE(adjoint.forward(CuspPlant{}, Integrator::RK4, 10, z, eval));
+  CHECK(eval.end.x.allFinite());
+  CHECK(eval.end.jac.allFinite());
+  Eval::Hessian H;
+  CHECK_FALSE(adjoint.hessian(Eval::State(1.0, 1.0), nullptr, H));
+  // The Jet2 pass tests the Hessians itself.
+  CHECK_FALSE(mintime::second_order_jet(CuspPlant{}, Integrator::RK4, 10, z, eval));
 }

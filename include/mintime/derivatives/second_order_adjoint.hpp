@@ -61,8 +61,9 @@ class IntervalAdjoint {
 
   /// H = ∇²(w_endᵀ x_end(z) + Σ_p w_checks[p]ᵀ x_p(z)) at the point of the last forward().
   /// `check_weights` has one nx-vector per interior check point, or is null (all zero).
-  void hessian(const State& w_end, const State* check_weights, Hessian& H) const {
-    with_tableau(method_, [&](auto t) { backward_with<decltype(t)>(w_end, check_weights, H); });
+  /// False if H has NaN/Inf (the plant's second derivatives do at some stage).
+  bool hessian(const State& w_end, const State* check_weights, Hessian& H) const {
+    return with_tableau(method_, [&](auto t) { return backward_with<decltype(t)>(w_end, check_weights, H); });
   }
 
  private:
@@ -93,7 +94,6 @@ class IntervalAdjoint {
     State k[S];
     Tangent k_tangent[S];
     bool ok = true;
-    double plant_sums = 0.0;
     for (int step = 0; step < substeps; ++step) {
       for (int i = 0; i < S; ++i) {
         Stage& st = tape_[static_cast<std::size_t>(step * S + i)];
@@ -117,8 +117,6 @@ class IntervalAdjoint {
         k[i] = h_ * f;
         k_tangent[i] = h_ * st.f_tangent;
         k_tangent[i].col(nz - 1) += inv_n_ * f;
-        // One sum per stage instead of tests of every entry: NaN and Inf survive addition.
-        plant_sums += f.sum() + st.hess.sum() + st.jac.sum();
       }
       for (int i = 0; i < S; ++i)
         if (Method::b[i] != 0.0) {
@@ -135,11 +133,13 @@ class IntervalAdjoint {
     }
     eval.end.x = x;
     eval.end.jac = w;
-    return ok && std::isfinite(plant_sums) && x.allFinite() && w.allFinite();
+    // NaN or Inf in f or its Jacobian reaches x or w (through h·f and jac·X); the plant's
+    // Hessians are used only by hessian(), which tests its result.
+    return ok && x.allFinite() && w.allFinite();
   }
 
   template <class Method>
-  void backward_with(const State& w_end, const State* check_weights, Hessian& H) const {
+  bool backward_with(const State& w_end, const State* check_weights, Hessian& H) const {
     constexpr int S = Method::stages;
     const int steps_per_segment = substeps_ / (checks_ + 1);
     H.setZero();
@@ -164,23 +164,35 @@ class IntervalAdjoint {
         for (int p = 0, r = 0; r < L; ++r)
           for (int q = r; q < L; ++q, ++p) m(r, q) = m(q, r) = packed(p);
         // Ŵ = [X; E] with X = ∂x_stage/∂z and E the constant selector of the u columns, so
-        // Ŵᵀ M Ŵ = Xᵀ (M_xx X + M_xu E) + Eᵀ (M_ux X + M_uu E): products with E are copies.
+        // Ŵᵀ M Ŵ = Xᵀ M_xx X + (v Eᵀ + E vᵀ) + Eᵀ M_uu E with v = Xᵀ M_xu: the products with E
+        // are additions to the u rows and columns. Only the lower triangle is accumulated.
         Tangent y;
         y.noalias() = m.template topLeftCorner<nx, nx>() * st.x_tangent;
-        y.template middleCols<nu>(nx) += m.template topRightCorner<nx, nu>();
-        H.noalias() += st.x_tangent.transpose() * y;
-        Eigen::Matrix<double, nu, nz> uy;
-        uy.noalias() = m.template bottomLeftCorner<nu, nx>() * st.x_tangent;
-        uy.template middleCols<nu>(nx) += m.template bottomRightCorner<nu, nu>();
-        H.template middleRows<nu>(nx) += uy;
+        for (int col = 0; col < nz; ++col)
+          for (int row = col; row < nz; ++row) {
+            double sum = 0.0;
+            for (int p = 0; p < nx; ++p) sum += st.x_tangent(p, col) * y(p, row);
+            H(row, col) += sum;
+          }
+        for (int c = 0; c < nu; ++c) {
+          const int uc = nx + c;
+          Eigen::Matrix<double, nz, 1> v;
+          v.noalias() = st.x_tangent.transpose() * m.template block<nx, 1>(0, uc);
+          for (int row = 0; row < nz; ++row) {
+            if (row >= uc) H(row, uc) += v(row);
+            if (row <= uc) H(uc, row) += v(row);
+          }
+          for (int c2 = 0; c2 <= c; ++c2) H(uc, nx + c2) += m(uc, nx + c2);
+        }
         cross.noalias() += st.f_tangent.transpose() * k_bar;
       }
       x_bar = next_bar;
     }
-    H.col(nz - 1) += inv_n_ * cross;
-    H.row(nz - 1) += inv_n_ * cross.transpose();
-    // The congruences above are symmetric only up to rounding; return one triangle, mirrored.
+    // The ΔT row and column: h = ΔT/N multiplies every f, so ∂²/∂ΔT∂z collects cross/N.
+    for (int col = 0; col < nz; ++col) H(nz - 1, col) += inv_n_ * cross(col);
+    H(nz - 1, nz - 1) += inv_n_ * cross(nz - 1);
     H.template triangularView<Eigen::StrictlyUpper>() = H.transpose();
+    return H.allFinite();
   }
 
   std::vector<Stage> tape_;

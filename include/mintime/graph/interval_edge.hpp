@@ -161,23 +161,24 @@ class IntervalEdge {
       }
   }
 
-  /// Σ_r lambda_r ∇²g_r over this edge's rows, kept in the edge for add_hessian(values).
-  /// Touches only this edge, so the NLP runs it for all edges at once on a ParallelFor.
-  void compute_hessian(const double* lambda) {
+  /// Σ_r lambda_r ∇²g_r over this edge's rows, kept in the edge for add_hessian(values);
+  /// false on NaN/Inf. Touches only this edge, so the NLP runs it for all edges at once on
+  /// a ParallelFor.
+  bool compute_hessian(const double* lambda) {
     if (hessian_by_adjoint_) {
       const StateOf<Plant> w_end = -Eigen::Map<const StateOf<Plant>>(lambda + first_row_);
       int r = first_row_ + nx;
       for (auto& w : check_weights_) {
         for (int c : *checked_) w[c] = lambda[r++];
       }
-      adjoint_.hessian(w_end, check_weights_.data(), hessian_);
-    } else {
-      hessian_.setZero();
-      for (int i = 0; i < nx; ++i) hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
-      int r = first_row_ + nx;
-      for (const auto& point : eval_.checks)
-        for (int c : *checked_) hessian_.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+      return adjoint_.hessian(w_end, check_weights_.data(), hessian_);
     }
+    hessian_.setZero();
+    for (int i = 0; i < nx; ++i) hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
+    int r = first_row_ + nx;
+    for (const auto& point : eval_.checks)
+      for (int c : *checked_) hessian_.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+    return true;  // evaluate() already tested every stored Hessian entry
   }
 
   /// Adds the block of the last compute_hessian() into the lower-triangle Hessian slots

@@ -165,11 +165,13 @@ class ShootingNlp {
     // The adjoint's backward sweep costs about what its forward pass did; a Jet2 edge only
     // sums nx stored blocks, far too little to hand over.
     const int sweep_stages = IntervalEdge<Plant>::kAdjointHessians && mode_ == Derivatives::Exact ? stage_evaluations() : 1;
-    for_each_chunk(static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk,
-                   [&](int k) { edges_[idx(k)].compute_hessian(lambda); });
+    std::atomic<bool> finite{true};
+    for_each_chunk(static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk, [&](int k) {
+      if (!edges_[idx(k)].compute_hessian(lambda)) finite.store(false, std::memory_order_relaxed);
+    });
     for (const auto& e : edges_) e.add_hessian(values);
     for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);
-    return true;
+    return finite.load();
   }
 
   /// Deferred Hessians: jacobian() integrates at first order only, and hessian() integrates
