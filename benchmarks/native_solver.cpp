@@ -3,10 +3,11 @@
 //   build/benchmarks/native_solver [--repeats N] [--max-nodes N] [--out FILE.json]
 //
 // 1. Table I (and the servo): cold solves from the paper's guess and warm re-solves from the
-//    cold solution, Ipopt and native (exact derivatives, default KKT backend), medians of
-//    --repeats solves; the ratio Ipopt / native; both optima. Then both with two evaluation
-//    threads (`threads = 2`, same numbers bit for bit), the ratio against the faster of
-//    Ipopt's two configurations.
+//    cold solution, Ipopt and native (exact derivatives, default KKT backend), each on one
+//    and on two evaluation threads (`threads = 2`, same numbers bit for bit), interleaved
+//    round by round; medians of --repeats solves, the ratio Ipopt / native (of the medians
+//    and the median of the per-round ratios), both optima; on two threads the ratio is
+//    against the faster of Ipopt's two configurations.
 // 2. KKT backends: assemble + factorise + solve of one KKT system at the initial point
 //    (rocket, dynamic and uniform grids, 4 to 5000 nodes), and whole native solves, per
 //    backend. This is how the default backend was chosen.
@@ -43,52 +44,69 @@ bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int
   return s;
 }
 
-template <class Solver, class Plant>
-bench::Samples warm_solves(Solver& solver, const mintime::Problem<Plant>& p, const mintime::Solution<Plant>& from,
-                           int repeats, int& iterations) {
-  bench::Samples s;
-  for (int r = 0; r < repeats; ++r) {
-    const auto sol = solver.solve(p, from);
-    s.add(sol.solve_ms);
-    iterations = sol.iterations;
-  }
-  return s;
-}
-
 template <class Plant>
 examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
-  mintime::IpoptSolver<Plant> ipopt;
-  mintime::NativeSolver<Plant> native;
-  mintime::Solution<Plant> ipopt_first, native_first;
-  const bench::Samples ipopt_cold = cold_solves(ipopt, p, repeats, ipopt_first);
-  const bench::Samples native_cold = cold_solves(native, p, repeats, native_first);
-  int ipopt_warm_it = 0, native_warm_it = 0;
-  const bench::Samples ipopt_warm = warm_solves(ipopt, p, ipopt_first, repeats, ipopt_warm_it);
-  const bench::Samples native_warm = warm_solves(native, p, native_first, repeats, native_warm_it);
-  const double relative_T = std::abs(native_first.T - ipopt_first.T) / ipopt_first.T;
-  // Both again with two evaluation threads (NativeOptions/IpoptOptions::threads): the same
-  // numbers, bit for bit; the ratio takes Ipopt's faster configuration.
+  // Both solvers on one and on two evaluation threads (NativeOptions/IpoptOptions::threads:
+  // the same numbers, bit for bit). The four run in turn, one cold solve each per round, so
+  // that every configuration sees the same moments of this shared machine (run one after
+  // the other, a busy spell during Ipopt's 20 solves moved the ratio by 30%). Each round
+  // also gives a paired ratio; the JSON has the median of those beside the ratio of medians.
   mintime::NativeOptions native_options2;
   native_options2.threads = 2;
   mintime::IpoptOptions ipopt_options2;
   ipopt_options2.threads = 2;
-  mintime::NativeSolver<Plant> native2(native_options2);
-  mintime::IpoptSolver<Plant> ipopt2(ipopt_options2);
-  mintime::Solution<Plant> native2_first, ipopt2_first;
-  const bench::Samples native2_cold = cold_solves(native2, p, repeats, native2_first);
-  const bench::Samples ipopt2_cold = cold_solves(ipopt2, p, repeats, ipopt2_first);
-  int native2_warm_it = 0;
-  const bench::Samples native2_warm = warm_solves(native2, p, native2_first, repeats, native2_warm_it);
+  mintime::IpoptSolver<Plant> ipopt, ipopt2(ipopt_options2);
+  mintime::NativeSolver<Plant> native, native2(native_options2);
+  // First solves set the solver objects up, like a long-running process.
+  const mintime::Solution<Plant> ipopt_first = ipopt.solve(p), native_first = native.solve(p);
+  const mintime::Solution<Plant> ipopt2_first = ipopt2.solve(p), native2_first = native2.solve(p);
+  // Each recorded solve follows an unrecorded one of the same configuration, so that its
+  // caches hold its own data as in a process that runs one solver (right after an Ipopt
+  // solve, a native one was ~10% slower).
+  auto cold_ms = [&](auto& solver) {
+    solver.solve(p);
+    return solver.solve(p).solve_ms;
+  };
+  bench::Samples ipopt_cold, native_cold, ipopt2_cold, native2_cold, paired, paired2;
+  for (int r = 0; r < repeats; ++r) {
+    const double i1 = cold_ms(ipopt), n1 = cold_ms(native);
+    const double i2 = cold_ms(ipopt2), n2 = cold_ms(native2);
+    ipopt_cold.add(i1);
+    native_cold.add(n1);
+    ipopt2_cold.add(i2);
+    native2_cold.add(n2);
+    paired.add(i1 / n1);
+    paired2.add(std::min(i1, i2) / n2);
+  }
+  bench::Samples ipopt_warm, native_warm, native2_warm, paired_warm;
+  int ipopt_warm_it = 0, native_warm_it = 0, native2_warm_it = 0;
+  auto warm = [&](auto& solver, const mintime::Solution<Plant>& from) {
+    solver.solve(p, from);
+    return solver.solve(p, from);
+  };
+  for (int r = 0; r < repeats; ++r) {
+    const auto iw = warm(ipopt, ipopt_first);
+    const auto nw = warm(native, native_first);
+    const auto nw2 = warm(native2, native2_first);
+    ipopt_warm.add(iw.solve_ms);
+    native_warm.add(nw.solve_ms);
+    native2_warm.add(nw2.solve_ms);
+    paired_warm.add(iw.solve_ms / nw.solve_ms);
+    ipopt_warm_it = iw.iterations;
+    native_warm_it = nw.iterations;
+    native2_warm_it = nw2.iterations;
+  }
+  const double relative_T = std::abs(native_first.T - ipopt_first.T) / ipopt_first.T;
   const double best_ipopt_cold = std::min(ipopt_cold.median(), ipopt2_cold.median());
   std::fprintf(stderr,
-               "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f (%d / %d it) | warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
+               "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f, paired x%5.1f (%d / %d it) | warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
                name, ipopt_first.T, native_first.T, relative_T, ipopt_cold.median(), native_cold.median(),
-               ipopt_cold.median() / native_cold.median(), ipopt_first.iterations, native_first.iterations,
+               ipopt_cold.median() / native_cold.median(), paired.median(), ipopt_first.iterations, native_first.iterations,
                ipopt_warm.median(), native_warm.median(), ipopt_warm.median() / native_warm.median(), ipopt_warm_it,
                native_warm_it);
-  std::fprintf(stderr, "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms) | warm %.3f ms\n",
+  std::fprintf(stderr, "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms), paired x%5.1f | warm %.3f ms (%d it)\n",
                "", ipopt2_cold.median(), native2_cold.median(), best_ipopt_cold / native2_cold.median(), best_ipopt_cold,
-               native2_warm.median());
+               paired2.median(), native2_warm.median(), native2_warm_it);
   examples::JsonObject o;
   o.string("grid", mintime::to_string(p.grid)).integer("nodes", p.nodes());
   o.string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
@@ -97,9 +115,11 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   o.integer("ipopt_iterations", ipopt_first.iterations).integer("native_iterations", native_first.iterations);
   o.object("ipopt_cold_ms", ipopt_cold.json()).object("native_cold_ms", native_cold.json());
   o.number("cold_speedup", ipopt_cold.median() / native_cold.median());
+  o.number("cold_speedup_paired_median", paired.median());
   o.integer("ipopt_warm_iterations", ipopt_warm_it).integer("native_warm_iterations", native_warm_it);
   o.object("ipopt_warm_ms", ipopt_warm.json()).object("native_warm_ms", native_warm.json());
   o.number("warm_speedup", ipopt_warm.median() / native_warm.median());
+  o.number("warm_speedup_paired_median", paired_warm.median());
   examples::JsonObject two;
   two.boolean("native_same_primal", native2_first.primal == native_first.primal);
   two.boolean("ipopt_same_primal", ipopt2_first.primal == ipopt_first.primal);
@@ -107,6 +127,8 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   two.object("native_warm_ms", native2_warm.json());
   two.number("best_ipopt_cold_ms", best_ipopt_cold);
   two.number("cold_speedup_vs_best_ipopt", best_ipopt_cold / native2_cold.median());
+  // Per round: the faster of Ipopt's two configurations in that round over native on two threads.
+  two.number("cold_speedup_vs_best_ipopt_paired_median", paired2.median());
   two.number("native_speedup_over_one_thread", native_cold.median() / native2_cold.median());
   o.object("two_threads", two);
   return o;
