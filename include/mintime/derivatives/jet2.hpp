@@ -133,20 +133,16 @@ struct Jet2 {
   }
   MINTIME_JET_INLINE friend Jet2 operator-(const Jet2& a) { return scaled(-1.0, a, 0.0); }
   MINTIME_JET_INLINE friend Jet2 operator+(const Jet2& a) { return a; }
-  MINTIME_JET_INLINE friend Jet2 operator+(const Jet2& a, const Jet2& b) {
+  /// r = a + sign·b (sign ±1, exact), every entry written once.
+  MINTIME_JET_INLINE static Jet2 sum(const Jet2& a, double sign, const Jet2& b) {
     Jet2 r(Uninitialized{});
-    r.v = a.v + b.v;
-    for (int i = 0; i < N; ++i) r.g[i] = a.g[i] + b.g[i];
-    for (int k = 0; k < P; ++k) r.hp[k] = a.hp[k] + b.hp[k];
+    r.v = a.v + sign * b.v;
+    for (int i = 0; i < N; ++i) r.g[i] = a.g[i] + sign * b.g[i];
+    for (int k = 0; k < P; ++k) r.hp[k] = a.hp[k] + sign * b.hp[k];
     return r;
   }
-  MINTIME_JET_INLINE friend Jet2 operator-(const Jet2& a, const Jet2& b) {
-    Jet2 r(Uninitialized{});
-    r.v = a.v - b.v;
-    for (int i = 0; i < N; ++i) r.g[i] = a.g[i] - b.g[i];
-    for (int k = 0; k < P; ++k) r.hp[k] = a.hp[k] - b.hp[k];
-    return r;
-  }
+  MINTIME_JET_INLINE friend Jet2 operator+(const Jet2& a, const Jet2& b) { return sum(a, 1.0, b); }
+  MINTIME_JET_INLINE friend Jet2 operator-(const Jet2& a, const Jet2& b) { return sum(a, -1.0, b); }
   MINTIME_JET_INLINE friend Jet2 operator+(const Jet2& a, double b) { return scaled(1.0, a, b); }
   MINTIME_JET_INLINE friend Jet2 operator+(double a, const Jet2& b) { return scaled(1.0, b, a); }
   MINTIME_JET_INLINE friend Jet2 operator-(const Jet2& a, double b) { return scaled(1.0, a, -b); }

@@ -7,7 +7,7 @@
 //   adjoint.forward(rocket, mintime::Integrator::RK4, 50, z, eval);  // eval.end.x, eval.end.jac
 //   Eigen::Vector3d w = lambda_of_the_continuity_rows;
 //   IntervalEvaluation<Rocket>::Hessian H;
-//   adjoint.hessian(w, /*check_weights=*/nullptr, H);               // H = ∇²(wᵀ Φ(z))
+//   if (adjoint.hessian(w, /*check_weights=*/nullptr, H)) ...      // H = ∇²(wᵀ Φ(z))
 //
 // Why: the NLP needs only the weighted sum Σ_i w_i ∇²Φ_i, never the nx Hessians apart. The
 // forward pass carries first-order tangents W = ∂x/∂z through the stages (nx·nz numbers per
@@ -53,7 +53,8 @@ class IntervalAdjoint {
   using Hessian = typename Eval::Hessian;
 
   /// Values and Jacobians of the end and check points into `eval`, and the tape for
-  /// hessian(). False on NaN/Inf in any value or plant derivative.
+  /// hessian(). False on NaN/Inf in a value or first derivative (hessian() tests the plant's
+  /// second derivatives).
   bool forward(const Plant& plant, Integrator method, int substeps, const Z& z, Eval& eval) {
     method_ = method;
     return with_tableau(method, [&](auto t) { return forward_with<decltype(t)>(plant, substeps, z, eval); });
