@@ -1,6 +1,6 @@
 // benchmarks/closed_loop — controller step latency in closed loop, Ipopt and the native solver.
 //
-//   build/benchmarks/closed_loop [--runs N] [--servo-budget-ms MS] [--out FILE.json]
+//   build/benchmarks/closed_loop [--runs N] [--servo-budget-ms MS] [--probe-seconds S] [--out FILE.json]
 //
 // The servo of Section III-C (4 nodes, model mismatch, four targets) at 200 Hz with each
 // solver and at 1 kHz with the native one, and the rocket with 0.1 s sampling (4 nodes) with
@@ -9,7 +9,13 @@
 // native solver). Per step: median, p99 and max wall time of the whole step (shift, solve,
 // bookkeeping), iterations, status counts; the first step (the cold initialisation,
 // budgeted separately) is reported on its own and excluded from the per-step figures.
+//
+// The machine's own floor: before the cases, `machine_probe` reads the clock back to back for
+// --probe-seconds (10 s) and reports the gaps, i.e. the times this process was not running
+// (preempted in the guest or the whole vCPU stalled by the host). No step can be shorter than
+// a gap that falls inside it, so a max step above 1 ms is judged against these.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,6 +30,32 @@
 
 namespace {
 
+/// Back-to-back steady_clock reads for `seconds`: how often, and how long, the process was
+/// held off the CPU. Steps of a closed loop run back to back, so they meet the same gaps.
+examples::JsonObject machine_probe(double seconds) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  auto last = start;
+  long long over_200us = 0, over_500us = 0, over_1ms = 0;
+  double max_gap_ms = 0.0;
+  for (;;) {
+    const auto now = Clock::now();
+    const double gap_ms = std::chrono::duration<double, std::milli>(now - last).count();
+    last = now;
+    over_200us += gap_ms > 0.2;
+    over_500us += gap_ms > 0.5;
+    over_1ms += gap_ms > 1.0;
+    max_gap_ms = std::max(max_gap_ms, gap_ms);
+    if (std::chrono::duration<double>(now - start).count() >= seconds) break;
+  }
+  std::fprintf(stderr, "machine probe, %.0f s of back-to-back clock reads: gaps > 0.2 ms %lld, > 0.5 ms %lld, > 1 ms %lld, longest %.2f ms\n",
+               seconds, over_200us, over_500us, over_1ms, max_gap_ms);
+  examples::JsonObject o;
+  o.number("seconds", seconds).integer("gaps_over_0_2_ms", over_200us).integer("gaps_over_0_5_ms", over_500us);
+  o.integer("gaps_over_1_ms", over_1ms).number("longest_gap_ms", max_gap_ms);
+  return o;
+}
+
 template <class Plant>
 examples::JsonObject summarize(const char* name, const std::vector<mintime::ClosedLoopLog<Plant>>& runs,
                                const std::vector<bool>& reached) {
@@ -31,6 +63,7 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
   std::map<std::string, long long> counts;
   mintime::ControlStep<Plant> slowest;
   slowest.step_ms = -1.0;
+  long long over_1ms = 0, over_1ms_without_iterations = 0;
   for (const auto& log : runs)
     for (std::size_t i = 0; i < log.size(); ++i) {
       if (i == 0) {
@@ -38,6 +71,10 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
         continue;
       }
       if (log[i].step.step_ms > slowest.step_ms) slowest = log[i].step;
+      if (log[i].step.step_ms > 1.0) {
+        ++over_1ms;
+        over_1ms_without_iterations += log[i].step.iterations == 0;
+      }
       step_ms.add(log[i].step.step_ms);
       iterations.add(log[i].step.iterations);
       ++counts[mintime::to_string(log[i].step.status)];
@@ -50,14 +87,16 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
   o.integer("runs", static_cast<long long>(runs.size())).integer("runs_reaching_all_targets", ok);
   o.object("step_ms", step_ms.json()).object("iterations_per_step", iterations.json());
   o.object("first_step_ms", first_ms.json()).object("status_counts", status);
+  // A step over 1 ms that ran no iteration lost its time before the solver could start one.
+  o.integer("steps_over_1_ms", over_1ms).integer("steps_over_1_ms_without_iterations", over_1ms_without_iterations);
   // What the slowest step did: tells a solve that overran its budget from a machine hiccup.
   examples::JsonObject slow;
   slow.number("ms", slowest.step_ms).string("status", mintime::to_string(slowest.status));
   slow.string("solver_status", mintime::to_string(slowest.solver_status)).integer("iterations", slowest.iterations);
   o.object("slowest_step", slow);
-  std::fprintf(stderr, "%-28s step ms: median %.3f, p99 %.2f, max %.2f (%s, %d it) | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
+  std::fprintf(stderr, "%-28s step ms: median %.3f, p99 %.2f, max %.2f (%s, %d it), %lld over 1 ms | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
                name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
-               slowest.iterations, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
+               slowest.iterations, over_1ms, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
   return o;
 }
 
@@ -133,14 +172,18 @@ examples::JsonObject rocket_case(const char* name, SolverBackend solver, double 
 
 int main(int argc, char** argv) {
   int runs = 3;
-  double budget_ms = 3.0;
+  double budget_ms = 3.0, probe_seconds = 10.0;
   std::string out;
-  if (!bench::parse(argc, argv, {{"--runs", &runs}, {"--servo-budget-ms", nullptr, &budget_ms}}, out)) return 2;
+  if (!bench::parse(argc, argv,
+                    {{"--runs", &runs}, {"--servo-budget-ms", nullptr, &budget_ms}, {"--probe-seconds", nullptr, &probe_seconds}},
+                    out))
+    return 2;
   runs = std::max(1, runs);
   mintime::tune_allocator_for_solver();
 
   examples::JsonObject root;
   root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget_ms);
+  root.object("machine_probe", machine_probe(probe_seconds));
   root.object("servo_200hz_4_nodes", servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs));
   root.object("servo_200hz_4_nodes_native", servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs));
   root.object("servo_1khz_4_nodes_native", servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs));

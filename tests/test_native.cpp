@@ -255,6 +255,108 @@ TEST_CASE("native failures end with the documented statuses", "[native][status]"
   }
 }
 
+TEST_CASE("the elastic restoration problem: its start and derivatives against finite differences", "[native][restoration]") {
+  auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  p.substeps = 10;
+  mintime::ShootingNlp<Rocket> nlp(p, mintime::Derivatives::Exact);
+  mintime::RestorationNlp<mintime::ShootingNlp<Rocket>> resto;
+  resto.setup(nlp);
+  const int n = nlp.variables(), m = nlp.constraints(), N = resto.variables();
+  REQUIRE(N == n + 2 * m);
+  std::vector<double> x_r(static_cast<std::size_t>(n)), g_r(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(N));
+  nlp.initial_guess(x_r.data());
+  nlp.set_point(x_r.data());
+  REQUIRE(nlp.constraints(g_r.data()));
+  const double mu = 0.1;
+  resto.begin(x_r.data(), g_r.data(), mu, mu, 1000.0, z.data());
+  // The start: x = x_r, p - n = each row's violation, p and n positive.
+  std::vector<double> g(static_cast<std::size_t>(m));
+  resto.set_point(z.data());
+  REQUIRE(resto.constraints(g.data()));
+  for (int r = 0; r < m; ++r) {
+    const double pr = z[static_cast<std::size_t>(n + r)], nr = z[static_cast<std::size_t>(n + m + r)];
+    CHECK(pr > 0.0);
+    CHECK(nr > 0.0);
+    CHECK(pr - nr == Approx(resto.violation(r, g_r[static_cast<std::size_t>(r)])).margin(1e-12));
+    CHECK(resto.violation(r, g[static_cast<std::size_t>(r)]) == Approx(0.0).margin(1e-12));
+  }
+  // A point away from the start, then gradient, Jacobian and Lagrangian Hessian by central differences.
+  for (int i = 0; i < N; ++i) z[static_cast<std::size_t>(i)] += 0.01 * std::sin(1.0 + i);
+  const auto values = [&](const std::vector<double>& at, double& f, std::vector<double>& c) {
+    resto.set_point(at.data());
+    f = resto.objective();
+    REQUIRE(resto.constraints(c.data()));
+  };
+  std::vector<double> lambda(static_cast<std::size_t>(m));
+  for (int r = 0; r < m; ++r) lambda[static_cast<std::size_t>(r)] = 0.3 * std::cos(2.0 + r);
+  const double sigma = 0.7;
+  const auto lagrangian_gradient = [&](const std::vector<double>& at) {
+    resto.set_point(at.data());
+    std::vector<double> grad(static_cast<std::size_t>(N)), jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
+    resto.objective_gradient(grad.data());
+    REQUIRE(resto.jacobian(jac.data()));
+    Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(grad.data(), N);
+    const auto& jp = resto.jacobian_pattern();
+    for (int k = 0; k < jp.nonzeros(); ++k)
+      out(jp.cols[static_cast<std::size_t>(k)]) += lambda[static_cast<std::size_t>(jp.rows[static_cast<std::size_t>(k)])] * jac[static_cast<std::size_t>(k)];
+    return out;
+  };
+  resto.set_point(z.data());
+  std::vector<double> grad(static_cast<std::size_t>(N)), jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
+  std::vector<double> hess(static_cast<std::size_t>(resto.hessian_pattern().nonzeros()));
+  resto.objective_gradient(grad.data());
+  REQUIRE(resto.jacobian(jac.data()));
+  REQUIRE(resto.hessian(sigma, lambda.data(), hess.data()));
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, N), H = Eigen::MatrixXd::Zero(N, N);
+  const auto& jp = resto.jacobian_pattern();
+  for (int k = 0; k < jp.nonzeros(); ++k) J(jp.rows[static_cast<std::size_t>(k)], jp.cols[static_cast<std::size_t>(k)]) += jac[static_cast<std::size_t>(k)];
+  const auto& hp = resto.hessian_pattern();
+  for (int k = 0; k < hp.nonzeros(); ++k) {
+    const int r = hp.rows[static_cast<std::size_t>(k)], c = hp.cols[static_cast<std::size_t>(k)];
+    H(r, c) += hess[static_cast<std::size_t>(k)];
+    if (r != c) H(c, r) += hess[static_cast<std::size_t>(k)];
+  }
+  const double h = 1e-6;
+  double f_plus = 0.0, f_minus = 0.0;
+  std::vector<double> c_plus(static_cast<std::size_t>(m)), c_minus(static_cast<std::size_t>(m));
+  for (int i = 0; i < N; ++i) {
+    std::vector<double> zp = z, zm = z;
+    zp[static_cast<std::size_t>(i)] += h;
+    zm[static_cast<std::size_t>(i)] -= h;
+    values(zp, f_plus, c_plus);
+    values(zm, f_minus, c_minus);
+    INFO("variable " << i);
+    CHECK(grad[static_cast<std::size_t>(i)] == Approx((f_plus - f_minus) / (2 * h)).epsilon(1e-6).margin(1e-6));
+    for (int r = 0; r < m; ++r)
+      CHECK(J(r, i) == Approx((c_plus[static_cast<std::size_t>(r)] - c_minus[static_cast<std::size_t>(r)]) / (2 * h)).epsilon(1e-6).margin(1e-6));
+    const Eigen::VectorXd column = (lagrangian_gradient(zp) - lagrangian_gradient(zm)) / (2 * h);
+    for (int k = 0; k < N; ++k) CHECK(H(k, i) == Approx(column(k)).epsilon(1e-5).margin(1e-5));
+  }
+}
+
+TEST_CASE("restoration grows intervals that collapsed far from the target (elastic problem)", "[native][restoration]") {
+  // From this start the barrier steps shrink every ΔT of the 5-node Van der Pol grid to
+  // ~1e-3 s while the target is still 0.7 away; Gauss–Newton steps on the constraints alone
+  // cannot grow them against the bounds, and the solve used to end "infeasible". The elastic
+  // restoration gets out and the solve reaches Ipopt's optimum (Ipopt restores it the same way).
+  auto p = mintime::plants::van_der_pol_problem(4);
+  p.substeps = 20;
+  p.interior_checks = 4;
+  p.interval_max = 5.0;
+  p.start << 0.85745007845136723, -0.38727263308506399;
+  p.target << 1.1043106457974532, 0.0;
+  const auto reference = mintime::IpoptSolver<VanDerPol>().solve(p);
+  const auto ours = native(p);
+  INFO("ipopt: " << mintime::to_string(reference.status) << " T = " << reference.T << "; native: "
+                 << mintime::to_string(ours.status) << " T = " << ours.T << " (" << ours.message << ")");
+  REQUIRE(reference.status == Status::Solved);
+  CHECK(ours.status == Status::Solved);
+  CHECK(ours.verification.passed);
+  CHECK(ours.max_violation <= 1e-6);
+  // The optimum is flat here: the two solvers stop 2e-6 apart in T (the native one lower).
+  CHECK(std::abs(ours.T - reference.T) <= 1e-5 * reference.T);
+}
+
 TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {
   mintime::MultiStageOptions ms;
   ms.parallel = false;

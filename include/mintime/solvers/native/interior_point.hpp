@@ -29,11 +29,14 @@
 //     with Ipopt's switching condition and Armijo rule.
 //   - When the line search fails: first re-centring (mu raised, z = mu / slack, least-squares
 //     λ; up to 4 times per solve), which rescues warm starts stuck at bounds whose active set
-//     changed; then restoration, minimum-norm Gauss–Newton steps on the constraints (the same
-//     KKT matrix with W = 0 and no objective) until the filter accepts the point. If θ cannot
-//     be reduced the problem is reported locally infeasible. Four accepted steps shorter
-//     than 0.05 far from feasibility (crawling) also go to restoration; if it fails, the
-//     saved iterate is restored and the crawl goes on.
+//     changed; then restoration, first minimum-norm Gauss–Newton steps on the constraints
+//     (the same KKT matrix with W = 0 and no objective) until the filter accepts the point,
+//     and if they cannot reduce θ, Ipopt's elastic restoration problem (restoration_nlp.hpp)
+//     solved by a nested interior point. Only when that converges to a point the filter does
+//     not accept is the problem reported locally infeasible. A primal-dual warm start skips
+//     the elastic stage (the controller retries such a failure cold). Four accepted steps
+//     shorter than 0.05 far from feasibility (crawling) also go to restoration; if it fails,
+//     the saved iterate is restored and the crawl goes on.
 //   - Deadline: no iteration is started that would probably end past it (the longest
 //     iteration so far is the estimate), and a line search stops between trial points
 //     once it has passed.
@@ -53,10 +56,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "linear/kkt_solver.hpp"
 #include "native_options.hpp"
+#include "restoration_nlp.hpp"
 
 namespace mintime {
 
@@ -83,10 +88,14 @@ struct IpmStart {
   bool centred_bound_multipliers = false;
 };
 
-template <class Nlp>
+/// `kNested`: this instance solves the elastic restoration problem of another one (no
+/// restoration of its own; it stops as soon as the outer method accepts its point).
+template <class Nlp, bool kNested = false>
 class InteriorPoint {
  public:
-  /// Sizes every buffer and analyses the KKT pattern. False if the backend refuses it.
+  /// Sizes every buffer and analyses the KKT pattern. False if the backend refuses it. (The
+  /// elastic restoration problem is set up at its first use: it is needed rarely, never in a
+  /// primal-dual warm start, and costs a second symbolic analysis of a larger system.)
   bool setup(Nlp& nlp, KktBackend backend) {
     nlp.set_defer_hessians(true);
     n_ = nlp.variables();
@@ -108,12 +117,17 @@ class InteriorPoint {
     zero_hess_.assign(hess_.size(), 0.0);
     inequality_.assign(idx(m_), 0);
     fixed_.assign(idx(n_), 0);
+    if constexpr (!kNested) {
+      elastic_.backend = backend;
+      elastic_.built = elastic_.ready = false;
+    }
     return true;
   }
 
   IpmOutcome solve(Nlp& nlp, const IpmStart& start, const NativeOptions& o, double objective_scale,
                    std::chrono::steady_clock::time_point deadline) {
     options_ = &o;
+    elastic_allowed_ = start.lambda == nullptr;
     scale_ = objective_scale;
     deadline_ = deadline;
     iterations_ = 0;
@@ -221,8 +235,12 @@ class InteriorPoint {
         // guess costs time, never accuracy.
         const bool converging = mu_ <= o.tolerance && error <= std::sqrt(o.tolerance);
         if (!evaluate(nlp, x_.data(), true, !converging)) return IpmOutcome::EvaluationError;
+        if constexpr (kNested) {
+          if (nlp.accepted_by_outer()) return IpmOutcome::Converged;
+        }
         tiny_steps = alpha_last_ < kTinyStep ? tiny_steps + 1 : 0;
-        if (escape_crawl && tiny_steps >= kTinyStepsBeforeRestoration && theta(g_.data(), s_.data()) > o.constraint_tolerance) {
+        if (!kNested && escape_crawl && tiny_steps >= kTinyStepsBeforeRestoration &&
+            theta(g_.data(), s_.data()) > o.constraint_tolerance) {
           // Crawling: the filter accepts only tiny steps along a poor direction, far from
           // feasibility (Van der Pol, dynamic grid: 20 iterations of alpha ~ 1e-3). A few
           // restoration steps move to a better-conditioned point, as Ipopt's watchdog and
@@ -231,7 +249,7 @@ class InteriorPoint {
           tiny_steps = 0;
           if (o.print_level > 0) std::fprintf(stderr, "native it %3d  tiny steps: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
           save_iterate();
-          const IpmOutcome restoration = restore(nlp);
+          const IpmOutcome restoration = restore_or_fail(nlp);
           if (restoration == IpmOutcome::TimeLimit || restoration == IpmOutcome::MaxIterations) return restoration;
           if (restoration != IpmOutcome::Converged) {
             escape_crawl = false;
@@ -255,7 +273,7 @@ class InteriorPoint {
           continue;
         }
         if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
-        const IpmOutcome restoration = restore(nlp);  // leaves the point evaluated
+        const IpmOutcome restoration = restore_or_fail(nlp);  // leaves the point evaluated
         if (restoration != IpmOutcome::Converged) return restoration;
       }
       for (int i = 0; i < n_; ++i)
@@ -284,6 +302,8 @@ class InteriorPoint {
   static constexpr double kTinyStep = 0.05;          // accepted primal step counted as crawling
   static constexpr int kTinyStepsBeforeRestoration = 4;
   static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
+  static constexpr double kElasticPenalty = 1000.0;   // ρ of the elastic restoration (Ipopt's)
+  static constexpr double kRestoredSlackPush = 1e-8;  // slacks after restoration, inside their bounds
 
   static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
   static double norm_inf(const std::vector<double>& v) {
@@ -674,11 +694,28 @@ class InteriorPoint {
     return false;
   }
 
-  /// Feasibility restoration: Gauss–Newton steps on the constraints until the filter accepts
-  /// the point. Converged: back to normal iterations; Infeasible: θ cannot be reduced.
-  IpmOutcome restore(Nlp& nlp) {
-    const double theta_entry = theta(g_.data(), s_.data());
-    filter_add(theta_entry, barrier(f_, x_.data(), s_.data()));
+  /// The restoration phase: Gauss–Newton steps, then the elastic problem if they fail. A
+  /// primal-dual warm start (the controller's steps) stops after the first: a warm start
+  /// that cannot be restored cheaply sits in the basin of a plan that no longer fits, and a
+  /// cold start (the controller retries one within the step) is the faster way out. A
+  /// nested solve (restoring a restoration) reports infeasibility.
+  IpmOutcome restore_or_fail(Nlp& nlp) {
+    if constexpr (kNested) {
+      (void)nlp;
+      return IpmOutcome::Infeasible;
+    } else {
+      const double theta_entry = theta(g_.data(), s_.data());
+      filter_add(theta_entry, barrier(f_, x_.data(), s_.data()));
+      const IpmOutcome quick = restore_gauss_newton(nlp, theta_entry);
+      if (!elastic_allowed_ || (quick != IpmOutcome::Infeasible && quick != IpmOutcome::NumericalFailure)) return quick;
+      return restore_elastic(nlp, theta_entry);
+    }
+  }
+
+  /// Feasibility restoration, first try: Gauss–Newton steps on the constraints until the
+  /// filter accepts the point (cheap: one factorisation per step, no multipliers). Converged:
+  /// back to normal iterations; Infeasible: these steps cannot reduce θ.
+  IpmOutcome restore_gauss_newton(Nlp& nlp, double theta_entry) {
     for (int k = 0; k < 100; ++k) {
       if (iterations_ >= options_->max_iterations) return IpmOutcome::MaxIterations;
       if (std::chrono::steady_clock::now() >= deadline_) return IpmOutcome::TimeLimit;
@@ -718,6 +755,74 @@ class InteriorPoint {
       if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
     }
     return IpmOutcome::Infeasible;
+  }
+
+  /// Feasibility restoration, second try: the elastic problem of restoration_nlp.hpp,
+  /// solved by a nested interior point (barrier parameter max(mu, max violation), as Ipopt)
+  /// until the point reduces θ to 0.9 θ_entry and the filter accepts it. Infeasible: the
+  /// elastic problem converged to a point that does not (a local minimiser of infeasibility).
+  IpmOutcome restore_elastic(Nlp& nlp, double theta_entry) {
+    if (!elastic_.built) {  // allocates, once per NLP structure (see setup)
+      elastic_.built = true;
+      elastic_.nlp.setup(nlp);
+      elastic_.start.assign(idx(elastic_.nlp.variables()), 0.0);
+      elastic_.ready = elastic_.ipm.setup(elastic_.nlp, elastic_.backend);
+      nlp.set_defer_hessians(true);
+    }
+    if (!elastic_.ready) return IpmOutcome::Infeasible;
+    const double mu_r = std::max(mu_, max_violation());
+    elastic_.nlp.begin(x_.data(), g_.data(), mu_r, mu_, kElasticPenalty, elastic_.start.data());
+    elastic_.theta_target = 0.9 * theta_entry;
+    elastic_.nlp.set_acceptance(&InteriorPoint::accepts_restored, this);
+    elastic_.options = *options_;
+    elastic_.options.max_iterations = std::max(0, options_->max_iterations - iterations_);
+    elastic_.accepted = false;
+    IpmStart start;
+    start.x = elastic_.start.data();
+    start.mu = mu_r;
+    start.bound_push = 1e-8;
+    start.centred_bound_multipliers = true;
+    if (options_->print_level > 0) std::fprintf(stderr, "native it %3d  elastic restoration (theta %.3e, mu %.1e)\n", iterations_, theta_entry, mu_r);
+    const IpmOutcome inner = elastic_.ipm.solve(elastic_.nlp, start, elastic_.options, 1.0, deadline_);
+    iterations_ += elastic_.ipm.iterations();
+    const bool interrupted = inner == IpmOutcome::TimeLimit || inner == IpmOutcome::MaxIterations;
+    if (!elastic_.accepted && !interrupted) return inner == IpmOutcome::EvaluationError ? inner : IpmOutcome::Infeasible;
+    // Back to the NLP at the accepted point, with slacks inside their bounds, centred bound
+    // multipliers and least-squares λ (the old ones belong to the blocked iterate). An
+    // interrupted restoration hands over its point too: a solve continued from the returned
+    // iterate (the controller's next step) goes on from there, not from the blocked point.
+    const std::vector<double>& x = elastic_.ipm.x();
+    for (int i = 0; i < n_; ++i) x_[idx(i)] = x[idx(i)];
+    if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
+    for (int r = 0; r < m_; ++r)
+      s_[idx(r)] = inequality_[idx(r)] ? push_inside(g_[idx(r)], gl_[idx(r)], gu_[idx(r)], kRestoredSlackPush) : 0.0;
+    for (int i = 0; i < n_; ++i) {
+      if (has_lower(i)) zl_[idx(i)] = mu_ / (x_[idx(i)] - xl_[idx(i)]);
+      if (has_upper(i)) zu_[idx(i)] = mu_ / (xu_[idx(i)] - x_[idx(i)]);
+    }
+    for (int r = 0; r < m_; ++r) {
+      if (!inequality_[idx(r)]) continue;
+      if (finite(gl_[idx(r)])) vl_[idx(r)] = mu_ / (s_[idx(r)] - gl_[idx(r)]);
+      if (finite(gu_[idx(r)])) vu_[idx(r)] = mu_ / (gu_[idx(r)] - s_[idx(r)]);
+    }
+    if (!least_squares_multipliers()) std::fill(lambda_.begin(), lambda_.end(), 0.0);
+    update_jtl();
+    alpha_last_ = 1.0;
+    return interrupted ? inner : IpmOutcome::Converged;
+  }
+
+  /// The nested solve's stopping test: θ at most the target and acceptable to this filter
+  /// (slacks pushed inside their bounds as they will be on return).
+  static bool accepts_restored(void* context, const double* x, const double* g, double f) {
+    auto& self = *static_cast<InteriorPoint*>(context);
+    for (int r = 0; r < self.m_; ++r)
+      self.s_trial_[idx(r)] = self.inequality_[idx(r)]
+                                  ? push_inside(g[r], self.gl_[idx(r)], self.gu_[idx(r)], kRestoredSlackPush) : 0.0;
+    const double th = self.theta(g, self.s_trial_.data());
+    if (!(th <= self.elastic_.theta_target)) return false;
+    const double phi = self.barrier(self.scale_ * f, x, self.s_trial_.data());
+    self.elastic_.accepted = std::isfinite(phi) && self.filter_acceptable(th, phi);
+    return self.elastic_.accepted;
   }
 
   /// Keeps the primal-dual iterate, the barrier parameter and the filter (preallocated),
@@ -767,6 +872,7 @@ class InteriorPoint {
   int iterations_ = 0;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool line_search_timed_out_ = false;  ///< the last line search stopped at the deadline
+  bool elastic_allowed_ = true;         ///< not in a primal-dual warm start (see restore_or_fail)
   int singular_iterations_ = 0;  ///< consecutive iterations whose unperturbed system was singular
   int max_mu_updates_ = 1;
   std::vector<int> jac_rows_, jac_cols_;
@@ -781,6 +887,20 @@ class InteriorPoint {
   int filter_size_ = 0, saved_filter_size_ = 0;
   std::vector<double> saved_x_, saved_s_, saved_lambda_, saved_zl_, saved_zu_, saved_vl_, saved_vu_;
   double saved_mu_ = 0.0;
+
+  /// The elastic restoration: its problem, its solver and their buffers (set up with ours).
+  struct Elastic {
+    RestorationNlp<Nlp> nlp;
+    InteriorPoint<RestorationNlp<Nlp>, true> ipm;
+    std::vector<double> start;
+    NativeOptions options;
+    double theta_target = 0.0;
+    KktBackend backend = KktBackend::EigenLdlt;
+    bool built = false, ready = false, accepted = false;
+  };
+  struct NoElastic {};
+  std::conditional_t<kNested, NoElastic, Elastic> elastic_;
+  template <class, bool> friend class InteriorPoint;
 };
 
 }  // namespace mintime
