@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 
@@ -355,6 +356,44 @@ TEST_CASE("restoration grows intervals that collapsed far from the target (elast
   CHECK(ours.max_violation <= 1e-6);
   // The optimum is flat here: the two solvers stop 2e-6 apart in T (the native one lower).
   CHECK(std::abs(ours.T - reference.T) <= 1e-5 * reference.T);
+}
+
+TEST_CASE("random Van der Pol problems: the native solver verifies at least as many as Ipopt", "[native][restoration]") {
+  // 40 seeded start/target pairs on the 5-node grid (as benchmarks/stress draws them), one in
+  // ten unreachable through ΔT_max. Before the elastic restoration the native solver solved
+  // 17 of them and Ipopt 23; now 28. Every success has passed the solvers' re-simulation.
+  std::mt19937 rng(7);
+  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  const auto draw = [&](double lo, double hi) {
+    const double r = uniform(0.0, 1.0);
+    return r < 0.1 ? lo : r < 0.2 ? hi : uniform(lo, hi);
+  };
+  mintime::IpoptSolver<VanDerPol> ipopt;
+  mintime::NativeSolver<VanDerPol> ours;
+  int ipopt_solved = 0, native_solved = 0;
+  for (int i = 0; i < 40; ++i) {
+    auto p = mintime::plants::van_der_pol_problem(4);
+    p.substeps = 20;
+    p.interior_checks = 4;
+    p.interval_max = i % 10 == 9 ? 0.05 : 5.0;
+    const double x0 = draw(-1.5, 1.5), v0 = draw(-0.8, 0.8), x1 = draw(-1.5, 1.5);
+    p.start << x0, v0;
+    p.target << x1, 0.0;
+    const auto a = ipopt.solve(p);
+    const auto b = ours.solve(p);
+    ipopt_solved += mintime::is_success(a.status);
+    native_solved += mintime::is_success(b.status);
+    INFO("case " << i << ": native " << mintime::to_string(b.status) << " (" << b.message << ")");
+    if (mintime::is_success(b.status)) {
+      CHECK(b.verification.passed);
+      CHECK(b.max_violation <= 1e-6);
+    } else {
+      CHECK_FALSE(b.message.empty());
+    }
+    if (p.interval_max < 1.0) CHECK_FALSE(mintime::is_success(b.status));
+  }
+  INFO("verified successes: Ipopt " << ipopt_solved << ", native " << native_solved << " of 40");
+  CHECK(native_solved >= ipopt_solved);
 }
 
 TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {

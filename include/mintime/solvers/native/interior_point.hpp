@@ -888,7 +888,7 @@ class InteriorPoint {
   std::vector<double> saved_x_, saved_s_, saved_lambda_, saved_zl_, saved_zu_, saved_vl_, saved_vu_;
   double saved_mu_ = 0.0;
 
-  /// The elastic restoration: its problem, its solver and their buffers (set up with ours).
+  /// The elastic restoration: its problem, its solver and their buffers (set up at first use).
   struct Elastic {
     RestorationNlp<Nlp> nlp;
     InteriorPoint<RestorationNlp<Nlp>, true> ipm;
@@ -900,7 +900,6 @@ class InteriorPoint {
   };
   struct NoElastic {};
   std::conditional_t<kNested, NoElastic, Elastic> elastic_;
-  template <class, bool> friend class InteriorPoint;
 };
 
 }  // namespace mintime
