@@ -796,16 +796,7 @@ class InteriorPoint {
     if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
     for (int r = 0; r < m_; ++r)
       s_[idx(r)] = inequality_[idx(r)] ? push_inside(g_[idx(r)], gl_[idx(r)], gu_[idx(r)], kRestoredSlackPush) : 0.0;
-    for (int i = 0; i < n_; ++i) {
-      if (has_lower(i)) zl_[idx(i)] = mu_ / (x_[idx(i)] - xl_[idx(i)]);
-      if (has_upper(i)) zu_[idx(i)] = mu_ / (xu_[idx(i)] - x_[idx(i)]);
-    }
-    for (int r = 0; r < m_; ++r) {
-      if (!inequality_[idx(r)]) continue;
-      if (finite(gl_[idx(r)])) vl_[idx(r)] = mu_ / (s_[idx(r)] - gl_[idx(r)]);
-      if (finite(gu_[idx(r)])) vu_[idx(r)] = mu_ / (gu_[idx(r)] - s_[idx(r)]);
-    }
-    if (!least_squares_multipliers()) std::fill(lambda_.begin(), lambda_.end(), 0.0);
+    centre_multipliers();
     update_jtl();
     alpha_last_ = 1.0;
     return interrupted ? inner : IpmOutcome::Converged;
@@ -845,6 +836,12 @@ class InteriorPoint {
   void recenter(double mu) {
     mu_ = mu;
     filter_size_ = 0;
+    centre_multipliers();
+  }
+
+  /// Primal-dual centred bound and slack multipliers (z = mu / slack) at the current mu, and
+  /// least-squares λ.
+  void centre_multipliers() {
     for (int i = 0; i < n_; ++i) {
       if (has_lower(i)) zl_[idx(i)] = mu_ / (x_[idx(i)] - xl_[idx(i)]);
       if (has_upper(i)) zu_[idx(i)] = mu_ / (xu_[idx(i)] - x_[idx(i)]);

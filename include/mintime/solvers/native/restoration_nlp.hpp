@@ -4,7 +4,7 @@
 //
 //   mintime::RestorationNlp<mintime::ShootingNlp<Rocket>> resto;
 //   resto.setup(nlp);                                   // once, with the NLP's structure
-//   resto.begin(x_r, g_r, mu, /*rho=*/1000.0, start);   // start = [x_r; p; n], sized variables()
+//   resto.begin(x_r, g_r, mu_r, mu, /*rho=*/1000.0, start);  // start = [x_r; p; n], sized variables()
 //   // ... an InteriorPoint<RestorationNlp<...>, true> solves it from `start` ...
 //
 // The problem (Ipopt's restoration phase, Wächter & Biegler 2006, §3.3):
@@ -51,19 +51,20 @@ class RestorationNlp {
     hessian_ = hessian.pattern();
     for (auto* v : {&x_r_, &weight_, &x_}) v->assign(idx(n_), 0.0);
     for (auto* v : {&p_, &n_elastic_, &g_original_, &g_lower_, &g_upper_}) v->assign(idx(m_), 0.0);
-    nlp.constraint_bounds(g_lower_.data(), g_upper_.data());
   }
 
   /// Starts a restoration from x_r, whose constraint values are g_r: writes [x_r; p; n] into
   /// `start` with p - n = the violation of each row and p, n > 0 centred for the barrier
   /// parameter mu (Ipopt's closed form). ζ = sqrt(mu_outer) weighs the proximity to x_r.
+  /// Reads the constraint bounds afresh: a problem updated in place may have moved them.
   void begin(const double* x_r, const double* g_r, double mu, double mu_outer, double rho, double* start) {
     rho_ = rho;
     zeta_ = std::sqrt(std::max(mu_outer, 0.0));
     nlp_->constraint_bounds(g_lower_.data(), g_upper_.data());
     for (int i = 0; i < n_; ++i) {
       x_r_[idx(i)] = x_r[i];
-      weight_[idx(i)] = zeta_ * std::pow(std::min(1.0, 1.0 / std::max(std::abs(x_r[i]), 1e-300)), 2);
+      const double d = std::min(1.0, 1.0 / std::abs(x_r[i]));  // 1/0 = inf: d = 1
+      weight_[idx(i)] = zeta_ * d * d;
       start[i] = x_r[i];
     }
     for (int r = 0; r < m_; ++r) {
@@ -110,7 +111,7 @@ class RestorationNlp {
     for (int i = 0; i < n_; ++i) grad[i] = weight_[idx(i)] * (x_[idx(i)] - x_r_[idx(i)]);
     for (int k = n_; k < n_ + 2 * m_; ++k) grad[k] = rho_;
   }
-  /// g(x) - p + n; the NLP's own g(x) stays available as original_constraints().
+  /// g(x) - p + n; the NLP's own g(x) is kept for accepted_by_outer().
   bool constraints(double* g) {
     if (!nlp_->constraints(g_original_.data())) return false;
     for (int r = 0; r < m_; ++r) g[r] = g_original_[idx(r)] - p_[idx(r)] + n_elastic_[idx(r)];
