@@ -3,6 +3,7 @@
 // failures, and the multi-stage solver and the controller running on it unchanged.
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -394,6 +395,73 @@ TEST_CASE("random Van der Pol problems: the native solver verifies at least as m
   }
   INFO("verified successes: Ipopt " << ipopt_solved << ", native " << native_solved << " of 40");
   CHECK(native_solved >= ipopt_solved);
+}
+
+namespace {
+// Powell's example of the Maratos effect: min 2(x² + y² − 1) − x  s.t.  x² + y² = 1, optimum
+// (1, 0) with λ = −3/2. From a point on the circle the Newton step is tangent to it, so θ
+// grows quadratically while the objective falls only to second order: the full step is
+// rejected however close to the optimum the start is, unless a second-order correction pulls
+// it back onto the circle.
+struct MaratosNlp {
+  mintime::SparsityPattern jacobian_{{0, 0}, {0, 1}}, hessian_{{0, 1}, {0, 1}};  // Hessian: the diagonal
+  double x = 0.0, y = 0.0;
+  int variables() const { return 2; }
+  int constraints() const { return 1; }
+  const mintime::SparsityPattern& jacobian_pattern() const { return jacobian_; }
+  const mintime::SparsityPattern& hessian_pattern() const { return hessian_; }
+  void variable_bounds(double* lo, double* hi) const {
+    lo[0] = lo[1] = -1e20;
+    hi[0] = hi[1] = 1e20;
+  }
+  void constraint_bounds(double* lo, double* hi) const { lo[0] = hi[0] = 1.0; }
+  void set_point(const double* v) {
+    x = v[0];
+    y = v[1];
+  }
+  double objective() const { return 2.0 * (x * x + y * y - 1.0) - x; }
+  void objective_gradient(double* g) const {
+    g[0] = 4.0 * x - 1.0;
+    g[1] = 4.0 * y;
+  }
+  bool constraints(double* g) {
+    g[0] = x * x + y * y;
+    return true;
+  }
+  bool jacobian(double* v) {
+    v[0] = 2.0 * x;
+    v[1] = 2.0 * y;
+    return true;
+  }
+  bool hessian(double objective_factor, const double* lambda, double* v) {
+    v[0] = v[1] = 4.0 * objective_factor + 2.0 * lambda[0];
+    return true;
+  }
+  void set_defer_hessians(bool) {}
+};
+}  // namespace
+
+TEST_CASE("second-order corrections: the Maratos example converges in Newton steps", "[native][line_search]") {
+  int total_iterations = 0;
+  for (double angle : {0.3, 0.05, 1e-3}) {
+    INFO("start on the circle at angle " << angle);
+    MaratosNlp nlp;
+    mintime::InteriorPoint<MaratosNlp> ipm;
+    REQUIRE(ipm.setup(nlp, KktBackend::EigenLdlt));
+    const double start[2] = {std::cos(angle), std::sin(angle)};
+    mintime::IpmStart from;
+    from.x = start;
+    mintime::NativeOptions options;
+    const auto outcome = ipm.solve(nlp, from, options, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
+    REQUIRE(outcome == mintime::IpmOutcome::Converged);
+    CHECK(std::abs(ipm.x()[0] - 1.0) < 1e-8);
+    CHECK(std::abs(ipm.x()[1]) < 1e-8);
+    CHECK(std::abs(ipm.lambda(0) + 1.5) < 1e-6);
+    CHECK(ipm.second_order_corrections() >= 1);
+    total_iterations += ipm.iterations();
+  }
+  // Corrected full steps instead of halved ones: 4 + 2 + 1 iterations (14 without corrections).
+  CHECK(total_iterations <= 9);
 }
 
 TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {

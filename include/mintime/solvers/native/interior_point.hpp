@@ -26,7 +26,13 @@
 //     (the uniform grid's shared ΔT), whose sign rounding flips on long grids.
 //   - Step: fraction-to-the-boundary rule (τ = max(0.99, 1 - mu)) for primal and dual
 //     variables, then a backtracking filter line search on (θ = |c|₁, barrier objective φ)
-//     with Ipopt's switching condition and Armijo rule.
+//     with Ipopt's switching condition and Armijo rule. Near feasibility (θ <= θ_min), a
+//     rejected full step that raised θ first gets up to four second-order corrections
+//     (Ipopt's: the same factorisation, the trial point's constraint values folded into the
+//     right-hand side) before backtracking. Not farther out: on 300 random problems per
+//     plant, corrections everywhere verified fewer Van der Pol solves than corrections near
+//     feasibility (211 vs 215) in 18% more iterations, and moved Table I's Van der Pol solve
+//     to another local optimum; near feasibility only, rocket iterations fell 14%.
 //   - When the line search fails: first re-centring (mu raised, z = mu / slack, least-squares
 //     λ; up to 4 times per solve), which rescues warm starts stuck at bounds whose active set
 //     changed; then restoration, first minimum-norm Gauss–Newton steps on the constraints
@@ -105,10 +111,11 @@ class InteriorPoint {
     jac_rows_ = nlp.jacobian_pattern().rows;
     jac_cols_ = nlp.jacobian_pattern().cols;
     for (auto* v : {&xl_, &xu_, &x_, &zl_, &zu_, &grad_, &jtl_, &sigma_x_, &primal_diag_, &dx_, &dzl_, &dzu_, &x_trial_,
-                    &r_x_, &saved_x_, &saved_zl_, &saved_zu_})
+                    &r_x_, &saved_x_, &saved_zl_, &saved_zu_, &kept_dx_, &kept_dzl_, &kept_dzu_})
       v->assign(idx(n_), 0.0);
     for (auto* v : {&gl_, &gu_, &s_, &lambda_, &vl_, &vu_, &g_, &sigma_s_, &dual_diag_, &dlambda_, &ds_, &dvl_, &dvu_,
-                    &s_trial_, &g_trial_, &r_s_, &saved_s_, &saved_lambda_, &saved_vl_, &saved_vu_})
+                    &s_trial_, &g_trial_, &r_s_, &saved_s_, &saved_lambda_, &saved_vl_, &saved_vu_, &c_soc_, &kept_ds_,
+                    &kept_dlambda_, &kept_dvl_, &kept_dvu_})
       v->assign(idx(m_), 0.0);
     rhs_.assign(idx(n_ + m_), 0.0);
     step_.assign(idx(n_ + m_), 0.0);
@@ -131,6 +138,7 @@ class InteriorPoint {
     scale_ = objective_scale;
     deadline_ = deadline;
     iterations_ = 0;
+    second_order_corrections_ = 0;
     delta_w_last_ = 0.0;
     singular_iterations_ = 0;
     filter_size_ = 0;
@@ -290,6 +298,8 @@ class InteriorPoint {
   double z_lower(int i) const { return zl_[idx(i)] / scale_; }
   double z_upper(int i) const { return zu_[idx(i)] / scale_; }
   int iterations() const { return iterations_; }
+  /// Steps of this solve taken through a second-order correction.
+  int second_order_corrections() const { return second_order_corrections_; }
   double mu() const { return mu_; }
 
  private:
@@ -304,6 +314,8 @@ class InteriorPoint {
   static constexpr double kFixedDiagonal = 1e12;  // KKT diagonal of a fixed variable
   static constexpr double kElasticPenalty = 1000.0;   // ρ of the elastic restoration (Ipopt's)
   static constexpr double kRestoredSlackPush = 1e-8;  // slacks after restoration, inside their bounds
+  static constexpr int kMaxSecondOrderCorrections = 4;   // Ipopt's max_soc
+  static constexpr double kSecondOrderDecrease = 0.99;   // Ipopt's kappa_soc
 
   static std::size_t idx(int i) { return static_cast<std::size_t>(i); }
   static double norm_inf(const std::vector<double>& v) {
@@ -508,6 +520,7 @@ class InteriorPoint {
       }
       if (good) {
         if (objective) delta_w_last_ = delta_w;
+        primal_shift_ = delta_w + zeta;
         return true;
       }
       if (!factored && delta_c == 0.0) delta_c = delta_c_singular;
@@ -518,10 +531,13 @@ class InteriorPoint {
     return false;
   }
 
-  void solve_reduced(double primal_shift, bool objective) {
+  /// The step from the current factorisation. `constraint_residual`: the constraint part of
+  /// the right-hand side instead of c(x) (the line search's second-order correction).
+  void solve_reduced(double primal_shift, bool objective, const double* constraint_residual = nullptr) {
     for (int i = 0; i < n_; ++i) rhs_[idx(i)] = -r_x_[idx(i)];
     for (int r = 0; r < m_; ++r) {
-      const double c = g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)]);
+      const double c = constraint_residual != nullptr ? constraint_residual[r]
+                                                      : g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)]);
       rhs_[idx(n_ + r)] = -(inequality_[idx(r)] ? c + r_s_[idx(r)] / std::max(sigma_s_[idx(r)] + primal_shift, 1e-14) : c);
     }
     kkt_.solve(rhs_.data(), step_.data());
@@ -664,6 +680,23 @@ class InteriorPoint {
       alpha_min = std::min({gamma_theta, gamma_phi * th / -slope, th <= theta_min_ ? delta * std::pow(th, s_theta) / std::pow(-slope, s_phi) : 1.0});
     alpha_min *= 0.05;
     line_search_timed_out_ = false;
+    // Filter acceptance of a trial point with (θ, φ), measured against the current iterate
+    // with the first trial's step `a` in the switching condition and the Armijo rule.
+    // `f_type`: accepted on the objective alone (the filter is then not augmented).
+    auto accepts = [&](double a, double th_t, double phi_t, bool& f_type) {
+      f_type = false;
+      if (!std::isfinite(phi_t) || th_t > theta_max_ || !filter_acceptable(th_t, phi_t)) return false;
+      const bool switching = slope < 0.0 && a * std::pow(-slope, s_phi) > delta * std::pow(th, s_theta);
+      if (switching && th <= theta_min_) {
+        f_type = true;
+        return phi_t <= phi + eta * a * slope;
+      }
+      return th_t <= (1.0 - gamma_theta) * th || phi_t <= phi - gamma_phi * th;
+    };
+    auto accept = [&](double a, double a_dual, bool f_type) {
+      if (!f_type) filter_add((1.0 - gamma_theta) * th, phi - gamma_phi * th);
+      take_step(a, a_dual);
+    };
     for (bool first = true; alpha >= alpha_min; alpha *= 0.5, first = false) {
       // A long backtracking (20 halvings, each integrating every interval) can outlast a
       // real-time budget on its own: the deadline is checked between trial points too.
@@ -676,22 +709,81 @@ class InteriorPoint {
       if (!evaluate_trial(nlp, f_trial)) continue;  // NaN/Inf at the trial point: a shorter step
       const double th_t = theta(g_trial_.data(), s_trial_.data());
       const double phi_t = barrier(f_trial, x_trial_.data(), s_trial_.data());
-      if (!std::isfinite(phi_t) || th_t > theta_max_ || !filter_acceptable(th_t, phi_t)) continue;
-      const bool switching = slope < 0.0 && alpha * std::pow(-slope, s_phi) > delta * std::pow(th, s_theta);
-      if (switching && th <= theta_min_) {
-        if (phi_t <= phi + eta * alpha * slope) {
-          take_step(alpha, alpha_dual);  // f-type step: the filter is not augmented
-          return true;
-        }
-        continue;
-      }
-      if (th_t <= (1.0 - gamma_theta) * th || phi_t <= phi - gamma_phi * th) {
-        filter_add((1.0 - gamma_theta) * th, phi - gamma_phi * th);
-        take_step(alpha, alpha_dual);
+      bool f_type = false;
+      if (accepts(alpha, th_t, phi_t, f_type)) {
+        accept(alpha, alpha_dual, f_type);
         return true;
+      }
+      if (first && th_t >= th && th <= theta_min_) {
+        // Ipopt's second-order correction: the full step was rejected because the
+        // constraints' curvature raised θ (the Maratos effect). Re-solving with the trial
+        // point's constraint values folded into the right-hand side (same factorisation)
+        // bends the step back onto the constraints; without it the search halves the step
+        // instead, and near a flat optimum it alternates long and short steps for dozens of
+        // iterations.
+        const int outcome = second_order_correction(nlp, alpha, th, tau, accepts, accept);
+        if (outcome > 0) return true;
+        if (outcome < 0) {
+          line_search_timed_out_ = true;
+          return false;
+        }
       }
     }
     return false;
+  }
+
+  /// Up to kMaxSecondOrderCorrections corrected steps after the rejected first trial of step
+  /// `alpha0` (Wächter & Biegler 2006, A-5.5 to ): c_soc = alpha0·c(x) + c(x_trial),
+  /// then c_soc <- α_soc·c_soc + c(x_soc) while θ keeps falling by kSecondOrderDecrease.
+  /// 1: a corrected point was accepted (the step is taken); 0: none was (the search direction
+  /// is as before, so backtracking goes on); -1: the deadline passed.
+  template <class Accepts, class Accept>
+  int second_order_correction(Nlp& nlp, double alpha0, double th, double tau, Accepts& accepts, Accept& accept) {
+    kept_dx_ = dx_;  // the search direction, for the backtracking that follows a failure
+    kept_dzl_ = dzl_;
+    kept_dzu_ = dzu_;
+    kept_ds_ = ds_;
+    kept_dlambda_ = dlambda_;
+    kept_dvl_ = dvl_;
+    kept_dvu_ = dvu_;
+    auto residual = [&](int r, const double* g, const double* s) {
+      return g[r] - (inequality_[idx(r)] ? s[r] : gl_[idx(r)]);
+    };
+    for (int r = 0; r < m_; ++r)
+      c_soc_[idx(r)] = alpha0 * residual(r, g_.data(), s_.data()) + residual(r, g_trial_.data(), s_trial_.data());
+    double theta_old = th;
+    int outcome = 0;
+    for (int p = 0; p < kMaxSecondOrderCorrections; ++p) {
+      if (std::chrono::steady_clock::now() >= deadline_) {
+        outcome = -1;
+        break;
+      }
+      solve_reduced(primal_shift_, /*objective=*/true, c_soc_.data());
+      const double alpha_soc = fraction_to_boundary_primal(tau);
+      make_trial(alpha_soc);
+      double f_soc = 0.0;
+      if (!evaluate_trial(nlp, f_soc)) break;
+      const double th_soc = theta(g_trial_.data(), s_trial_.data());
+      if (options_->print_level > 1) std::fprintf(stderr, "native soc %d: theta %.3e -> %.3e, alpha %.2e, |dx| %.2e\n", p, th, th_soc, alpha_soc, norm_inf(dx_));
+      bool f_type = false;
+      if (accepts(alpha0, th_soc, barrier(f_soc, x_trial_.data(), s_trial_.data()), f_type)) {
+        accept(alpha_soc, fraction_to_boundary_dual(tau), f_type);
+        ++second_order_corrections_;
+        return 1;
+      }
+      if (th_soc > kSecondOrderDecrease * theta_old) break;
+      theta_old = th_soc;
+      for (int r = 0; r < m_; ++r)
+        c_soc_[idx(r)] = alpha_soc * c_soc_[idx(r)] + residual(r, g_trial_.data(), s_trial_.data());
+    }
+    dx_ = kept_dx_;  // copies into buffers of the same size: no allocation
+    dzl_ = kept_dzl_;
+    dzu_ = kept_dzu_;
+    ds_ = kept_ds_;
+    dlambda_ = kept_dlambda_;
+    dvl_ = kept_dvl_;
+    dvu_ = kept_dvu_;
+    return outcome;
   }
 
   /// The restoration phase: Gauss–Newton steps, then the elastic problem if they fail. A
@@ -866,6 +958,8 @@ class InteriorPoint {
   const NativeOptions* options_ = nullptr;
   double alpha_last_ = 0.0;  ///< primal step of the last accepted line-search point (for the log)
   double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
+  double primal_shift_ = 0.0;          ///< δ_w + ζ of the last factorisation (for the corrected solve)
+  int second_order_corrections_ = 0;   ///< accepted corrected steps in this solve
   int iterations_ = 0;
   std::chrono::steady_clock::time_point deadline_ = std::chrono::steady_clock::time_point::max();
   bool line_search_timed_out_ = false;  ///< the last line search stopped at the deadline
@@ -883,6 +977,8 @@ class InteriorPoint {
   std::array<std::array<double, 2>, kFilterCapacity> filter_{}, saved_filter_{};
   int filter_size_ = 0, saved_filter_size_ = 0;
   std::vector<double> saved_x_, saved_s_, saved_lambda_, saved_zl_, saved_zu_, saved_vl_, saved_vu_;
+  std::vector<double> c_soc_;  ///< the second-order correction's constraint residual
+  std::vector<double> kept_dx_, kept_dzl_, kept_dzu_, kept_ds_, kept_dlambda_, kept_dvl_, kept_dvu_;  ///< the direction during it
   double saved_mu_ = 0.0;
 
   /// The elastic restoration: its problem, its solver and their buffers (set up at first use).
