@@ -251,21 +251,21 @@ class Jet2Factor {
       }
     if (nonzeros != 1) index_ = -1;
   }
-  friend Jet2<N> operator*(const Jet2Factor& f, const Jet2<N>& b) {
+  MINTIME_JET_INLINE friend Jet2<N> operator*(const Jet2Factor& f, const Jet2<N>& b) {
     if (f.index_ < 0) return f.a_ * b;
     return f.dispatch(b, std::make_integer_sequence<int, N>{});
   }
 
  private:
   template <int... L>
-  Jet2<N> dispatch(const Jet2<N>& b, std::integer_sequence<int, L...>) const {
+  MINTIME_JET_INLINE Jet2<N> dispatch(const Jet2<N>& b, std::integer_sequence<int, L...>) const {
     Jet2<N> r;
     ((index_ == L ? (r = times_unit<L>(b), true) : false) || ...);
     return r;
   }
   /// a·b for a = (v, c e_l, 0): (a.g b.gᵀ + b.g a.gᵀ) has row and column l only.
   template <int l>
-  Jet2<N> times_unit(const Jet2<N>& b) const {
+  MINTIME_JET_INLINE Jet2<N> times_unit(const Jet2<N>& b) const {
     const double v = a_.v, c = a_.g[l];
     Jet2<N> r;
     r.v = v * b.v;

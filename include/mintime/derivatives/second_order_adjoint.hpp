@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "../integrators/integrator.hpp"
+#include "../support/inlining.hpp"
 #include "interval_derivatives.hpp"
 #include "jet2.hpp"
 
@@ -76,7 +77,7 @@ class IntervalAdjoint {
   };
 
   template <class Method>
-  bool forward_with(const Plant& plant, int substeps, const Z& z, Eval& eval) {
+  MINTIME_FLATTEN bool forward_with(const Plant& plant, int substeps, const Z& z, Eval& eval) {
     constexpr int S = Method::stages;
     using LJ = Jet2<L>;
     substeps_ = substeps;

@@ -22,6 +22,7 @@
 #include <type_traits>
 
 #include "../model.hpp"
+#include "../support/inlining.hpp"
 #include "butcher_tableau.hpp"
 
 namespace mintime {
@@ -85,7 +86,7 @@ void add_scaled(T& y, double a, const T& x) {
 
 /// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
 template <class Method, class Plant, class T>
-void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+MINTIME_FLATTEN void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
                       const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
   using State = Eigen::Matrix<T, Plant::nx, 1>;
   State k[Method::stages];
