@@ -84,10 +84,42 @@ void add_scaled(T& y, double a, const T& x) {
   y += a * x;
 }
 
+template <int N>
+struct Jet2;
+
+namespace detail {
+/// Number types whose stage is flattened (support/inlining.hpp): the solver's hot paths, plain
+/// values and Jet2. Eigen's AutoDiffScalar is left alone: it runs only in first-order passes
+/// near convergence and in comparisons (flattening it changed no solve time), and its nested,
+/// flattened stage is the largest function of the tests' builds.
+template <class T>
+struct flattened_stage : std::false_type {};
+template <>
+struct flattened_stage<double> : std::true_type {};
+template <int N>
+struct flattened_stage<Jet2<N>> : std::true_type {};
+
+template <class Method, class Plant, class T>
+void runge_kutta_stages(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                        const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h);
+template <class Method, class Plant, class T>
+MINTIME_FLATTEN void runge_kutta_stages_flattened(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                                                  const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+  runge_kutta_stages<Method>(plant, x, u, h);
+}
+}  // namespace detail
+
 /// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
 template <class Method, class Plant, class T>
-MINTIME_FLATTEN void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
-                      const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x, const Eigen::Matrix<T, Plant::nu, 1>& u,
+                      const T& h) {
+  if constexpr (detail::flattened_stage<T>::value) detail::runge_kutta_stages_flattened<Method>(plant, x, u, h);
+  else detail::runge_kutta_stages<Method>(plant, x, u, h);
+}
+
+template <class Method, class Plant, class T>
+void detail::runge_kutta_stages(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                                const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
   using State = Eigen::Matrix<T, Plant::nx, 1>;
   State k[Method::stages];
   if constexpr (std::is_same_v<T, double>) {
