@@ -99,27 +99,10 @@ struct flattened_stage<double> : std::true_type {};
 template <int N>
 struct flattened_stage<Jet2<N>> : std::true_type {};
 
+/// The stages of one Runge-Kutta step (runge_kutta_step below chooses whether to flatten).
 template <class Method, class Plant, class T>
 void runge_kutta_stages(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
-                        const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h);
-template <class Method, class Plant, class T>
-MINTIME_FLATTEN void runge_kutta_stages_flattened(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
-                                                  const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
-  runge_kutta_stages<Method>(plant, x, u, h);
-}
-}  // namespace detail
-
-/// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
-template <class Method, class Plant, class T>
-void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x, const Eigen::Matrix<T, Plant::nu, 1>& u,
-                      const T& h) {
-  if constexpr (detail::flattened_stage<T>::value) detail::runge_kutta_stages_flattened<Method>(plant, x, u, h);
-  else detail::runge_kutta_stages<Method>(plant, x, u, h);
-}
-
-template <class Method, class Plant, class T>
-void detail::runge_kutta_stages(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
-                                const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+                        const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
   using State = Eigen::Matrix<T, Plant::nx, 1>;
   State k[Method::stages];
   if constexpr (std::is_same_v<T, double>) {
@@ -149,6 +132,21 @@ void detail::runge_kutta_stages(const Plant& plant, Eigen::Matrix<T, Plant::nx, 
       if (Method::b[i] != 0.0)
         for (int c = 0; c < Plant::nx; ++c) x(c) += Method::b[i] * k[i](c);
   }
+}
+
+template <class Method, class Plant, class T>
+MINTIME_FLATTEN void runge_kutta_stages_flattened(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                                                  const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+  runge_kutta_stages<Method>(plant, x, u, h);
+}
+}  // namespace detail
+
+/// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
+template <class Method, class Plant, class T>
+void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x, const Eigen::Matrix<T, Plant::nu, 1>& u,
+                      const T& h) {
+  if constexpr (detail::flattened_stage<T>::value) detail::runge_kutta_stages_flattened<Method>(plant, x, u, h);
+  else detail::runge_kutta_stages<Method>(plant, x, u, h);
 }
 
 namespace detail {

@@ -364,14 +364,18 @@ class InteriorPoint {
     for (std::size_t k = 0; k < jac_.size(); ++k) jtl_[idx(jac_cols_[k])] += jac_[k] * lambda_[idx(jac_rows_[k])];
   }
 
+  /// Row r of c(x, s): g_r - s_r on inequality rows, g_r - g_L,r on equality rows.
+  double residual(int r, const double* g, const double* s) const {
+    return g[r] - (inequality_[idx(r)] ? s[r] : gl_[idx(r)]);
+  }
   double theta(const double* g, const double* s) const {
     double t = 0.0;
-    for (int r = 0; r < m_; ++r) t += std::abs(g[r] - (inequality_[idx(r)] ? s[r] : gl_[idx(r)]));
+    for (int r = 0; r < m_; ++r) t += std::abs(residual(r, g, s));
     return t;
   }
   double max_violation() const {
     double v = 0.0;
-    for (int r = 0; r < m_; ++r) v = std::max(v, std::abs(g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)])));
+    for (int r = 0; r < m_; ++r) v = std::max(v, std::abs(residual(r, g_.data(), s_.data())));
     return v;
   }
 
@@ -536,8 +540,7 @@ class InteriorPoint {
   void solve_reduced(double primal_shift, bool objective, const double* constraint_residual = nullptr) {
     for (int i = 0; i < n_; ++i) rhs_[idx(i)] = -r_x_[idx(i)];
     for (int r = 0; r < m_; ++r) {
-      const double c = constraint_residual != nullptr ? constraint_residual[r]
-                                                      : g_[idx(r)] - (inequality_[idx(r)] ? s_[idx(r)] : gl_[idx(r)]);
+      const double c = constraint_residual != nullptr ? constraint_residual[r] : residual(r, g_.data(), s_.data());
       rhs_[idx(n_ + r)] = -(inequality_[idx(r)] ? c + r_s_[idx(r)] / std::max(sigma_s_[idx(r)] + primal_shift, 1e-14) : c);
     }
     kkt_.solve(rhs_.data(), step_.data());
@@ -739,16 +742,7 @@ class InteriorPoint {
   /// is as before, so backtracking goes on); -1: the deadline passed.
   template <class Accepts, class Accept>
   int second_order_correction(Nlp& nlp, double alpha0, double th, double tau, Accepts& accepts, Accept& accept) {
-    kept_dx_ = dx_;  // the search direction, for the backtracking that follows a failure
-    kept_dzl_ = dzl_;
-    kept_dzu_ = dzu_;
-    kept_ds_ = ds_;
-    kept_dlambda_ = dlambda_;
-    kept_dvl_ = dvl_;
-    kept_dvu_ = dvu_;
-    auto residual = [&](int r, const double* g, const double* s) {
-      return g[r] - (inequality_[idx(r)] ? s[r] : gl_[idx(r)]);
-    };
+    swap_direction();  // keep the search direction for the backtracking that follows a failure
     for (int r = 0; r < m_; ++r)
       c_soc_[idx(r)] = alpha0 * residual(r, g_.data(), s_.data()) + residual(r, g_trial_.data(), s_trial_.data());
     double theta_old = th;
@@ -776,14 +770,20 @@ class InteriorPoint {
       for (int r = 0; r < m_; ++r)
         c_soc_[idx(r)] = alpha_soc * c_soc_[idx(r)] + residual(r, g_trial_.data(), s_trial_.data());
     }
-    dx_ = kept_dx_;  // copies into buffers of the same size: no allocation
-    dzl_ = kept_dzl_;
-    dzu_ = kept_dzu_;
-    ds_ = kept_ds_;
-    dlambda_ = kept_dlambda_;
-    dvl_ = kept_dvl_;
-    dvu_ = kept_dvu_;
+    swap_direction();
     return outcome;
+  }
+
+  /// Exchanges the step buffers with their kept copies (buffer swaps: no copy, no allocation).
+  /// solve_reduced() writes every entry of the step, so what the swap leaves there is never read.
+  void swap_direction() {
+    dx_.swap(kept_dx_);
+    dzl_.swap(kept_dzl_);
+    dzu_.swap(kept_dzu_);
+    ds_.swap(kept_ds_);
+    dlambda_.swap(kept_dlambda_);
+    dvl_.swap(kept_dvl_);
+    dvu_.swap(kept_dvu_);
   }
 
   /// The restoration phase: Gauss–Newton steps, then the elastic problem if they fail. A
