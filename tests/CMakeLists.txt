@@ -1,12 +1,19 @@
 # Unit tests by component. Heavy template instantiations (the NLP with nested dual numbers,
 # the Ipopt adapter) live in few translation units so a 2-core build stays quick.
+# Catch2 v2 (Debian 12) or v3 (Debian 13, Ubuntu 24.04); tests/catch.hpp hides the difference.
 find_package(Catch2 REQUIRED)
 include(Catch)
+string(REGEX MATCH "^[0-9]+" MINTIME_CATCH2_MAJOR "${Catch2_VERSION}")
+if(NOT MINTIME_CATCH2_MAJOR)
+  message(FATAL_ERROR "Catch2 was found but reports no version (Catch2_VERSION='${Catch2_VERSION}')")
+endif()
+message(STATUS "Catch2 ${Catch2_VERSION}: tests built against its v${MINTIME_CATCH2_MAJOR} headers")
 
 function(mintime_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings Catch2::Catch2WithMain)
   target_compile_features(${name} PRIVATE cxx_std_17)
+  target_compile_definitions(${name} PRIVATE MINTIME_CATCH2_MAJOR=${MINTIME_CATCH2_MAJOR})
   catch_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 

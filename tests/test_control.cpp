@@ -1,6 +1,6 @@
 // The closed-loop controller: plan shifting, the servo of Section III-C with model mismatch and
 // target changes, the rocket in closed loop, and bad input during the loop.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>

@@ -1,7 +1,7 @@
 // The assembled NLP's Jacobian and Lagrangian Hessian against central finite differences of
 // the assembled constraint values (not the edge code), for every plant and grid, at random
 // points; every non-zero must lie inside the declared pattern.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <algorithm>
 #include <cmath>
 #include <mintime/grids/shooting_nlp.hpp>

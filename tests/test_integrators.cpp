@@ -1,5 +1,5 @@
 // Integrators against analytic solutions; problem validation.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <cmath>
 #include <mintime/integrators/integrator.hpp>
 #include <mintime/integrators/lockstep.hpp>

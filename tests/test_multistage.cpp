@@ -1,5 +1,5 @@
 // Grid resizing and the multi-stage search for the minimal number of control interventions.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/multistage/multi_stage.hpp>
 #include <mintime/plants/paper_plants.hpp>

@@ -2,7 +2,7 @@
 // the same optimum as Ipopt on every plant and grid of the paper, the same statuses for
 // failures, and the multi-stage solver and the controller running on it unchanged.
 #include <Eigen/Dense>
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <chrono>
 #include <cmath>
 #include <limits>

@@ -2,7 +2,7 @@
 // the number of threads, the size of the job, and whether the helpers spin or sleep.
 // Runs under the thread sanitizer in CI.
 #include <atomic>
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <chrono>
 #include <stdexcept>
 #include <mintime/support/parallel_for.hpp>

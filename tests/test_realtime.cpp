@@ -6,7 +6,7 @@
 // Ipopt by mintime::in_foreign_code(): the Ipopt adapter marks its calls into Ipopt and
 // Ipopt's callbacks into the library. The native solver must not allocate at all, not even
 // through malloc.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <cstdlib>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>

@@ -1,7 +1,7 @@
 // Solves of the paper's problems with the Ipopt adapter, checked against the paper's values
 // and against an independent fine re-simulation of the returned controls; statuses for bad
 // input and solver failures.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>

@@ -1,6 +1,6 @@
 // A short, deterministic subset of benchmarks/stress: random problems from a seeded generator,
 // each answer verified or refused with a documented status.
-#include <catch2/catch.hpp>
+#include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
 #include <mintime/plants/paper_plants.hpp>
