@@ -39,7 +39,14 @@ set(MINTIME_INSTALL_CMAKEDIR "lib/cmake/mintime" CACHE STRING
 # Dependencies
 # ---------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Ipopt REQUIRED)  # cmake/FindIpopt.cmake -> mintime::ipopt
+# The Ipopt backend is optional: on when Ipopt is found (cmake/FindIpopt.cmake -> mintime::ipopt).
+# -DMINTIME_WITH_IPOPT=OFF (or -DCMAKE_DISABLE_FIND_PACKAGE_Ipopt=ON) builds the native solver alone.
+find_package(Ipopt)
+option(MINTIME_WITH_IPOPT "Build and link the Ipopt backend" ${Ipopt_FOUND})
+if(MINTIME_WITH_IPOPT AND NOT Ipopt_FOUND)
+  message(FATAL_ERROR "MINTIME_WITH_IPOPT is ON but Ipopt was not found: install it (Debian: coinor-libipopt-dev) or configure with -DMINTIME_WITH_IPOPT=OFF")
+endif()
+message(STATUS "mintime: Ipopt backend ${MINTIME_WITH_IPOPT}, GPL SuiteSparse modules ${MINTIME_GPL_SUITESPARSE}")
 # The native solver's KKT backends (cmake/FindSuiteSparse.cmake -> SuiteSparse::<module>).
 if(MINTIME_GPL_SUITESPARSE)
   set(MINTIME_SUITESPARSE_COMPONENTS CHOLMOD KLU UMFPACK)
@@ -59,7 +66,12 @@ target_include_directories(mintime INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(mintime INTERFACE cxx_std_17)
-target_link_libraries(mintime INTERFACE Eigen3::Eigen mintime::ipopt SuiteSparse::KLU Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(mintime INTERFACE Eigen3::Eigen SuiteSparse::KLU Threads::Threads)
+if(MINTIME_WITH_IPOPT)
+  # dlsym in the MUMPS call serialisation needs libdl.
+  target_link_libraries(mintime INTERFACE mintime::ipopt ${CMAKE_DL_LIBS})
+  target_compile_definitions(mintime INTERFACE MINTIME_WITH_IPOPT=1)
+endif()
 if(MINTIME_GPL_SUITESPARSE)
   target_link_libraries(mintime INTERFACE SuiteSparse::CHOLMOD SuiteSparse::UMFPACK)
 else()
@@ -97,8 +109,11 @@ endif()
 if(MINTIME_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
   add_subdirectory(examples)
 endif()
-if(MINTIME_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
+# The benchmarks measure the native solver against Ipopt, so they need it.
+if(MINTIME_BUILD_BENCHMARKS AND MINTIME_WITH_IPOPT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt)
   add_subdirectory(benchmarks)
+elseif(MINTIME_BUILD_BENCHMARKS)
+  message(STATUS "mintime: benchmarks skipped (they compare against Ipopt, which this build leaves out)")
 endif()
 
 # ---------------------------------------------------------------------------
@@ -125,9 +140,11 @@ write_basic_package_version_file(
 install(FILES
           ${CMAKE_CURRENT_BINARY_DIR}/mintimeConfig.cmake
           ${CMAKE_CURRENT_BINARY_DIR}/mintimeConfigVersion.cmake
-          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindIpopt.cmake
           ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindSuiteSparse.cmake
         DESTINATION ${MINTIME_INSTALL_CMAKEDIR})
+if(MINTIME_WITH_IPOPT)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindIpopt.cmake DESTINATION ${MINTIME_INSTALL_CMAKEDIR})
+endif()
 install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/LICENSE
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 

@@ -111,8 +111,7 @@ examples::JsonObject servo_case(const char* name, SolverBackend solver, double r
   const double period = 1.0 / rate_hz;
   const int per_target = static_cast<int>(std::lround(2.5 * rate_hz));
   for (int r = 0; r < runs; ++r) {
-    mintime::ControllerOptions<Servo> options;
-    options.solver = solver;
+    mintime::ControllerOptions<Servo> options(solver);
     options.state_scale << 1.0, 5.0;
     options.sample_time = period;
     options.step_budget_seconds = budget;
@@ -146,8 +145,7 @@ examples::JsonObject rocket_case(const char* name, SolverBackend solver, double 
     auto problem = mintime::plants::rocket_problem(3);
     problem.substeps = 20;
     problem.interval_max = 20.0;
-    mintime::ControllerOptions<Rocket> options;
-    options.solver = solver;
+    mintime::ControllerOptions<Rocket> options(solver);
     options.state_scale << 10.0, 1.7, 1.0;
     options.sample_time = 0.1;
     options.step_budget_seconds = budget;

@@ -46,17 +46,15 @@ bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int
 
 template <class Plant>
 examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
-  // Both solvers on one and on two evaluation threads (NativeOptions/IpoptOptions::threads:
+  // Both solvers on one and on two evaluation threads (SolverOptions::threads:
   // the same numbers, bit for bit). The four run in turn, one cold solve each per round, so
   // that every configuration sees the same moments of this shared machine (run one after
   // the other, a busy spell during Ipopt's 20 solves moved the ratio by 30%). Each round
   // also gives a paired ratio; the JSON has the median of those beside the ratio of medians.
-  mintime::NativeOptions native_options2;
-  native_options2.threads = 2;
-  mintime::IpoptOptions ipopt_options2;
-  ipopt_options2.threads = 2;
-  mintime::IpoptSolver<Plant> ipopt, ipopt2(ipopt_options2);
-  mintime::NativeSolver<Plant> native, native2(native_options2);
+  mintime::SolverOptions two_threads;
+  two_threads.threads = 2;
+  mintime::IpoptSolver<Plant> ipopt, ipopt2(two_threads);
+  mintime::NativeSolver<Plant> native, native2(two_threads);
   // First solves set the solver objects up, like a long-running process.
   const mintime::Solution<Plant> ipopt_first = ipopt.solve(p), native_first = native.solve(p);
   const mintime::Solution<Plant> ipopt2_first = ipopt2.solve(p), native2_first = native2.solve(p);
@@ -180,8 +178,8 @@ examples::JsonObject solves_per_backend(const char* name, const mintime::Problem
   examples::JsonObject o;
   std::fprintf(stderr, "  %-40s", name);
   for (KktBackend backend : backends) {
-    mintime::NativeOptions options;
-    options.linear_solver = backend;
+    mintime::SolverOptions options(mintime::SolverBackend::Native);
+    options.native.linear_solver = backend;
     // KLU re-pivots on nearly every iteration of the large uniform grid (one solve took
     // 170 s): a 20 s cap keeps the run bounded.
     options.max_wall_seconds = 20.0;

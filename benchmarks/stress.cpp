@@ -102,7 +102,7 @@ examples::JsonObject closed_loop(const char* name, Make make, int runs, std::mt1
   for (int r = 0; r < runs; ++r) {
     try {
       auto setup = make(rng);  // {problem, options, truth, sim, x0, commands, tolerance}
-      setup.options.solver = solver_options.backend;
+      setup.options.solver = mintime::ControllerOptions<Plant>::realtime_solver(solver_options.backend);
       if (solver_options.backend == mintime::SolverBackend::Native)  // the native real-time budgets
         setup.options.step_budget_seconds = setup.options.cold_budget_seconds = 0.8e-3;
       mintime::Controller<Plant> controller(setup.problem, setup.options);

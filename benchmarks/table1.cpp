@@ -26,7 +26,7 @@ using mintime::Integrator;
 template <class Plant>
 examples::JsonObject run_case(const mintime::Problem<Plant>& problem, Derivatives mode, int repeats,
                               bool with_warm, double reference_cold_ms) {
-  mintime::IpoptOptions options;
+  mintime::SolverOptions options(mintime::SolverBackend::Ipopt);
   options.derivatives = mode;
   mintime::IpoptSolver<Plant> solver(options);
   bench::Samples cold, warm;

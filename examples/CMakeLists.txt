@@ -1,5 +1,6 @@
-# Examples reproducing Sections III-A, III-B and III-C of the paper. Each is a single .cpp on top of
-# the shared helpers in common/ (argument parsing, JSON, summaries, gnuplot figures).
+# quickstart: the README's snippet. rocket, van_der_pol, servo: Sections III-A, III-B and III-C of
+# the paper, each a single .cpp on top of the shared helpers in common/ (argument parsing, JSON,
+# summaries, gnuplot figures).
 
 function(mintime_add_example name)
   add_executable(${name} ${name}.cpp)
@@ -19,6 +20,15 @@ function(mintime_add_example name)
     RUNTIME_OUTPUT_DIRECTORY_MINSIZEREL ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
+mintime_add_example(quickstart)
 mintime_add_example(rocket)
 mintime_add_example(van_der_pol)
 mintime_add_example(servo)
+
+# The README's snippet is quickstart.cpp; the tests run it and check that the two agree.
+if(_mintime_testing)
+  add_test(NAME quickstart COMMAND quickstart)
+  add_test(NAME readme_snippet COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md
+           -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/quickstart.cpp -P ${PROJECT_SOURCE_DIR}/cmake/ReadmeSnippet.cmake)
+  set_tests_properties(quickstart readme_snippet PROPERTIES LABELS example)
+endif()

@@ -18,8 +18,11 @@ function(mintime_add_test name)
 endfunction()
 
 mintime_add_test(test_integrators test_integrators.cpp)
+mintime_add_test(test_options test_options.cpp)
 mintime_add_test(test_derivatives test_derivatives.cpp)
-mintime_add_test(test_solve test_solve.cpp)
+if(MINTIME_WITH_IPOPT)
+  mintime_add_test(test_solve test_solve.cpp)  # the Ipopt adapter
+endif()
 mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
 mintime_add_test(test_stress test_stress.cpp)

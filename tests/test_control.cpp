@@ -10,6 +10,7 @@ using mintime::StepStatus;
 using mintime::plants::Rocket;
 using mintime::plants::Servo;
 
+#ifdef MINTIME_WITH_IPOPT
 namespace {
 
 // Budgets by iterations, not wall time, so these runs are deterministic on a loaded machine.
@@ -17,11 +18,12 @@ template <class Plant>
 mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant> o, int iterations_per_step) {
   o.step_budget_seconds = 10.0;
   o.cold_budget_seconds = 10.0;
-  o.ipopt.max_iterations = iterations_per_step;
+  o.solver.max_iterations = iterations_per_step;
   return o;
 }
 
 }  // namespace
+#endif
 
 TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[control]") {
   mintime::Solution<Rocket> plan;
@@ -44,6 +46,7 @@ TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[c
   CHECK(p.dt[0] == 0.0);
 }
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence and stands still",
           "[control][servo]") {
   const auto problem = mintime::plants::servo_controller_problem();  // 4 nodes, RK5
@@ -82,7 +85,9 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
   // |x'| <= 5 holds for the model; the real drive has 15% less friction and may exceed it a little.
   CHECK(max_speed < 5.0 * 1.05);
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within the velocity bound",
           "[control][rocket]") {
   auto problem = mintime::plants::rocket_problem(3);
@@ -108,7 +113,9 @@ TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within t
   CHECK(std::abs(x_end(1)) < 1e-2);
   CHECK(v_max <= 1.7 + 1e-3);
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("bad input during the loop returns a status and a finite control, never throws", "[control][validation]") {
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(),
                                         deterministic(mintime::ControllerOptions<Servo>{}, 60));
@@ -139,7 +146,9 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
   CHECK(timing.p99_ms >= timing.median_ms);
   CHECK(timing.median_ms > 0.0);
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("closed loop is deterministic: the same inputs give bit-identical controls", "[control][determinism]") {
   auto run = [] {
     const auto problem = mintime::plants::servo_controller_problem();
@@ -159,3 +168,4 @@ TEST_CASE("closed loop is deterministic: the same inputs give bit-identical cont
   for (std::size_t i = 0; i < a.size(); ++i) differences += (a[i].u != b[i].u) || (a[i].x != b[i].x);
   CHECK(differences == 0);
 }
+#endif

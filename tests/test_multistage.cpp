@@ -11,12 +11,14 @@ using mintime::plants::VanDerPol;
 
 namespace {
 
+#ifdef MINTIME_WITH_IPOPT
 mintime::Problem<Rocket> rocket(int intervals) {
   auto p = mintime::plants::rocket_problem(intervals, Grid::Dynamic);
   p.substeps = 20;        // RK4 x20 per interval: T agrees with x50 to 1e-7 on these grids
   p.interval_max = 20.0;  // finite ΔT_max so an unreachable target cannot diverge
   return p;
 }
+#endif
 
 mintime::Solution<Rocket> toy_plan() {
   mintime::Solution<Rocket> plan;
@@ -73,6 +75,7 @@ TEST_CASE("shrink merges the pair whose merge changes the control signal least",
   CHECK(dropped.u[0](0) == Approx(0.2));  // the zero-length interval's control carries no weight
 }
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("resizing n -> n+1 -> n and re-solving gives the solution of n from scratch", "[resize][solve]") {
   const auto p = rocket(3);
   mintime::IpoptSolver<Rocket> solver;
@@ -90,7 +93,9 @@ TEST_CASE("resizing n -> n+1 -> n and re-solving gives the solution of n from sc
     CHECK(down.u[k](0) == Approx(direct.u[k](0)).margin(1e-5));
   }
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("rocket: the multi-stage step converges to 4 nodes from above, from below and from infeasible",
           "[multistage][rocket]") {
   mintime::IpoptSolver<Rocket> reference_solver;
@@ -111,7 +116,9 @@ TEST_CASE("rocket: the multi-stage step converges to 4 nodes from above, from be
     }
   }
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("parallel and sequential multi-stage steps give identical results", "[multistage][parallel]") {
   REQUIRE(mintime::mumps_calls_serialized());
   mintime::MultiStageOptions sequential, parallel;
@@ -125,7 +132,9 @@ TEST_CASE("parallel and sequential multi-stage steps give identical results", "[
   CHECK(a.solution.dt == b.solution.dt);
   CHECK(b.nlp_solves() >= a.nlp_solves());  // parallel also solves n+1 when n-1 is accepted
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("single-stage reduction removes all redundant intervals after one solve", "[multistage][rocket]") {
   const auto r = mintime::MultiStageSolver<Rocket>().reduce_at_once(rocket(19));
   REQUIRE(r.solution.status == Status::Solved);
@@ -133,7 +142,9 @@ TEST_CASE("single-stage reduction removes all redundant intervals after one solv
   CHECK(r.nlp_solves() == 3);  // uniform initialisation, the 20-node solve, the verification
   CHECK(r.solution.T == Approx(7.5541).margin(5e-4));
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5 nodes", "[multistage][vdp]") {
   // |x'| <= 0.8 checked at 9 interior points, RK4 with 10 sub-steps per interval.
   auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
@@ -146,7 +157,9 @@ TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5
   // intervention reproduces the paper's 5 nodes, and the 4-node solution (+2.5%) is refused.
   check_van_der_pol_reaches_5_nodes(p, {});
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage][validation]") {
   auto p = rocket(3);
   p.interval_max = -1.0;
@@ -155,6 +168,7 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
   CHECK_FALSE(r.converged);
   CHECK(r.message.find("interval_max") != std::string::npos);
 }
+#endif
 
 TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 10, the multi-stage step reaches 5 nodes",
           "[multistage][vdp][native]") {

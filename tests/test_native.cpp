@@ -58,11 +58,12 @@ mintime::Problem<Plant> forward_euler(mintime::Problem<Plant> problem) {
 
 template <class Plant>
 mintime::Solution<Plant> native(const mintime::Problem<Plant>& p, KktBackend backend = KktBackend::EigenLdlt) {
-  mintime::NativeOptions o;
-  o.linear_solver = backend;
+  mintime::SolverOptions o(mintime::SolverBackend::Native);
+  o.native.linear_solver = backend;
   return mintime::NativeSolver<Plant>(o).solve(p);
 }
 
+#ifdef MINTIME_WITH_IPOPT
 template <class Plant>
 void same_optimum_as_ipopt(const mintime::Problem<Plant>& p) {
   const auto reference = mintime::IpoptSolver<Plant>().solve(p);
@@ -77,6 +78,7 @@ void same_optimum_as_ipopt(const mintime::Problem<Plant>& p) {
   CHECK(ours.verification.passed == reference.verification.passed);
 }
 
+#endif
 }  // namespace
 
 TEST_CASE("the assembled KKT matrix and every backend agree with dense linear algebra", "[native][kkt]") {
@@ -137,6 +139,7 @@ TEST_CASE("the KKT ordering keeps the factor banded: fill grows linearly with th
   }
 }
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids", "[native][solve]") {
   SECTION("rocket, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Dynamic)); }
   SECTION("rocket, uniform grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Uniform)); }
@@ -154,6 +157,7 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
   SECTION("servo, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::servo_problem(0.0, 1.0, 3)); }
   SECTION("servo controller problem (RK5 x 10)") { same_optimum_as_ipopt(mintime::plants::servo_controller_problem()); }
 }
+#endif
 
 TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges", "[native][solve]") {
   // The shared ΔT's pivot is a Schur complement over 2000 intervals whose sign rounding
@@ -189,15 +193,17 @@ TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross
   CHECK(warm.status == Status::Solved);
   CHECK(warm.iterations <= 2);
   CHECK(warm.T == Approx(cold.T).epsilon(1e-8));
+#ifdef MINTIME_WITH_IPOPT
   const auto from_ipopt = solver.solve(p, mintime::IpoptSolver<Rocket>().solve(p));
   CHECK(from_ipopt.status == Status::Solved);
   CHECK(from_ipopt.iterations <= 3);
   CHECK(from_ipopt.T == Approx(cold.T).epsilon(1e-7));
+#endif
 }
 
 TEST_CASE("native failures end with the documented statuses", "[native][status]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
-  mintime::NativeOptions o;
+  mintime::SolverOptions o(mintime::SolverBackend::Native);
   SECTION("iteration limit") {
     o.max_iterations = 2;
     const auto sol = mintime::NativeSolver<Rocket>(o).solve(p);
@@ -247,8 +253,8 @@ TEST_CASE("native failures end with the documented statuses", "[native][status]"
   SECTION("limited-memory Hessians are refused") {
     o.derivatives = mintime::Derivatives::LimitedMemory;
     const auto sol = mintime::NativeSolver<Rocket>(o).solve(p);
-    CHECK(sol.status == Status::InvalidProblem);
-    CHECK_FALSE(sol.message.empty());
+    CHECK(sol.status == Status::InvalidOptions);
+    CHECK(sol.message.find("derivatives") != std::string::npos);
   }
   SECTION("invalid problems are refused") {
     auto q = p;
@@ -340,25 +346,25 @@ TEST_CASE("restoration grows intervals that collapsed far from the target (elast
   // From this start the barrier steps shrink every ΔT of the 5-node Van der Pol grid to
   // ~1e-3 s while the target is still 0.7 away; Gauss–Newton steps on the constraints alone
   // cannot grow them against the bounds, and the solve used to end "infeasible". The elastic
-  // restoration gets out and the solve reaches Ipopt's optimum (Ipopt restores it the same way).
+  // restoration gets out and the solve reaches the optimum that Ipopt 3.11 finds from here
+  // with its own restoration phase, T = 3.1990619 (Ipopt 3.14 ends "infeasible" instead).
   auto p = mintime::plants::van_der_pol_problem(4);
   p.substeps = 20;
   p.interior_checks = 4;
   p.interval_max = 5.0;
   p.start << 0.85745007845136723, -0.38727263308506399;
   p.target << 1.1043106457974532, 0.0;
-  const auto reference = mintime::IpoptSolver<VanDerPol>().solve(p);
+  const double reference_T = 3.1990619;
   const auto ours = native(p);
-  INFO("ipopt: " << mintime::to_string(reference.status) << " T = " << reference.T << "; native: "
-                 << mintime::to_string(ours.status) << " T = " << ours.T << " (" << ours.message << ")");
-  REQUIRE(reference.status == Status::Solved);
+  INFO("native: " << mintime::to_string(ours.status) << " T = " << ours.T << " (" << ours.message << ")");
   CHECK(ours.status == Status::Solved);
   CHECK(ours.verification.passed);
   CHECK(ours.max_violation <= 1e-6);
   // The optimum is flat here: the two solvers stop 2e-6 apart in T (the native one lower).
-  CHECK(std::abs(ours.T - reference.T) <= 1e-5 * reference.T);
+  CHECK(std::abs(ours.T - reference_T) <= 1e-5 * reference_T);
 }
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("random Van der Pol problems: the native solver verifies at least as many as Ipopt", "[native][restoration]") {
   // 40 seeded start/target pairs on the 5-node grid (as benchmarks/stress draws them), one in
   // ten unreachable through ΔT_max. Before the elastic restoration the native solver solved
@@ -396,6 +402,7 @@ TEST_CASE("random Van der Pol problems: the native solver verifies at least as m
   INFO("verified successes: Ipopt " << ipopt_solved << ", native " << native_solved << " of 40");
   CHECK(native_solved >= ipopt_solved);
 }
+#endif
 
 namespace {
 // Powell's example of the Maratos effect: min 2(x² + y² − 1) − x  s.t.  x² + y² = 1, optimum
@@ -451,7 +458,7 @@ TEST_CASE("second-order corrections: the Maratos example converges in Newton ste
     const double start[2] = {std::cos(angle), std::sin(angle)};
     mintime::IpmStart from;
     from.x = start;
-    mintime::NativeOptions options;
+    const mintime::SolverOptions options(mintime::SolverBackend::Native);
     const auto outcome = ipm.solve(nlp, from, options, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
     REQUIRE(outcome == mintime::IpmOutcome::Converged);
     CHECK(std::abs(ipm.x()[0] - 1.0) < 1e-8);
@@ -467,7 +474,7 @@ TEST_CASE("second-order corrections: the Maratos example converges in Newton ste
 TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {
   mintime::MultiStageOptions ms;
   ms.parallel = false;
-  mintime::MultiStageSolver<Rocket> solver(mintime::NativeOptions{}, ms);
+  mintime::MultiStageSolver<Rocket> solver(mintime::SolverOptions(mintime::SolverBackend::Native), ms);
   const auto r = solver.solve(mintime::plants::rocket_problem(19));
   INFO(r.message);
   CHECK(r.converged);
@@ -483,7 +490,6 @@ namespace {
 /// run is deterministic on a loaded machine), through the first `target_count` set points.
 mintime::ClosedLoopLog<Servo> servo_with_mismatch(mintime::ControllerOptions<Servo> options, double rate_hz,
                                                   int target_count) {
-  options.solver = mintime::SolverBackend::Native;
   options.state_scale << 1.0, 5.0;
   options.step_budget_seconds = 10.0;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
@@ -509,8 +515,8 @@ int count_steps(const mintime::ClosedLoopLog<Servo>& log, mintime::StepStatus st
 }  // namespace
 
 TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismatch", "[native][control]") {
-  mintime::ControllerOptions<Servo> options;
-  options.native.max_iterations = 8;
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 8;
   const auto log = servo_with_mismatch(options, 1000.0, 2);
   const auto targets = mintime::plants::servo_set_points();
   for (std::size_t i = 0; i < 2; ++i) {
@@ -528,8 +534,8 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
   // Model mismatch carries the servo past where its plan can stop; warm starts from that
   // plan then converge to infeasible points. Without the retry the controller follows the
   // old plan (Fallback) until three failures in a row force a restart.
-  mintime::ControllerOptions<Servo> options;
-  options.native.max_iterations = 15;
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 15;
   options.cold_retry_on_failure = false;
   const auto without = servo_with_mismatch(options, 200.0, 4);
   options.cold_retry_on_failure = true;
@@ -565,8 +571,9 @@ TEST_CASE("parallel multi-stage steps on the native solver match the sequential 
   mintime::MultiStageOptions sequential, parallel;
   sequential.parallel = false;
   parallel.parallel = true;
-  const auto a = mintime::MultiStageSolver<Rocket>(mintime::NativeOptions{}, sequential).solve(p);
-  const auto b = mintime::MultiStageSolver<Rocket>(mintime::NativeOptions{}, parallel).solve(p);
+  const mintime::SolverOptions native(mintime::SolverBackend::Native);
+  const auto a = mintime::MultiStageSolver<Rocket>(native, sequential).solve(p);
+  const auto b = mintime::MultiStageSolver<Rocket>(native, parallel).solve(p);
   REQUIRE(a.converged);
   REQUIRE(b.converged);
   CHECK(a.solution.nodes() == b.solution.nodes());
@@ -576,10 +583,10 @@ TEST_CASE("parallel multi-stage steps on the native solver match the sequential 
 
 namespace {
 /// A cold and a warm solve with `threads` evaluation threads.
-template <class Solver, class Options, class Plant>
+template <class Solver, class Plant>
 std::pair<mintime::Solution<Plant>, mintime::Solution<Plant>> solve_with_threads(const mintime::Problem<Plant>& p,
                                                                                 int threads) {
-  Options o;
+  mintime::SolverOptions o;
   o.threads = threads;
   Solver solver(o);
   auto cold = solver.solve(p);
@@ -596,8 +603,8 @@ void same_solves_on_one_and_two_threads(const mintime::Problem<Plant>& p) {
     return;
   }
   using Native = mintime::NativeSolver<Plant>;
-  const auto one = solve_with_threads<Native, mintime::NativeOptions>(p, 1);
-  const auto two = solve_with_threads<Native, mintime::NativeOptions>(p, 2);
+  const auto one = solve_with_threads<Native>(p, 1);
+  const auto two = solve_with_threads<Native>(p, 2);
   for (const auto* s : {&one.first, &one.second})  // coarse Euler grids fail the re-simulation check
     REQUIRE((mintime::is_success(s->status) || s->status == Status::SolvedInaccurate));
   CHECK(two.first.status == one.first.status);
@@ -626,12 +633,14 @@ TEST_CASE("evaluation threads change nothing but the time: bit-identical solves"
     p.substeps = 20;
     same_solves_on_one_and_two_threads(p);
   }
+#ifdef MINTIME_WITH_IPOPT
   SECTION("Ipopt with two evaluation threads") {
     using Ipopt = mintime::IpoptSolver<Rocket>;
-    const auto one = solve_with_threads<Ipopt, mintime::IpoptOptions>(mintime::plants::rocket_problem(3), 1);
-    const auto two = solve_with_threads<Ipopt, mintime::IpoptOptions>(mintime::plants::rocket_problem(3), 2);
+    const auto one = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 1);
+    const auto two = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 2);
     REQUIRE(mintime::is_success(one.first.status));
     CHECK(two.first.iterations == one.first.iterations);
     CHECK(two.first.primal == one.first.primal);
   }
+#endif
 }

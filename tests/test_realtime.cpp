@@ -98,11 +98,12 @@ TEST_CASE("the allocation counter sees the library's allocations", "[realtime]")
   CHECK(own == 1);  // the counter works, so a zero below means something
 }
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("warm-started servo controller steps allocate nothing in the library's code", "[realtime][servo]") {
-  mintime::ControllerOptions<Servo> options;
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Ipopt);
   options.state_scale << 1.0, 5.0;
   options.step_budget_seconds = 10.0;  // iteration budgets: the same path on a loaded machine
-  options.ipopt.max_iterations = 8;
+  options.solver.max_iterations = 8;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
 
   Servo truth;
@@ -135,12 +136,14 @@ TEST_CASE("warm-started servo controller steps allocate nothing in the library's
   CHECK(own == 0);
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("warm-started rocket controller steps allocate nothing in the library's code", "[realtime][rocket]") {
-  mintime::ControllerOptions<Rocket> options;
+  mintime::ControllerOptions<Rocket> options(mintime::SolverBackend::Ipopt);
   options.sample_time = 0.1;
   options.step_budget_seconds = 10.0;
-  options.ipopt.max_iterations = 20;
+  options.solver.max_iterations = 20;
   mintime::Controller<Rocket> controller(mintime::plants::rocket_problem(3), options);
   Eigen::Vector3d x(0.0, 0.0, 1.0);
   const Eigen::Vector3d target(10.0, 0.0, 0.0);
@@ -159,7 +162,9 @@ TEST_CASE("warm-started rocket controller steps allocate nothing in the library'
   CHECK(warm_steps == 38);
   CHECK(own == 0);
 }
+#endif
 
+#ifdef MINTIME_WITH_IPOPT
 TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]") {
   auto problem = mintime::plants::rocket_problem(3);
   mintime::IpoptSolver<Rocket> solver;
@@ -177,11 +182,12 @@ TEST_CASE("IpoptSolver::solve_into reuses the solution's buffers", "[realtime]")
   CHECK(out.T == Approx(first.T).epsilon(1e-6));
   CHECK(own == 0);
 }
+#endif
 
 /// malloc calls, as `Window` counts them, of a warm native re-solve of the 4-node rocket
 /// from a new start (after a cold solve and a warm solve that sizes `out`).
 template <class Window, class Calls>
-long warm_native_resolve_mallocs(const mintime::NativeOptions& options, Calls calls_so_far,
+long warm_native_resolve_mallocs(const mintime::SolverOptions& options, Calls calls_so_far,
                                  mintime::Solution<Rocket>& out) {
   mintime::NativeSolver<Rocket> solver(options);
   auto problem = mintime::plants::rocket_problem(3);
@@ -201,8 +207,8 @@ TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSpars
   for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Cholmod, mintime::KktBackend::Klu}) {
 #endif
     INFO("backend " << mintime::to_string(backend));
-    mintime::NativeOptions o;
-    o.linear_solver = backend;
+    mintime::SolverOptions o(mintime::SolverBackend::Native);
+    o.native.linear_solver = backend;
     mintime::Solution<Rocket> out;
     const long calls = warm_native_resolve_mallocs<AllocationWindow>(o, [] { return malloc_calls; }, out);
     CHECK(mintime::is_success(out.status));
@@ -235,7 +241,7 @@ TEST_CASE("a warm-started native solve on two evaluation threads allocates nothi
     }
     CHECK(counted_on_helper);
   }
-  mintime::NativeOptions o;
+  mintime::SolverOptions o(mintime::SolverBackend::Native);
   o.threads = 2;  // the pool and its helper are created in the first solve
   mintime::Solution<Rocket> out;
   const long calls =
@@ -246,11 +252,10 @@ TEST_CASE("a warm-started native solve on two evaluation threads allocates nothi
 }
 
 TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][native][servo]") {
-  mintime::ControllerOptions<Servo> options;
-  options.solver = mintime::SolverBackend::Native;
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.state_scale << 1.0, 5.0;
   options.step_budget_seconds = 10.0;
-  options.native.max_iterations = 8;
+  options.solver.max_iterations = 8;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Eigen::Vector2d x(0.0, 0.0);
   const Eigen::Vector2d target(1.0, 0.0);

@@ -20,7 +20,7 @@ using mintime::plants::VanDerPol;
 namespace {
 
 template <class Plant>
-mintime::Solution<Plant> solve(const mintime::Problem<Plant>& p, mintime::IpoptOptions options = {}) {
+mintime::Solution<Plant> solve(const mintime::Problem<Plant>& p, mintime::SolverOptions options = mintime::SolverOptions(mintime::SolverBackend::Ipopt)) {
   return mintime::IpoptSolver<Plant>(options).solve(p);
 }
 
@@ -88,7 +88,7 @@ TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity
   }
   SECTION("finite differences and the limited-memory Hessian reach the same T") {
     for (auto mode : {Derivatives::FiniteDifference, Derivatives::LimitedMemory}) {
-      mintime::IpoptOptions o;
+      mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
       o.derivatives = mode;
       const auto other = solve(p, o);
       INFO(mintime::to_string(mode));
@@ -111,7 +111,7 @@ TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper'
   CHECK(sol.nodes() == 20);
   CHECK(sol.T == Approx(1.8087).margin(5e-4));
   SECTION("with the check switched off the same plan is a plain success") {
-    mintime::IpoptOptions o;
+    mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
     o.verification.enabled = false;
     const auto unchecked = solve(p, o);
     CHECK(unchecked.status == Status::Solved);
@@ -175,17 +175,17 @@ TEST_CASE("bad input is refused with a status and a message, never solved", "[so
 TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   SECTION("iteration limit") {
-    mintime::IpoptOptions o;
+    mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
     o.max_iterations = 2;
     CHECK(solve(p, o).status == Status::MaxIterations);
   }
   SECTION("CPU-time budget") {
-    mintime::IpoptOptions o;
-    o.max_cpu_seconds = 1e-9;
+    mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
+    o.ipopt.max_cpu_seconds = 1e-9;
     CHECK(solve(p, o).status == Status::TimeLimit);
   }
   SECTION("wall-clock budget") {
-    mintime::IpoptOptions o;
+    mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
     o.max_wall_seconds = 1e-9;
     const auto sol = solve(p, o);
     CHECK(sol.status == Status::TimeLimit);
@@ -208,8 +208,8 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
     CHECK(sol.status == Status::Infeasible);
   }
   SECTION("a bad Ipopt option is an error, not a crash") {
-    mintime::IpoptOptions o;
-    o.linear_solver = "no-such-solver";
+    mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
+    o.ipopt.linear_solver = "no-such-solver";
     const auto sol = solve(p, o);
     CHECK_FALSE(mintime::is_success(sol.status));
   }

@@ -1,5 +1,6 @@
 // A short, deterministic subset of benchmarks/stress: random problems from a seeded generator,
 // each answer verified or refused with a documented status.
+#include "backends.hpp"
 #include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
@@ -23,28 +24,11 @@ void check_answer(const mintime::Problem<Plant>& p, const mintime::Solution<Plan
   for (const auto& u : s.u) CHECK(u.allFinite());
 }
 
-}  // namespace
-
-TEST_CASE("held-out double integrator: random distances and velocity bounds give the closed-form optimum",
-          "[stress][held-out]") {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> distance(-6.0, 6.0), speed(0.5, 2.0);
-  mintime::IpoptSolver<mintime::plants::DoubleIntegrator> solver;
-  for (int i = 0; i < 12; ++i) {
-    const double d = distance(rng), vmax = speed(rng);
-    const auto p = mintime::plants::double_integrator_problem(d, vmax);
-    const auto s = solver.solve(p);
-    INFO("d = " << d << ", v_max = " << vmax);
-    REQUIRE(mintime::is_success(s.status));
-    CHECK(s.T == Approx(mintime::plants::double_integrator_optimal_time(d, vmax)).margin(1e-5));
-    check_answer(p, s);
-  }
-}
-
-TEST_CASE("rocket: random starts and targets, some unreachable, are verified or refused", "[stress][rocket]") {
+/// 12 random rocket problems, every fourth made unreachable by a short ΔT_max.
+void check_random_rockets(const mintime::SolverOptions& options) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  mintime::IpoptSolver<mintime::plants::Rocket> solver;
+  mintime::Solver<mintime::plants::Rocket> solver(options);
   int successes = 0, refused = 0;
   for (int i = 0; i < 12; ++i) {
     auto p = mintime::plants::rocket_problem(3);
@@ -59,4 +43,32 @@ TEST_CASE("rocket: random starts and targets, some unreachable, are verified or 
   }
   CHECK(successes >= 6);
   CHECK(refused >= 3);
+}
+
+}  // namespace
+
+TEST_CASE("held-out double integrator: random distances and velocity bounds give the closed-form optimum",
+          "[stress][held-out]") {
+  for (mintime::SolverBackend backend : tests::backends()) {
+    INFO("backend " << mintime::to_string(backend));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> distance(-6.0, 6.0), speed(0.5, 2.0);
+    mintime::Solver<mintime::plants::DoubleIntegrator> solver{mintime::SolverOptions(backend)};
+    for (int i = 0; i < 12; ++i) {
+      const double d = distance(rng), vmax = speed(rng);
+      const auto p = mintime::plants::double_integrator_problem(d, vmax);
+      const auto s = solver.solve(p);
+      INFO("d = " << d << ", v_max = " << vmax);
+      REQUIRE(mintime::is_success(s.status));
+      CHECK(s.T == Approx(mintime::plants::double_integrator_optimal_time(d, vmax)).margin(1e-5));
+      check_answer(p, s);
+    }
+  }
+}
+
+TEST_CASE("rocket: random starts and targets, some unreachable, are verified or refused", "[stress][rocket]") {
+  for (mintime::SolverBackend backend : tests::backends()) {
+    INFO("backend " << mintime::to_string(backend));
+    check_random_rockets(mintime::SolverOptions(backend));
+  }
 }

@@ -61,8 +61,8 @@ struct Settings {
   int substeps = 50;
   int checks = 0;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
-  mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
-  int threads = 1;        ///< evaluation threads of the NLP (NativeOptions/IpoptOptions::threads)
+  mintime::SolverBackend solver = mintime::default_backend();
+  int threads = 1;        ///< evaluation threads of the NLP (SolverOptions::threads)
   bool json = false;
   std::string plot_file;  ///< empty: no figure
   Mode mode = Mode::Solve;
@@ -103,7 +103,8 @@ inline std::string usage(const ExampleInfo& info) {
       << "                           C+1 must divide M\n"
       << "  --derivatives exact|finite-difference|lbfgs   (default: exact)\n"
       << "  --solver ipopt|native    NLP solver: Ipopt + MUMPS, or the library's interior\n"
-      << "                           point on SuiteSparse/Eigen KKT factorisations (default: ipopt)\n"
+      << "                           point on SuiteSparse/Eigen KKT factorisations (default: ipopt\n"
+      << "                           where built in, else native)\n"
       << "  --threads T              threads that integrate the intervals, T >= 1 (default: 1;\n"
       << "                           2 shortens native iterations on 2 cores)\n"
       << "  --multi-stage            reduce the grid with the paper's multi-stage procedure\n"
@@ -210,7 +211,7 @@ struct RawArguments {
   std::optional<int> nodes, substeps, checks;
   std::optional<mintime::Integrator> integrator;
   mintime::Derivatives derivatives = mintime::Derivatives::Exact;
-  mintime::SolverBackend solver = mintime::SolverBackend::Ipopt;
+  mintime::SolverBackend solver = mintime::default_backend();
   int threads = 1;
   bool json = false;
   std::string plot_file;

@@ -97,14 +97,13 @@ ClosedLoopSummary summarize(const ExampleInfo& info, const mintime::ClosedLoopLo
   s.sample_time = simulation.sample_time;
   s.duration = simulation.duration;
   s.step_budget_ms = controller.step_budget_seconds * 1e3;
-  s.solver = mintime::to_string(controller.solver);
-  s.threads = mintime::effective_threads(controller.solver == mintime::SolverBackend::Native ? controller.native.threads
-                                                                                          : controller.ipopt.threads);
+  s.solver = mintime::to_string(controller.solver.backend);
+  s.threads = mintime::effective_threads(controller.solver.threads);
   s.measurement_noise = to_vector(simulation.measurement_noise);
   for (const auto& c : info.states) s.state_names.push_back(c.name);
   s.controller = std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes, " +
                  mintime::to_string(problem.integrator) + " x " + std::to_string(problem.substeps) + " substeps, " +
-                 std::to_string(problem.interior_checks) + " interior checks, " + mintime::to_string(controller.solver) +
+                 std::to_string(problem.interior_checks) + " interior checks, " + mintime::to_string(controller.solver.backend) +
                  " solver; step budget " +
                  format("%.4g", s.step_budget_ms) + " ms, cold solve budget " +
                  format("%.4g", controller.cold_budget_seconds * 1e3) + " ms";

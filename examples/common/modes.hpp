@@ -33,10 +33,9 @@ namespace examples {
 template <class Plant>
 int run_open_loop(const ExampleInfo& info, const Settings& settings, const mintime::Problem<Plant>& requested,
                   const mintime::MultiStageOptions& multi_stage = {}) {
-  mintime::SolverOptions options;
-  options.backend = settings.solver;
-  options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
-  options.ipopt.threads = options.native.threads = settings.threads;
+  mintime::SolverOptions options(settings.solver);
+  options.derivatives = settings.derivatives;
+  options.threads = settings.threads;
   mintime::Problem<Plant> problem = requested;
   mintime::Solution<Plant> solution;
   std::optional<mintime::MultiStageResult<Plant>> reduction;
@@ -100,9 +99,9 @@ template <class Plant, class TruePlant>
 int run_closed_loop(const ExampleInfo& info, const Settings& settings, const ClosedLoopSetup<Plant, TruePlant>& setup,
                     const ExtraValues<Plant>& extras = {}) {
   mintime::ControllerOptions<Plant> options = setup.controller;
-  options.solver = settings.solver;
-  options.ipopt.derivatives = options.native.derivatives = settings.derivatives;
-  options.ipopt.threads = options.native.threads = settings.threads;
+  options.solver = mintime::ControllerOptions<Plant>::realtime_solver(settings.solver);
+  options.solver.derivatives = settings.derivatives;
+  options.solver.threads = settings.threads;
   mintime::Controller<Plant> controller(setup.problem, options);
   // The first step is the cold solve (no plan yet, cold_budget_seconds); it is part of the
   // loop and reported separately as first_step_ms.

@@ -3,11 +3,13 @@
 //
 //   #include <mintime/mintime.hpp>
 //   mintime::Problem<MyPlant> problem;   // start, target, bounds, intervals, integrator
-//   auto solution = mintime::IpoptSolver<MyPlant>().solve(problem);
+//   auto solution = mintime::Solver<MyPlant>().solve(problem);   // Ipopt if built in, else native
 //
 // plant concept -> integrators -> hypergraph (vertices, edges, sparsity, derivatives)
-// -> grids (dynamic, uniform) -> solver adapters.
+// -> grids (dynamic, uniform) -> solver backends (native always; Ipopt when the build
+// defines MINTIME_WITH_IPOPT=1, as the CMake target mintime::mintime does when Ipopt is found).
 
+#include "support/allocator_tuning.hpp"
 #include "support/foreign_code.hpp"
 #include "model.hpp"
 #include "status.hpp"
@@ -24,12 +26,11 @@
 #include "grids/shooting_nlp.hpp"
 #include "simulation/resimulate.hpp"
 #include "simulation/verification.hpp"
-#include "solvers/ipopt/allocator_tuning.hpp"
-#include "solvers/ipopt/ipopt_options.hpp"
-#include "solvers/ipopt/ipopt_solver.hpp"
-#include "solvers/ipopt/mumps_serialization.hpp"
-#include "solvers/native/native_options.hpp"
+#include "solvers/solver_options.hpp"
 #include "solvers/native/native_solver.hpp"
+#if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
+#include "solvers/ipopt/ipopt_solver.hpp"
+#endif
 #include "solvers/solver.hpp"
 #include "grids/resize.hpp"
 #include "multistage/multi_stage.hpp"

@@ -39,6 +39,9 @@ enum class Status {
   NumericalFailure,
   /// The problem description was rejected before solving; `Solution::message` says why.
   InvalidProblem,
+  /// The solver options were rejected before solving (validate(SolverOptions)), or name a
+  /// backend this build lacks; `Solution::message` names the field.
+  InvalidOptions,
   /// The solver itself failed (Ipopt: option errors, out of memory, internal errors, exceptions).
   SolverError,
 };
@@ -55,6 +58,7 @@ inline const char* to_string(Status status) {
     case Status::EvaluationError: return "evaluation_error";
     case Status::NumericalFailure: return "numerical_failure";
     case Status::InvalidProblem: return "invalid_problem";
+    case Status::InvalidOptions: return "invalid_options";
     case Status::SolverError: return "solver_error";
   }
   return "unknown";

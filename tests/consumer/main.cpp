@@ -22,7 +22,7 @@ int main() {
   problem.control_upper << 1;
   problem.intervals = 2;
   problem.time_guess = 3;
-  const auto solution = mintime::IpoptSolver<DoubleIntegrator>().solve(problem);
+  const auto solution = mintime::Solver<DoubleIntegrator>().solve(problem);  // Ipopt if built in, else native
   // Bang-bang from rest to rest over distance 1 with |u| <= 1 takes exactly 2 s.
   const bool ok = mintime::is_success(solution.status) && std::abs(solution.T - 2.0) < 1e-5;
   std::printf("consumer: %s T=%.6f (expected 2)\n", mintime::to_string(solution.status), solution.T);

@@ -33,8 +33,7 @@
 // Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
 // library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
 // Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. A
-// multi-stage step changes the grid size and allocates; with Ipopt, a cold retry may too
-// (setting its options copies their strings).
+// multi-stage step changes the grid size and allocates.
 //
 // Common mistake: calling step() with `now` going backwards; the step is then refused
 // (StepStatus::InvalidInput) and the previous control is returned.
@@ -47,127 +46,11 @@
 #include "../grids/resize.hpp"
 #include "../multistage/multi_stage.hpp"
 #include "../solvers/solver.hpp"
+#include "control_step.hpp"
+#include "controller_options.hpp"
 #include "plan_shift.hpp"
 
 namespace mintime {
-
-/// Outcome of one controller step.
-enum class StepStatus {
-  Optimal,          ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the verification); u is the first control of the new plan
-  EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
-  Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
-  NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
-  InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
-};
-
-inline const char* to_string(StepStatus s) {
-  switch (s) {
-    case StepStatus::Optimal: return "optimal";
-    case StepStatus::EarlyTerminated: return "early_terminated";
-    case StepStatus::Fallback: return "fallback";
-    case StepStatus::NoPlan: return "no_plan";
-    case StepStatus::InvalidInput: return "invalid_input";
-  }
-  return "unknown";
-}
-
-template <class Plant>
-struct ControllerOptions {
-  using Control = ControlOf<Plant>;
-  using State = StateOf<Plant>;
-  SolverBackend solver = SolverBackend::Ipopt;  ///< which NLP solver runs the steps
-  IpoptOptions ipopt = realtime_ipopt();       ///< Ipopt settings of every step (see realtime_ipopt)
-  NativeOptions native = realtime_native();    ///< native solver settings of every step
-  /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
-  /// here and a step may overrun by one), so 3 ms keeps the max step under a 5 ms period.
-  double step_budget_seconds = 3.0e-3;
-  /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
-  /// the controller waits for one (call step() once before the loop starts to pay it early).
-  double cold_budget_seconds = 1.0;
-  int cold_max_iterations = 3000;  ///< iteration cap of a cold solve
-  /// Budget of a cold restart inside the loop (after reinit_after_failures failed steps);
-  /// negative: the step budget. A restart that runs out of budget is continued by the next
-  /// steps like any interrupted solve, so no step overruns its period (a 1 kHz servo's cold
-  /// solve takes ~0.8 ms with the native solver, with Ipopt ~20 ms).
-  double restart_budget_seconds = -1.0;
-  int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
-  MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
-  /// Sampling period. u_0 is held for one period whatever the plan says, so the first
-  /// interval is bounded below by it (Problem::first_interval_min): without that, a switch
-  /// inside the period overshoots state bounds (rocket: v = 1.78 instead of 1.7). 0: use the
-  /// time elapsed since the previous step.
-  double sample_time = 0.0;
-  int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
-  /// A warm-started step whose solve fails (infeasible, numerical failure; not a budget
-  /// limit) retries from the paper's guess within the rest of the step's wall time and
-  /// iterations. If that cold solve runs out of budget, the next steps continue it like any
-  /// interrupted solve. Multi-stage steps are not retried.
-  bool cold_retry_on_failure = true;
-  /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
-  /// so they are allowed to run much longer than failures).
-  int reinit_after_early_terminations = 200;
-  /// Largest constraint violation (problem units) of an interrupted iterate whose control is
-  /// still applied; otherwise the previous plan, shifted, supplies the control (Fallback).
-  double early_termination_max_violation = 1e-3;
-  /// Quadratic control cost near the target: weight · β · |u - target_control|², with
-  /// β = smoothstep(1 - d / regulation_radius) and d = max_i |x_i - target_i| / state_scale_i
-  /// over the fixed target components.
-  /// Small on purpose: it only has to pick u among plans of (almost) equal T. A large weight
-  /// makes a slow creep with tiny u cheaper than finishing, and the receding horizon then
-  /// creeps forever (servo: 0.03 rad short with weight 1).
-  Control regulation_weight = Control::Constant(0.01);
-  Control target_control = Control::Zero();
-  State state_scale = State::Constant(1.0);
-  double regulation_radius = 0.05;
-  /// Near the target the interval lengths get a floor of β · regulation_min_interval, so
-  /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
-  /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
-  double regulation_min_interval = 0.02;
-  /// A converged plan that misses the independent verification (Status::SolvedInaccurate)
-  /// is still applied if its re-simulated target error and bound excess stay below this (in
-  /// problem units): the loop corrects errors of this size at the next step, while treating
-  /// the plan as a failure would drop to the fallback and then to cold restarts (the servo's
-  /// RK5 x 10 NLP misses the 1e-4 bound check by ~3e-4 rad/s on long moves).
-  double inaccurate_plan_tolerance = 1e-2;
-  /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
-  std::size_t log_capacity = std::size_t(1) << 15;
-
-  static IpoptOptions realtime_ipopt() {
-    IpoptOptions o;
-    o.max_iterations = 100;
-    o.tolerance = 1e-6;
-    o.constraint_tolerance = 1e-6;
-    return o;
-  }
-  static NativeOptions realtime_native() {
-    NativeOptions o;
-    o.max_iterations = 100;
-    o.tolerance = 1e-6;
-    o.constraint_tolerance = 1e-6;
-    // Below the tolerance: a warm start whose active set did not change converges in its
-    // first iteration (a barrier at the tolerance itself costs a second one every step).
-    o.warm_start_mu_init = 1e-7;
-    return o;
-  }
-};
-
-template <class Plant>
-struct ControlStep {
-  ControlOf<Plant> u = ControlOf<Plant>::Zero();
-  StepStatus status = StepStatus::NoPlan;
-  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve (of the cold retry, if one ran)
-  int iterations = 0;               ///< NLP iterations of the step, the cold retry's included
-  bool cold_retry = false;          ///< the warm solve failed and a cold solve was tried within the step
-  int nodes = 0;                    ///< nodes of the plan after this step
-  double T = 0.0;                   ///< remaining time of the plan after this step
-  double step_ms = 0.0;             ///< wall time of the whole step
-};
-
-/// Step-time statistics over a controller's log (milliseconds).
-struct StepTiming {
-  int steps = 0;
-  double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
-};
 
 template <class Plant>
 class Controller {
@@ -224,30 +107,32 @@ class Controller {
     const auto t0 = std::chrono::steady_clock::now();
     ControlStep<Plant> out;
     out.u = last_u_;
-    auto finish = [&](StepStatus status) {
-      out.status = status;
-      if (!out.u.allFinite()) out.u = safe_target_control();
-      out.u = out.u.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
-      last_u_ = out.u;
-      out.nodes = has_plan_ ? plan_.nodes() : 0;
-      out.T = has_plan_ ? plan_.T : 0.0;
-      out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      record(out);
-      return out;
-    };
-
-    bool target_ok = true;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)] && !std::isfinite(target[i])) target_ok = false;
-    if (!measured.allFinite() || !target_ok || !std::isfinite(now) || (started_ && now < last_time_)) {
+    if (!input_valid(measured, target, now)) {
       if (!started_) out.u = safe_target_control();
-      return finish(StepStatus::InvalidInput);
+      return finish(out, StepStatus::InvalidInput, t0);
     }
     const double elapsed = started_ ? now - last_time_ : 0.0;
     started_ = true;
     last_time_ = now;
+    shift_plans(measured, target, elapsed);
+    pose_problem(measured, target, elapsed);
+    Solution<Plant>& sol = result_;
+    solve_step(t0, out, sol);
+    return finish(out, adopt(sol, out), t0);
+  }
 
-    // (1) shift the previous plan and the warm start, (2) new start and target.
+ private:
+  /// (0) A finite measurement and target, and time that does not go backwards.
+  bool input_valid(const State& measured, const State& target, double now) const {
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)] && !std::isfinite(target[i])) return false;
+    return measured.allFinite() && std::isfinite(now) && !(started_ && now < last_time_);
+  }
+
+  /// (1) The previous plan and the warm start, shifted by the time elapsed and re-anchored
+  /// at the measured state and the current target.
+  void shift_plans(const State& measured, const State& target, double elapsed) {
+    if (!has_plan_) return;
     auto shift = [&](Solution<Plant>& plan) {
       shift_plan(plan, elapsed);
       plan.s.front() = measured;
@@ -256,13 +141,14 @@ class Controller {
       if (options_.multi_stage_every == 0)
         while (plan.intervals() < intervals_) grow_in_place(plan);
     };
-    // Copy-assignment reuses shifted_'s buffers: no allocation once they have held a plan.
-    Solution<Plant>& shifted = shifted_;
-    if (has_plan_) {
-      shifted = plan_;
-      shift(shifted);
-      shift(warm_);
-    }
+    shifted_ = plan_;  // copy-assignment reuses shifted_'s buffers: no allocation once they held a plan
+    shift(shifted_);
+    shift(warm_);
+  }
+
+  /// (2) This step's problem: new start and target, grid size, first-interval floor and
+  /// the regulation cost near the target.
+  void pose_problem(const State& measured, const State& target, double elapsed) {
     problem_.start = measured.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
     problem_.target = target;
     problem_.intervals = has_plan_ ? warm_.intervals() : intervals_;
@@ -270,10 +156,12 @@ class Controller {
     // first interval lands in poor local minima (Van der Pol: T = 6.3 s instead of 1.8 s).
     problem_.first_interval_min = !has_plan_ ? 0.0 : options_.sample_time > 0.0 ? options_.sample_time : elapsed;
     update_regulation(measured, target);
+  }
 
-    // (3) solve.
+  /// (3) The solve: a multi-stage step every k-th sample, a warm solve (retried cold within
+  /// the step if it fails outright), or a cold solve when there is no plan.
+  void solve_step(std::chrono::steady_clock::time_point t0, ControlStep<Plant>& out, Solution<Plant>& sol) {
     ++steps_;
-    Solution<Plant>& sol = result_;
     const bool multi = options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
     if (multi) {
       sol = multi_stage_.step(problem_, warm_);
@@ -296,15 +184,18 @@ class Controller {
       }
     } else {
       const double budget = !restarting_ ? options_.cold_budget_seconds
-                            : options_.restart_budget_seconds < 0.0 ? options_.step_budget_seconds
-                                                                    : options_.restart_budget_seconds;
+                                         : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
       restarting_ = false;
       cold_solve(budget, options_.cold_max_iterations, sol);
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
+  }
 
-    // (4) the control to apply.
+  /// (4) What the solve's result means for the loop: a new plan (Optimal), an interrupted
+  /// iterate that the next step continues (EarlyTerminated), or the previous plan kept
+  /// (Fallback, NoPlan without one). Sets out.u.
+  StepStatus adopt(Solution<Plant>& sol, ControlStep<Plant>& out) {
     const bool close_enough = sol.status == Status::SolvedInaccurate && sol.verification.performed &&
                               sol.verification.target_error <= options_.inaccurate_plan_tolerance &&
                               sol.verification.bound_violation <= options_.inaccurate_plan_tolerance;
@@ -314,7 +205,7 @@ class Controller {
       has_plan_ = true;
       failures_ = early_ = 0;
       out.u = plan_.u.front();
-      return finish(StepStatus::Optimal);
+      return StepStatus::Optimal;
     }
     const bool budget_hit = sol.status == Status::TimeLimit || sol.status == Status::MaxIterations;
     if (budget_hit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
@@ -328,17 +219,17 @@ class Controller {
       if (usable || !has_plan_) {
         plan_ = sol;
       } else {
-        std::swap(plan_, shifted);
+        std::swap(plan_, shifted_);
       }
       std::swap(warm_, sol);
       has_plan_ = true;
       out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
       if (early_ >= options_.reinit_after_early_terminations) restart();
-      return finish(StepStatus::EarlyTerminated);
+      return StepStatus::EarlyTerminated;
     }
     ++failures_;
     if (has_plan_) {
-      std::swap(plan_, shifted);  // keep following the previous plan
+      std::swap(plan_, shifted_);  // keep following the previous plan
       warm_ = plan_;
       // A plan that has run out says nothing about what to do now: hold the target control.
       out.u = plan_.T > 0.0 ? plan_.u.front() : safe_target_control();
@@ -347,10 +238,22 @@ class Controller {
     }
     const StepStatus status = has_plan_ ? StepStatus::Fallback : StepStatus::NoPlan;
     if (failures_ >= options_.reinit_after_failures) restart();
-    return finish(status);
+    return status;
   }
 
- private:
+  /// (5) A finite control within the bounds, the step's record in the log.
+  ControlStep<Plant> finish(ControlStep<Plant>& out, StepStatus status, std::chrono::steady_clock::time_point t0) {
+    out.status = status;
+    if (!out.u.allFinite()) out.u = safe_target_control();
+    out.u = out.u.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+    last_u_ = out.u;
+    out.nodes = has_plan_ ? plan_.nodes() : 0;
+    out.T = has_plan_ ? plan_.T : 0.0;
+    out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    record(out);
+    return out;
+  }
+
   /// A reset inside the loop: the next cold solve gets the restart budget.
   void restart() {
     reset();
@@ -360,7 +263,8 @@ class Controller {
   void cold_solve(double budget_seconds, int max_iterations, Solution<Plant>& sol) {
     solver_.set_budget(budget_seconds, max_iterations);
     solver_.solve_into(problem_, nullptr, sol);
-    solver_.set_options(with_budget(options_));  // the cold path may allocate
+    const SolverOptions& step = options_.solver;
+    solver_.set_budget(std::min(step.max_wall_seconds, options_.step_budget_seconds), step.max_iterations);
   }
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -369,7 +273,7 @@ class Controller {
 
   /// The iteration cap of a warm step's solve.
   int step_iterations() const {
-    return options_.solver == SolverBackend::Native ? options_.native.max_iterations : options_.ipopt.max_iterations;
+    return options_.solver.max_iterations;
   }
 
   /// The solve ended without a usable result for a reason other than its budget.
@@ -378,12 +282,8 @@ class Controller {
   }
 
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
-    SolverOptions s;
-    s.backend = o.solver;
-    s.ipopt = o.ipopt;
-    s.native = o.native;
-    s.ipopt.max_wall_seconds = std::min(s.ipopt.max_wall_seconds, o.step_budget_seconds);
-    s.native.max_wall_seconds = std::min(s.native.max_wall_seconds, o.step_budget_seconds);
+    SolverOptions s = o.solver;
+    s.max_wall_seconds = std::min(s.max_wall_seconds, o.step_budget_seconds);
     return s;
   }
 

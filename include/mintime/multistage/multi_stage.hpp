@@ -1,8 +1,8 @@
 #pragma once
 // mintime/multistage/multi_stage.hpp — the minimal number of control interventions.
 //
-//   mintime::MultiStageSolver<Rocket> solver;                  // Ipopt + MultiStageOptions{}
-//   // or MultiStageSolver<Rocket>(mintime::NativeOptions{}) for the native solver
+//   mintime::MultiStageSolver<Rocket> solver;                  // default SolverOptions, MultiStageOptions
+//   // or MultiStageSolver<Rocket>(mintime::SolverOptions(mintime::SolverBackend::Native))
 //   auto problem = mintime::plants::rocket_problem(19);        // start with 20 nodes
 //   mintime::MultiStageResult<Rocket> r = solver.solve(problem);
 //   // r.solution: the plan on the final grid (4 nodes for the rocket), r.stages: n per stage
@@ -36,7 +36,6 @@
 
 #include "../grids/resize.hpp"
 #include "../solvers/solver.hpp"
-#include "../solvers/ipopt/mumps_serialization.hpp"
 
 namespace mintime {
 
@@ -85,7 +84,7 @@ struct MultiStageResult {
 template <class Plant>
 class MultiStageSolver {
  public:
-  /// `solver` picks the NLP solver (an IpoptOptions or NativeOptions converts implicitly).
+  /// `solver` picks the NLP solver and its settings, used for every solve of the search.
   explicit MultiStageSolver(SolverOptions solver = {}, MultiStageOptions options = {})
       : options_(options), center_(solver), fewer_(side_by_side(solver, options)), more_(side_by_side(solver, options)),
         uniform_(solver) {}
@@ -118,9 +117,7 @@ class MultiStageSolver {
     const bool try_more = p.intervals < options_.max_intervals;
     Solution<Plant> fewer, more;
     bool more_done = false;
-    // Ipopt's MUMPS is not thread-safe: two Ipopt solves may overlap only while its calls are
-    // serialised (mumps_serialization.hpp). The native solver shares nothing between solvers.
-    const bool thread_safe = center_.backend() == SolverBackend::Native || mumps_calls_serialized();
+    const bool thread_safe = center_.concurrent_solves_safe();
     if (options_.parallel && try_fewer && try_more && thread_safe) {
       std::thread worker([&] { more = more_.solve(p_more, grow(current)); });
       fewer = fewer_.solve(p_fewer, shrink(current, range));
@@ -186,7 +183,7 @@ class MultiStageSolver {
   /// The n-1 and n+1 solves run side by side with `parallel`: one evaluation thread each,
   /// whatever `threads` asks (two pools would compete for the same cores).
   static SolverOptions side_by_side(SolverOptions solver, const MultiStageOptions& options) {
-    if (options.parallel) solver.ipopt.threads = solver.native.threads = 1;
+    if (options.parallel) solver.threads = 1;
     return solver;
   }
 

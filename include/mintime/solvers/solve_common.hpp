@@ -3,7 +3,7 @@
 //
 //   class MySolver : public mintime::SolveByValue<MySolver, Plant> {   // solve() by value
 //     void solve_into(const Problem<Plant>& p, const Solution<Plant>* warm, Solution<Plant>& sol) {
-//       if (!mintime::begin_solve(p, sol)) return;                     // InvalidProblem
+//       if (!mintime::begin_solve(p, options, sol)) return;            // Invalid{Options,Problem}
 //       switch (mintime::warm_start_kind(warm, p, nlp, use_multipliers)) { ... }
 //       ...run the algorithm until mintime::deadline_after(t0, max_wall_seconds)...
 //       mintime::finish_solution(nlp, x_final, p, verification, sol);
@@ -25,6 +25,7 @@
 #include "../grids/shooting_nlp.hpp"
 #include "../simulation/verification.hpp"
 #include "../solution.hpp"
+#include "solver_options.hpp"
 
 namespace mintime {
 
@@ -44,11 +45,17 @@ struct SolveByValue {
 };
 
 /// The start of every solve_into(): empties `sol` (keeping its buffers), sets its grid and
-/// validates the problem. False, with `sol` reporting Status::InvalidProblem, if invalid.
+/// validates the options and the problem. False, with `sol` reporting Status::InvalidOptions
+/// or Status::InvalidProblem, if either is invalid.
 template <class Plant>
-bool begin_solve(const Problem<Plant>& problem, Solution<Plant>& sol) {
+bool begin_solve(const Problem<Plant>& problem, const SolverOptions& options, Solution<Plant>& sol) {
   clear_keeping_capacity(sol);
   sol.grid = problem.grid;
+  if (std::string error = validate(options); !error.empty()) {
+    sol.status = Status::InvalidOptions;
+    sol.message = "invalid options: " + error;
+    return false;
+  }
   if (std::string error = validate(problem); !error.empty()) {
     sol.status = Status::InvalidProblem;
     sol.message = "invalid problem: " + error;

@@ -1,90 +1,80 @@
 #pragma once
 // mintime/solvers/solver.hpp — one solver type, the algorithm chosen by one option.
 //
-//   mintime::SolverOptions options;                          // Ipopt by default
-//   options.backend = mintime::SolverBackend::Native;        // the library's interior point
+//   mintime::SolverOptions options(mintime::SolverBackend::Native);  // the library's interior point
 //   mintime::Solver<Rocket> solver(options);
-//   mintime::Solution<Rocket> plan = solver.solve(problem);  // same Problem, Solution, Status
+//   mintime::Solution<Rocket> plan = solver.solve(problem);         // same Problem, Solution, Status
 //
 // The multi-stage solver and the controller hold a Solver, so they run unchanged on either
-// backend. Dispatch is a branch on the backend per solve, not a virtual call. Each backend
-// keeps its own options (IpoptOptions, NativeOptions); set_budget() sets the per-solve wall
-// time and iteration caps of both, which is what the controller changes between steps.
+// backend. A Solver holds only the backend it runs (a std::variant: dispatch is a branch per
+// solve, not a virtual call), and builds without Ipopt (MINTIME_WITH_IPOPT off), where
+// asking for SolverBackend::Ipopt makes every solve return Status::InvalidOptions.
 
-#include <limits>
 #include <utility>
+#include <variant>
 
-#include "ipopt/ipopt_solver.hpp"
 #include "native/native_solver.hpp"
+#include "solver_options.hpp"
+#if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
+#include "ipopt/ipopt_solver.hpp"
+#endif
 
 namespace mintime {
-
-enum class SolverBackend {
-  Ipopt,   ///< Ipopt 3.x with MUMPS (solvers/ipopt)
-  Native,  ///< the library's interior-point method on SuiteSparse/Eigen KKT backends (solvers/native)
-};
-
-inline const char* to_string(SolverBackend b) { return b == SolverBackend::Native ? "native" : "ipopt"; }
-
-struct SolverOptions {
-  SolverBackend backend = SolverBackend::Ipopt;
-  IpoptOptions ipopt{};
-  NativeOptions native{};
-
-  SolverOptions() = default;
-  SolverOptions(IpoptOptions o) : ipopt(std::move(o)) {}                          // NOLINT: implicit on purpose
-  SolverOptions(NativeOptions o) : backend(SolverBackend::Native), native(o) {}   // NOLINT: implicit on purpose
-};
 
 template <class Plant>
 class Solver : public SolveByValue<Solver<Plant>, Plant> {
  public:
-  explicit Solver(SolverOptions options = {})
-      : backend_(options.backend), ipopt_(options.ipopt), native_(options.native) {}
+  explicit Solver(SolverOptions options = {}) { set_options(std::move(options)); }
 
-  SolverBackend backend() const { return backend_; }
-  SolverOptions options() const {
-    SolverOptions o;
-    o.backend = backend_;
-    o.ipopt = ipopt_.options();
-    o.native = native_.options();
-    return o;
+  SolverBackend backend() const { return requested_; }
+  const SolverOptions& options() const {
+    return std::visit([](const auto& s) -> const SolverOptions& { return s.options(); }, backend_);
   }
-  void set_options(const SolverOptions& o) {
-    backend_ = o.backend;
-    ipopt_.set_options(o.ipopt);
-    native_.set_options(o.native);
+  /// Takes effect at the next solve. Switching the backend drops the other one's cached NLP.
+  void set_options(SolverOptions options) {
+    requested_ = options.backend;
+#if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
+    if (requested_ == SolverBackend::Ipopt) return hold<IpoptSolver<Plant>>(std::move(options));
+#endif
+    hold<NativeSolver<Plant>>(std::move(options));
   }
 
-  /// Per-solve wall-clock budget and iteration cap of both backends.
+  /// Per-solve wall-clock budget and iteration cap, the two settings the controller changes
+  /// between steps (no copy of the other options).
   void set_budget(double max_wall_seconds, int max_iterations) {
-    IpoptOptions i = ipopt_.options();
-    i.max_wall_seconds = max_wall_seconds;
-    i.max_iterations = max_iterations;
-    ipopt_.set_options(i);
-    NativeOptions n = native_.options();
-    n.max_wall_seconds = max_wall_seconds;
-    n.max_iterations = max_iterations;
-    native_.set_options(n);
+    std::visit([&](auto& s) { s.set_budget(max_wall_seconds, max_iterations); }, backend_);
   }
-  double max_wall_seconds() const {
-    return backend_ == SolverBackend::Native ? native_.options().max_wall_seconds : ipopt_.options().max_wall_seconds;
+  /// Whether two solvers of this backend may solve at the same time on two threads (the
+  /// multi-stage step's side-by-side solves ask).
+  bool concurrent_solves_safe() const {
+    return std::visit([](const auto& s) { return s.concurrent_solves_safe(); }, backend_);
   }
-  int max_iterations() const {
-    return backend_ == SolverBackend::Native ? native_.options().max_iterations : ipopt_.options().max_iterations;
-  }
+  double max_wall_seconds() const { return options().max_wall_seconds; }
+  int max_iterations() const { return options().max_iterations; }
 
   // solve(problem) and solve(problem, warm_start): see SolveByValue.
   /// See IpoptSolver::solve_into: reuses `sol`'s buffers; `warm` may be null, not `&sol`.
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
-    if (backend_ == SolverBackend::Native) native_.solve_into(problem, warm, sol);
-    else ipopt_.solve_into(problem, warm, sol);
+    if (requested_ == SolverBackend::Ipopt && !ipopt_available()) {
+      begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);  // reports InvalidOptions
+      return;
+    }
+    std::visit([&](auto& s) { s.solve_into(problem, warm, sol); }, backend_);
   }
 
  private:
-  SolverBackend backend_;
-  IpoptSolver<Plant> ipopt_;
-  NativeSolver<Plant> native_;
+  template <class Backend>
+  void hold(SolverOptions&& options) {
+    if (auto* held = std::get_if<Backend>(&backend_)) held->set_options(std::move(options));
+    else backend_.template emplace<Backend>(std::move(options));
+  }
+
+  SolverBackend requested_ = default_backend();
+#if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
+  std::variant<NativeSolver<Plant>, IpoptSolver<Plant>> backend_;
+#else
+  std::variant<NativeSolver<Plant>> backend_;
+#endif
 };
 
 }  // namespace mintime

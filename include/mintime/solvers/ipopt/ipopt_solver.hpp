@@ -1,7 +1,7 @@
 #pragma once
 // mintime/solvers/ipopt/ipopt_solver.hpp — solves a Problem with Ipopt.
 //
-//   mintime::IpoptSolver<Rocket> solver;                 // default IpoptOptions
+//   mintime::IpoptSolver<Rocket> solver;                 // default SolverOptions
 //   mintime::Solution<Rocket> cold = solver.solve(problem);
 //   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
 //   std::cout << mintime::to_string(warm.status) << " T=" << warm.T << "\n";
@@ -28,10 +28,11 @@
 
 #include "../../solution.hpp"
 #include "../../status.hpp"
-#include "ipopt_options.hpp"
 #include "../../support/foreign_code.hpp"
 #include "../solve_common.hpp"
+#include "../solver_options.hpp"
 #include "ipopt_tnlp.hpp"
+#include "mumps_serialization.hpp"
 
 namespace mintime {
 
@@ -80,11 +81,23 @@ inline const char* describe_ipopt(Ipopt::ApplicationReturnStatus code) {
 template <class Plant>
 class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
  public:
-  explicit IpoptSolver(IpoptOptions options = {}) : options_(std::move(options)) {}
+  /// `options.backend` is ignored: this is the Ipopt backend.
+  explicit IpoptSolver(SolverOptions options = {}) { set_options(std::move(options)); }
 
-  const IpoptOptions& options() const { return options_; }
+  const SolverOptions& options() const { return options_; }
   /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode changes.
-  void set_options(const IpoptOptions& options) { options_ = options; }
+  void set_options(SolverOptions options) {
+    options_ = std::move(options);
+    options_.backend = SolverBackend::Ipopt;
+  }
+  /// Two Ipopt solves may overlap only while MUMPS's calls are serialised (MUMPS keeps
+  /// process-wide state; see mumps_serialization.hpp).
+  static bool concurrent_solves_safe() { return mumps_calls_serialized(); }
+  /// The per-solve wall-clock budget and iteration cap (the controller's steps change them).
+  void set_budget(double max_wall_seconds, int max_iterations) {
+    options_.max_wall_seconds = max_wall_seconds;
+    options_.max_iterations = max_iterations;
+  }
 
   // solve(problem) and solve(problem, warm_start): see SolveByValue.
 
@@ -97,7 +110,7 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     auto finish = [&]() {
       sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
-    if (!begin_solve(problem, sol)) return finish();
+    if (!begin_solve(problem, options_, sol)) return finish();
     try {
       // Reuse the NLP, its patterns and Ipopt's algorithm objects while the structure stays
       // the same (the closed-loop case): only values change, and Ipopt re-optimises.
@@ -192,7 +205,7 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     app_->RethrowNonIpoptException(false);
     auto& o = *app_->Options();
     o.SetStringValue("sb", "yes");  // no banner
-    o.SetIntegerValue("print_level", options_.print_level);
+    o.SetIntegerValue("print_level", options_.ipopt.print_level);
     // Initialize(std::string) with an empty name reads no ipopt.opt from the working directory.
     initialized_ = app_->Initialize(std::string()) == Ipopt::Solve_Succeeded;
   }
@@ -210,43 +223,44 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     ok &= o.SetNumericValue("tol", options_.tolerance);
     ok &= o.SetNumericValue("constr_viol_tol", options_.constraint_tolerance);
     ok &= o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
+    ok &= o.SetIntegerValue("acceptable_iter", options_.acceptable_iterations);
     ok &= o.SetIntegerValue("max_iter", options_.max_iterations);
-    ok &= o.SetNumericValue("max_cpu_time", options_.max_cpu_seconds);
-    ok &= o.SetIntegerValue("print_level", options_.print_level);
-    ok &= o.SetStringValue("linear_solver", options_.linear_solver);
-    ok &= o.SetStringValue("mu_strategy", options_.mu_strategy);
+    ok &= o.SetNumericValue("max_cpu_time", options_.ipopt.max_cpu_seconds);
+    ok &= o.SetIntegerValue("print_level", options_.ipopt.print_level);
+    ok &= o.SetStringValue("linear_solver", options_.ipopt.linear_solver);
+    ok &= o.SetStringValue("mu_strategy", options_.ipopt.mu_strategy);
     ok &= o.SetStringValue("hessian_approximation",
                            options_.derivatives == Derivatives::LimitedMemory ? "limited-memory" : "exact");
     ok &= o.SetNumericValue("obj_scaling_factor", objective_scale);
     ok &= o.SetStringValue("warm_start_init_point", primal_dual ? "yes" : "no");
     if (primal_dual) {
       ok &= o.SetNumericValue("warm_start_bound_push", options_.warm_start_bound_push);
-      ok &= o.SetNumericValue("warm_start_bound_frac", options_.warm_start_bound_frac);
-      ok &= o.SetNumericValue("warm_start_mult_bound_push", options_.warm_start_mult_bound_push);
-      ok &= o.SetNumericValue("warm_start_slack_bound_push", options_.warm_start_slack_bound_push);
-      ok &= o.SetNumericValue("warm_start_slack_bound_frac", options_.warm_start_slack_bound_frac);
+      ok &= o.SetNumericValue("warm_start_bound_frac", options_.ipopt.warm_start_bound_frac);
+      ok &= o.SetNumericValue("warm_start_mult_bound_push", options_.ipopt.warm_start_mult_bound_push);
+      ok &= o.SetNumericValue("warm_start_slack_bound_push", options_.ipopt.warm_start_slack_bound_push);
+      ok &= o.SetNumericValue("warm_start_slack_bound_frac", options_.ipopt.warm_start_slack_bound_frac);
       ok &= o.SetNumericValue("mu_init", options_.warm_start_mu_init);
     } else {
-      // Ipopt's default 0.1 for the paper's guess; a trajectory guess is near a solution,
-      // and a large barrier would first push it away from its active bounds.
-      ok &= o.SetNumericValue("mu_init", primal_only ? options_.trajectory_mu_init : 0.1);
+      // A trajectory guess is near a solution, and a large barrier would first push it away
+      // from its active bounds.
+      ok &= o.SetNumericValue("mu_init", primal_only ? options_.trajectory_mu_init : options_.mu_init);
     }
     // A trajectory guess (a resized or shifted plan) is kept close: Ipopt's default push of
     // 1e-2 off the bounds would move zero-length intervals and saturated controls far enough
     // to land in another local minimum.
-    ok &= o.SetNumericValue("bound_push", primal_only ? options_.trajectory_bound_push : 1e-2);
-    ok &= o.SetNumericValue("bound_frac", primal_only ? options_.trajectory_bound_push : 1e-2);
-    for (const auto& [k, v] : options_.extra_string) ok &= o.SetStringValue(k, v);
-    for (const auto& [k, v] : options_.extra_integer) ok &= o.SetIntegerValue(k, v);
-    for (const auto& [k, v] : options_.extra_numeric) ok &= o.SetNumericValue(k, v);
+    ok &= o.SetNumericValue("bound_push", primal_only ? options_.trajectory_bound_push : options_.bound_push);
+    ok &= o.SetNumericValue("bound_frac", primal_only ? options_.trajectory_bound_push : options_.bound_push);
+    for (const auto& [k, v] : options_.ipopt.extra_string) ok &= o.SetStringValue(k, v);
+    for (const auto& [k, v] : options_.ipopt.extra_integer) ok &= o.SetIntegerValue(k, v);
+    for (const auto& [k, v] : options_.ipopt.extra_numeric) ok &= o.SetNumericValue(k, v);
     if (!ok) {
       sol.status = Status::SolverError;
-      sol.message = "Ipopt: an option was rejected (see IpoptOptions)";
+      sol.message = "Ipopt: an option was rejected (see SolverOptions::ipopt)";
     }
     return ok;
   }
 
-  IpoptOptions options_;
+  SolverOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
   std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only

@@ -66,7 +66,7 @@
 #include <vector>
 
 #include "linear/kkt_solver.hpp"
-#include "native_options.hpp"
+#include "../solver_options.hpp"
 #include "restoration_nlp.hpp"
 
 namespace mintime {
@@ -131,7 +131,7 @@ class InteriorPoint {
     return true;
   }
 
-  IpmOutcome solve(Nlp& nlp, const IpmStart& start, const NativeOptions& o, double objective_scale,
+  IpmOutcome solve(Nlp& nlp, const IpmStart& start, const SolverOptions& o, double objective_scale,
                    std::chrono::steady_clock::time_point deadline) {
     options_ = &o;
     elastic_allowed_ = start.lambda == nullptr;
@@ -233,7 +233,7 @@ class InteriorPoint {
       // The Hessian only now: the convergence test above needed first derivatives only.
       if (!nlp.hessian(scale_, lambda_.data(), hess_.data())) return IpmOutcome::EvaluationError;
       if (!newton_step(hess_.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
-      if (o.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
+      if (o.native.print_level > 1) std::fprintf(stderr, "native step: dx %.2e dlambda %.2e alpha_max %.2e\n", norm_inf(dx_), norm_inf(dlambda_), fraction_to_boundary_primal(std::max(0.99, 1.0 - mu_)));
       if (line_search(nlp)) {
         // Newton's quadratic convergence: from an error e with the barrier at or below the
         // tolerance the next error is about max(e², mu), so below sqrt(tol) the next point
@@ -255,7 +255,7 @@ class InteriorPoint {
           // restoration do. If restoration fails from here, the crawl resumes where it was
           // (it still may get through), and this shortcut is not tried again in this solve.
           tiny_steps = 0;
-          if (o.print_level > 0) std::fprintf(stderr, "native it %3d  tiny steps: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
+          if (o.native.print_level > 0) std::fprintf(stderr, "native it %3d  tiny steps: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
           save_iterate();
           const IpmOutcome restoration = restore_or_fail(nlp);
           if (restoration == IpmOutcome::TimeLimit || restoration == IpmOutcome::MaxIterations) return restoration;
@@ -273,20 +273,20 @@ class InteriorPoint {
           // huge multipliers, fraction-to-boundary steps of 1e-2): raise the barrier and
           // re-centre the multipliers instead of taking the slow restoration path.
           ++recenterings;
-          if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: re-centring\n", iterations_);
+          if (o.native.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: re-centring\n", iterations_);
           recenter(std::max(10.0 * mu_, std::min(0.1, max_violation())));
           // The NLP still holds the last rejected trial point: back to x_, so that the next
           // Hessian is taken where the step starts.
           if (!evaluate(nlp, x_.data(), true)) return IpmOutcome::EvaluationError;
           continue;
         }
-        if (o.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
+        if (o.native.print_level > 0) std::fprintf(stderr, "native it %3d  line search failed: restoration (theta %.3e)\n", iterations_, theta(g_.data(), s_.data()));
         const IpmOutcome restoration = restore_or_fail(nlp);  // leaves the point evaluated
         if (restoration != IpmOutcome::Converged) return restoration;
       }
       for (int i = 0; i < n_; ++i)
         if (!(std::abs(x_[idx(i)]) < 1e20)) return IpmOutcome::NumericalFailure;  // diverging
-      if (o.print_level > 0)
+      if (o.native.print_level > 0)
         std::fprintf(stderr, "native it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", iterations_, mu_,
                      theta(g_.data(), s_.data()), f_ / scale_, optimality_error(0.0), delta_w_last_, alpha_last_);
     }
@@ -444,7 +444,7 @@ class InteriorPoint {
     constexpr double s_max = 100.0;
     const double s_d = std::max(s_max, (multiplier_sum + bound_sum) / std::max(1, m_ + bounds)) / s_max;
     const double s_c = std::max(s_max, bound_sum / std::max(1, bounds)) / s_max;
-    if (options_ && options_->print_level > 2)
+    if (options_ && options_->native.print_level > 2)
       std::fprintf(stderr, "  error parts: dual %.2e (s_d %.2e) primal %.2e compl %.2e (s_c %.2e)\n", dual, s_d, max_violation(), compl_, s_c);
     return std::max({dual / s_d, max_violation(), compl_ / s_c});
   }
@@ -758,7 +758,7 @@ class InteriorPoint {
       double f_soc = 0.0;
       if (!evaluate_trial(nlp, f_soc)) break;
       const double th_soc = theta(g_trial_.data(), s_trial_.data());
-      if (options_->print_level > 1) std::fprintf(stderr, "native soc %d: theta %.3e -> %.3e, alpha %.2e, |dx| %.2e\n", p, th, th_soc, alpha_soc, norm_inf(dx_));
+      if (options_->native.print_level > 1) std::fprintf(stderr, "native soc %d: theta %.3e -> %.3e, alpha %.2e, |dx| %.2e\n", p, th, th_soc, alpha_soc, norm_inf(dx_));
       bool f_type = false;
       if (accepts(alpha0, th_soc, barrier(f_soc, x_trial_.data(), s_trial_.data()), f_type)) {
         accept(alpha_soc, fraction_to_boundary_dual(tau), f_type);
@@ -874,7 +874,7 @@ class InteriorPoint {
     start.mu = mu_r;
     start.bound_push = 1e-8;
     start.centred_bound_multipliers = true;
-    if (options_->print_level > 0) std::fprintf(stderr, "native it %3d  elastic restoration (theta %.3e, mu %.1e)\n", iterations_, theta_entry, mu_r);
+    if (options_->native.print_level > 0) std::fprintf(stderr, "native it %3d  elastic restoration (theta %.3e, mu %.1e)\n", iterations_, theta_entry, mu_r);
     const IpmOutcome inner = elastic_.ipm.solve(elastic_.nlp, start, elastic_.options, 1.0, deadline_);
     iterations_ += elastic_.ipm.iterations();
     const bool interrupted = inner == IpmOutcome::TimeLimit || inner == IpmOutcome::MaxIterations;
@@ -955,7 +955,7 @@ class InteriorPoint {
 
   int n_ = 0, m_ = 0;
   KktSolver kkt_;
-  const NativeOptions* options_ = nullptr;
+  const SolverOptions* options_ = nullptr;
   double alpha_last_ = 0.0;  ///< primal step of the last accepted line-search point (for the log)
   double scale_ = 1.0, mu_ = 0.1, f_ = 0.0, delta_w_last_ = 0.0, theta_max_ = 0.0, theta_min_ = 0.0;
   double primal_shift_ = 0.0;          ///< δ_w + ζ of the last factorisation (for the corrected solve)
@@ -986,7 +986,7 @@ class InteriorPoint {
     RestorationNlp<Nlp> nlp;
     InteriorPoint<RestorationNlp<Nlp>, true> ipm;
     std::vector<double> start;
-    NativeOptions options;
+    SolverOptions options;
     double theta_target = 0.0;
     KktBackend backend = KktBackend::EigenLdlt;
     bool built = false, ready = false, accepted = false;

@@ -1,7 +1,7 @@
 #pragma once
 // mintime/solvers/native/native_solver.hpp — solves a Problem with the library's own interior-point method.
 //
-//   mintime::NativeSolver<Rocket> solver;                  // NativeOptions{}: Eigen LDLᵀ backend
+//   mintime::NativeSolver<Rocket> solver;                  // SolverOptions{}: Eigen LDLᵀ backend
 //   mintime::Solution<Rocket> cold = solver.solve(problem);
 //   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
 //
@@ -16,12 +16,13 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "../../solution.hpp"
 #include "../../status.hpp"
 #include "../solve_common.hpp"
+#include "../solver_options.hpp"
 #include "interior_point.hpp"
-#include "native_options.hpp"
 
 namespace mintime {
 
@@ -54,12 +55,23 @@ inline const char* describe_native(IpmOutcome outcome) {
 template <class Plant>
 class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
  public:
-  explicit NativeSolver(NativeOptions options = {}) : options_(options) {}
+  /// `options.backend` is ignored: this is the native backend.
+  explicit NativeSolver(SolverOptions options = {}) { set_options(std::move(options)); }
 
-  const NativeOptions& options() const { return options_; }
+  const SolverOptions& options() const { return options_; }
   /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode or
   /// the KKT backend changes.
-  void set_options(const NativeOptions& options) { options_ = options; }
+  void set_options(SolverOptions options) {
+    options_ = std::move(options);
+    options_.backend = SolverBackend::Native;
+  }
+  /// Native solvers share no state: any number may solve at once on separate threads.
+  static bool concurrent_solves_safe() { return true; }
+  /// The per-solve wall-clock budget and iteration cap (the controller's steps change them).
+  void set_budget(double max_wall_seconds, int max_iterations) {
+    options_.max_wall_seconds = max_wall_seconds;
+    options_.max_iterations = max_iterations;
+  }
 
   // solve(problem) and solve(problem, warm_start): see SolveByValue.
 
@@ -70,20 +82,15 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     auto finish = [&]() {
       sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     };
-    if (!begin_solve(problem, sol)) return finish();
-    if (options_.derivatives == Derivatives::LimitedMemory) {
-      sol.status = Status::InvalidProblem;
-      sol.message = "the native solver needs second derivatives: use Derivatives::Exact or FiniteDifference";
-      return finish();
-    }
+    if (!begin_solve(problem, options_, sol)) return finish();
     try {
-      const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && backend_ == options_.linear_solver &&
+      const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && backend_ == options_.native.linear_solver &&
                          nlp_->same_structure(problem);
       if (reuse) {
         nlp_->update(problem);
       } else {
         nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
-        backend_ = options_.linear_solver;
+        backend_ = options_.native.linear_solver;
         if (!ipm_.setup(*nlp_, backend_)) {
           nlp_.reset();
           sol.status = Status::SolverError;
@@ -144,7 +151,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   }
 
  private:
-  NativeOptions options_;
+  SolverOptions options_;
   std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
   std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only
   InteriorPoint<ShootingNlp<Plant>> ipm_;

@@ -6,16 +6,9 @@
 //   kkt.matrix().assemble(hessian, jacobian, primal_diagonal, dual_diagonal);
 //   int negative;  if (kkt.factorize(negative)) kkt.solve(rhs, step);  // rhs, step unpermuted
 //
-// Backends (see benchmarks/kkt_backends for the measured choice):
-//   EigenLdlt  Eigen SimplicialLDLT, no pivoting, inertia from D          (default)
-//   Cholmod    CHOLMOD simplicial LDLᵀ, no pivoting, inertia from D
-//   Klu        KLU LU with partial pivoting, no inertia (curvature test)   (robust fallback)
-//   Umfpack    UMFPACK LU, no inertia, allocates per factorisation         (comparison)
-// The dispatch is a switch on the backend, not a virtual call.
-//
-// Defining MINTIME_WITHOUT_GPL_SUITESPARSE (CMake: -DMINTIME_GPL_SUITESPARSE=OFF) leaves out
-// the backends whose libraries carry GPL code in SuiteSparse 5.x (CHOLMOD as Debian builds
-// it, UMFPACK); build() then returns false for them.
+// The backends and what each offers: kkt_backend.hpp (their factorisation times are in the
+// native_solver benchmark). The dispatch is a switch on the backend, not a virtual call; a
+// backend left out of the build (kkt_backend_available) makes build() return false.
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -23,6 +16,7 @@
 #include <memory>
 
 #include "eigen_ldlt.hpp"
+#include "kkt_backend.hpp"
 #include "kkt_matrix.hpp"
 #include "klu_lu.hpp"
 #ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
@@ -31,18 +25,6 @@
 #endif
 
 namespace mintime {
-
-enum class KktBackend { EigenLdlt, Cholmod, Klu, Umfpack };
-
-inline const char* to_string(KktBackend b) {
-  switch (b) {
-    case KktBackend::EigenLdlt: return "eigen_ldlt";
-    case KktBackend::Cholmod: return "cholmod";
-    case KktBackend::Klu: return "klu";
-    case KktBackend::Umfpack: return "umfpack";
-  }
-  return "unknown";
-}
 
 class KktSolver {
  public:

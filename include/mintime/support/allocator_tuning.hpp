@@ -1,5 +1,5 @@
 #pragma once
-// mintime/solvers/ipopt/allocator_tuning.hpp — opt-in glibc malloc settings for solver loops.
+// mintime/support/allocator_tuning.hpp — opt-in glibc malloc settings for solver loops.
 //
 //   int main() {
 //     mintime::tune_allocator_for_solver();   // once, before the first solve

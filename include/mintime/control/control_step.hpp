@@ -1,0 +1,51 @@
+#pragma once
+// mintime/control/control_step.hpp — what one controller step reports.
+//
+//   mintime::ControlStep<Servo> step = controller.step(measured, target, now);
+//   if (step.status == mintime::StepStatus::NoPlan) warn("holding the target control");
+//   apply(step.u);  // always finite and within the control bounds
+
+#include "../model.hpp"
+#include "../status.hpp"
+
+namespace mintime {
+
+/// Outcome of one controller step.
+enum class StepStatus {
+  Optimal,          ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the verification); u is the first control of the new plan
+  EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
+  Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
+  NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
+  InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
+};
+
+inline const char* to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::Optimal: return "optimal";
+    case StepStatus::EarlyTerminated: return "early_terminated";
+    case StepStatus::Fallback: return "fallback";
+    case StepStatus::NoPlan: return "no_plan";
+    case StepStatus::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+template <class Plant>
+struct ControlStep {
+  ControlOf<Plant> u = ControlOf<Plant>::Zero();
+  StepStatus status = StepStatus::NoPlan;
+  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve (of the cold retry, if one ran)
+  int iterations = 0;               ///< NLP iterations of the step, the cold retry's included
+  bool cold_retry = false;          ///< the warm solve failed and a cold solve was tried within the step
+  int nodes = 0;                    ///< nodes of the plan after this step
+  double T = 0.0;                   ///< remaining time of the plan after this step
+  double step_ms = 0.0;             ///< wall time of the whole step
+};
+
+/// Step-time statistics over a controller's log (milliseconds).
+struct StepTiming {
+  int steps = 0;
+  double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+};
+
+}  // namespace mintime

@@ -1,0 +1,95 @@
+#pragma once
+// mintime/control/controller_options.hpp — how the closed-loop controller spends its steps.
+//
+//   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);  // real-time settings
+//   options.step_budget_seconds = 0.8e-3;      // a 1 kHz loop
+//   options.solver.max_iterations = 8;         // or an iteration budget: deterministic steps
+//   mintime::Controller<Servo> controller(problem, options);
+
+#include <cstddef>
+#include <optional>
+
+#include "../model.hpp"
+#include "../multistage/multi_stage.hpp"
+#include "../solvers/solver_options.hpp"
+
+namespace mintime {
+
+template <class Plant>
+struct ControllerOptions {
+  using Control = ControlOf<Plant>;
+  using State = StateOf<Plant>;
+  /// The real-time settings (realtime_solver) of `backend`, or of default_backend().
+  ControllerOptions() : ControllerOptions(default_backend()) {}
+  explicit ControllerOptions(SolverBackend backend) : solver(realtime_solver(backend)) {}
+
+  /// The NLP solver of every step; its wall-clock budget is capped by step_budget_seconds.
+  SolverOptions solver;
+  /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
+  /// here and a step may overrun by one), so 3 ms keeps the max step under a 5 ms period.
+  double step_budget_seconds = 3.0e-3;
+  /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
+  /// the controller waits for one (call step() once before the loop starts to pay it early).
+  double cold_budget_seconds = 1.0;
+  int cold_max_iterations = 3000;  ///< iteration cap of a cold solve
+  /// Budget of a cold restart inside the loop (after reinit_after_failures failed steps);
+  /// unset: the step budget. A restart that runs out of budget is continued by the next
+  /// steps like any interrupted solve, so no step overruns its period (a 1 kHz servo's cold
+  /// solve takes ~0.8 ms with the native solver, with Ipopt ~20 ms).
+  std::optional<double> restart_budget_seconds;
+  int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
+  MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
+  /// Sampling period. u_0 is held for one period whatever the plan says, so the first
+  /// interval is bounded below by it (Problem::first_interval_min): without that, a switch
+  /// inside the period overshoots state bounds (rocket: v = 1.78 instead of 1.7). 0: use the
+  /// time elapsed since the previous step.
+  double sample_time = 0.0;
+  int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
+  /// A warm-started step whose solve fails (infeasible, numerical failure; not a budget
+  /// limit) retries from the paper's guess within the rest of the step's wall time and
+  /// iterations. If that cold solve runs out of budget, the next steps continue it like any
+  /// interrupted solve. Multi-stage steps are not retried.
+  bool cold_retry_on_failure = true;
+  /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
+  /// so they are allowed to run much longer than failures).
+  int reinit_after_early_terminations = 200;
+  /// Largest constraint violation (problem units) of an interrupted iterate whose control is
+  /// still applied; otherwise the previous plan, shifted, supplies the control (Fallback).
+  double early_termination_max_violation = 1e-3;
+  /// Quadratic control cost near the target: weight · β · |u - target_control|², with
+  /// β = smoothstep(1 - d / regulation_radius) and d = max_i |x_i - target_i| / state_scale_i
+  /// over the fixed target components.
+  /// Small on purpose: it only has to pick u among plans of (almost) equal T. A large weight
+  /// makes a slow creep with tiny u cheaper than finishing, and the receding horizon then
+  /// creeps forever (servo: 0.03 rad short with weight 1).
+  Control regulation_weight = Control::Constant(0.01);
+  Control target_control = Control::Zero();
+  State state_scale = State::Constant(1.0);
+  double regulation_radius = 0.05;
+  /// Near the target the interval lengths get a floor of β · regulation_min_interval, so
+  /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
+  /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
+  double regulation_min_interval = 0.02;
+  /// A converged plan that misses the independent verification (Status::SolvedInaccurate)
+  /// is still applied if its re-simulated target error and bound excess stay below this (in
+  /// problem units): the loop corrects errors of this size at the next step, while treating
+  /// the plan as a failure would drop to the fallback and then to cold restarts (the servo's
+  /// RK5 x 10 NLP misses the 1e-4 bound check by ~3e-4 rad/s on long moves).
+  double inaccurate_plan_tolerance = 1e-2;
+  /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
+  std::size_t log_capacity = std::size_t(1) << 15;
+
+  /// Looser tolerances and a short iteration cap: each step refines the previous plan.
+  static SolverOptions realtime_solver(SolverBackend backend) {
+    SolverOptions o(backend);
+    o.max_iterations = 100;
+    o.tolerance = 1e-6;
+    o.constraint_tolerance = 1e-6;
+    // Below the tolerance: a native warm start whose active set did not change converges in
+    // its first iteration (a barrier at the tolerance itself costs a second one every step).
+    if (backend == SolverBackend::Native) o.warm_start_mu_init = 1e-7;
+    return o;
+  }
+};
+
+}  // namespace mintime

@@ -1,0 +1,126 @@
+// SolverOptions: one surface for both backends, validated before every solve, a bad field named.
+#include "backends.hpp"
+#include "catch.hpp"
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <mintime/mintime.hpp>
+#include <mintime/plants/held_out_plants.hpp>
+
+using mintime::SolverBackend;
+using mintime::SolverOptions;
+using mintime::Status;
+
+namespace {
+
+/// The message validate() gives for `o`, after checking it names `field`.
+std::string refusal(const SolverOptions& o, const std::string& field) {
+  const std::string message = mintime::validate(o);
+  INFO("message: " << message);
+  CHECK(message.rfind(field, 0) == 0);  // the message starts with the field's name
+  return message;
+}
+
+}  // namespace
+
+TEST_CASE("the default options are valid for every backend built in", "[options]") {
+  for (SolverBackend backend : tests::backends()) {
+    INFO("backend " << mintime::to_string(backend));
+    CHECK(mintime::validate(SolverOptions(backend)).empty());
+  }
+  CHECK(SolverOptions().backend == mintime::default_backend());
+  CHECK(mintime::default_backend() == (mintime::ipopt_available() ? SolverBackend::Ipopt : SolverBackend::Native));
+}
+
+TEST_CASE("validate names the first bad field", "[options][validation]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (SolverBackend backend : tests::backends()) {
+    INFO("backend " << mintime::to_string(backend));
+    const SolverOptions good(backend);
+    auto with = [&](auto change) {
+      SolverOptions o = good;
+      change(o);
+      return o;
+    };
+    refusal(with([](SolverOptions& o) { o.tolerance = 0.0; }), "tolerance");
+    refusal(with([&](SolverOptions& o) { o.tolerance = nan; }), "tolerance");
+    refusal(with([&](SolverOptions& o) { o.constraint_tolerance = inf; }), "constraint_tolerance");
+    refusal(with([](SolverOptions& o) { o.acceptable_tolerance = -1.0; }), "acceptable_tolerance");
+    refusal(with([](SolverOptions& o) { o.acceptable_iterations = -1; }), "acceptable_iterations");
+    refusal(with([](SolverOptions& o) { o.max_iterations = -5; }), "max_iterations");
+    refusal(with([&](SolverOptions& o) { o.max_wall_seconds = nan; }), "max_wall_seconds");
+    refusal(with([](SolverOptions& o) { o.threads = 0; }), "threads");
+    refusal(with([](SolverOptions& o) { o.mu_init = 0.0; }), "mu_init");
+    refusal(with([](SolverOptions& o) { o.bound_push = 0.7; }), "bound_push");
+    refusal(with([](SolverOptions& o) { o.trajectory_bound_push = 0.0; }), "trajectory_bound_push");
+    refusal(with([](SolverOptions& o) { o.warm_start_mu_init = -1e-6; }), "warm_start_mu_init");
+    refusal(with([](SolverOptions& o) { o.verification.min_substeps = 0; }), "verification.min_substeps");
+    CHECK(mintime::validate(with([&](SolverOptions& o) { o.max_wall_seconds = inf; })).empty());  // no budget
+    CHECK(mintime::validate(with([](SolverOptions& o) { o.max_iterations = 0; })).empty());
+  }
+  SECTION("backend-specific fields are checked for their backend only") {
+    SolverOptions native(SolverBackend::Native);
+    native.ipopt.print_level = 99;  // not the native solver's concern
+    CHECK(mintime::validate(native).empty());
+    native.native.print_level = 4;
+    refusal(native, "native.print_level");
+    native.native.print_level = 0;
+    native.derivatives = mintime::Derivatives::LimitedMemory;
+    refusal(native, "derivatives");
+    SolverOptions ipopt(SolverBackend::Ipopt);
+    ipopt.native.print_level = 99;
+    if (mintime::ipopt_available()) {
+      CHECK(mintime::validate(ipopt).empty());
+      ipopt.ipopt.mu_strategy = "quick";
+      refusal(ipopt, "ipopt.mu_strategy");
+      ipopt.ipopt.mu_strategy = "monotone";
+      ipopt.derivatives = mintime::Derivatives::LimitedMemory;  // Ipopt's L-BFGS
+      CHECK(mintime::validate(ipopt).empty());
+    } else {
+      refusal(ipopt, "backend");
+    }
+  }
+}
+
+TEST_CASE("a solve with bad options returns InvalidOptions naming the field, on every backend", "[options][validation]") {
+  const auto problem = mintime::plants::double_integrator_problem(1.0, 2.0);
+  for (SolverBackend backend : tests::backends()) {
+    INFO("backend " << mintime::to_string(backend));
+    SolverOptions o(backend);
+    o.threads = -2;
+    mintime::Solver<mintime::plants::DoubleIntegrator> solver(o);
+    const auto sol = solver.solve(problem);
+    CHECK(sol.status == Status::InvalidOptions);
+    CHECK(sol.message.find("threads") != std::string::npos);
+    CHECK(std::string(mintime::to_string(sol.status)) == "invalid_options");
+    o.threads = 1;
+    solver.set_options(o);  // mended: the same solver object solves
+    CHECK(mintime::is_success(solver.solve(problem).status));
+  }
+}
+
+TEST_CASE("a Solver holds the backend its options choose and switches when they change", "[options]") {
+  const auto problem = mintime::plants::double_integrator_problem(2.0, 1.0);
+  const double optimum = mintime::plants::double_integrator_optimal_time(2.0, 1.0);
+  mintime::Solver<mintime::plants::DoubleIntegrator> solver{SolverOptions(SolverBackend::Native)};
+  CHECK(solver.backend() == SolverBackend::Native);
+  CHECK(solver.concurrent_solves_safe());  // the native solver shares no state between objects
+  const auto native = solver.solve(problem);
+  REQUIRE(mintime::is_success(native.status));
+  CHECK(native.T == Approx(optimum).margin(1e-5));
+  solver.set_budget(1.0, 7);
+  CHECK(solver.max_iterations() == 7);
+  CHECK(solver.max_wall_seconds() == 1.0);
+  SolverOptions ipopt(SolverBackend::Ipopt);
+  solver.set_options(ipopt);
+  CHECK(solver.backend() == SolverBackend::Ipopt);
+  const auto second = solver.solve(problem);
+  if (mintime::ipopt_available()) {
+    REQUIRE(mintime::is_success(second.status));
+    CHECK(second.T == Approx(optimum).margin(1e-5));
+  } else {
+    CHECK(second.status == Status::InvalidOptions);
+    CHECK(second.message.find("MINTIME_WITH_IPOPT") != std::string::npos);
+  }
+}
