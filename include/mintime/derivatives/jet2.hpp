@@ -260,7 +260,7 @@ class Jet2Factor {
   template <int... L>
   MINTIME_JET_INLINE Jet2<N> dispatch(const Jet2<N>& b, std::integer_sequence<int, L...>) const {
     Jet2<N> r;
-    ((index_ == L ? (r = times_unit<L>(b), true) : false) || ...);
+    static_cast<void>(((index_ == L ? (r = times_unit<L>(b), true) : false) || ...));  // the first l that matches
     return r;
   }
   /// a·b for a = (v, c e_l, 0): (a.g b.gᵀ + b.g a.gᵀ) has row and column l only.

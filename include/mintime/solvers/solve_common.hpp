@@ -84,6 +84,16 @@ inline ParallelFor* parallel_for(std::unique_ptr<ParallelFor>& pool, int threads
   return pool.get();
 }
 
+/// The factor that makes the objective 1 at the starting point `x` (SolverOptions::
+/// normalize_objective), or 1 when normalisation is off or the start's objective is not positive.
+template <class Plant>
+double objective_scale(ShootingNlp<Plant>& nlp, const double* x, bool normalize) {
+  if (!normalize) return 1.0;
+  nlp.set_point(x);
+  const double f0 = nlp.objective();
+  return std::isfinite(f0) && f0 > 0.0 ? 1.0 / f0 : 1.0;
+}
+
 enum class WarmStart { None, Primal, PrimalDual };
 
 template <class Plant>

@@ -112,66 +112,15 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     };
     if (!begin_solve(problem, options_, sol)) return finish();
     try {
-      // Reuse the NLP, its patterns and Ipopt's algorithm objects while the structure stays
-      // the same (the closed-loop case): only values change, and Ipopt re-optimises.
-      const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && nlp_->same_structure(problem);
-      if (reuse) {
-        nlp_->update(problem);
-      } else {
-        tnlp_ = nullptr;
-        nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
-        tnlp_ = new IpoptTnlp<Plant>(*nlp_);
-      }
-      ShootingNlp<Plant>& nlp = *nlp_;
-      // Between callbacks Ipopt works for hundreds of microseconds, and MUMPS may start OpenMP
-      // threads of its own: a spinning helper would only compete with them.
-      nlp.set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/0));
-      IpoptStartPoint& start = tnlp_->start_point();
-      start.x.resize(static_cast<std::size_t>(nlp.variables()));
-      const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
-      const bool primal_dual = kind == WarmStart::PrimalDual, primal_only = kind == WarmStart::Primal;
-      if (kind != WarmStart::None) {
-        // The primal point comes from the trajectories, so a shifted plan (the controller's
-        // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
-        nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
-      } else {
-        nlp.initial_guess(start.x.data());
-      }
-      if (primal_dual) {
-        start.lambda = warm->constraint_multipliers;
-        start.z_lower = warm->lower_bound_multipliers;
-        start.z_upper = warm->upper_bound_multipliers;
-      }
-
+      const bool reuse = prepare_nlp(problem);
+      const WarmStart kind = set_start_point(problem, warm);
       if (IsNull(app_)) {
         const ForeignCodeScope ipopt;
         create_application();
       }
-      double objective_scale = 1.0;
-      if (options_.normalize_objective) {
-        nlp.set_point(start.x.data());
-        const double start_objective = nlp.objective();
-        if (std::isfinite(start_objective) && start_objective > 0.0) objective_scale = 1.0 / start_objective;
-      }
-      if (!configure(primal_dual, primal_only, objective_scale, sol)) return finish();
-      const ForeignCodeScope ipopt;  // until the end of the solve; the callbacks are marked as ours
-
-      tnlp_->begin(deadline_after(t0, options_.max_wall_seconds));
-      const Ipopt::SmartPtr<Ipopt::TNLP> as_tnlp(GetRawPtr(tnlp_));
-      const Ipopt::ApplicationReturnStatus code =
-          (reuse && optimized_once_) ? app_->ReOptimizeTNLP(as_tnlp) : app_->OptimizeTNLP(as_tnlp);
-      optimized_once_ = true;
-      if (code == Ipopt::User_Requested_Stop && tnlp_->deadline_hit()) {
-        sol.status = Status::TimeLimit;
-        sol.message = "wall-clock budget max_wall_seconds exhausted";
-      } else {
-        sol.status = status_from_ipopt(code);
-        sol.message = describe_ipopt(code);
-      }
-      {
-        Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
-        if (IsValid(stats)) sol.iterations = stats->IterationCount();
-      }
+      const double scale = objective_scale(*nlp_, tnlp_->start_point().x.data(), options_.normalize_objective);
+      if (!configure(kind == WarmStart::PrimalDual, kind == WarmStart::Primal, scale, sol)) return finish();
+      optimize(reuse, t0, sol);
       const OwnCodeScope own;
       if (tnlp_->finalized()) {
         const IpoptStartPoint& fin = tnlp_->final_point();
@@ -179,7 +128,7 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
         sol.constraint_multipliers = fin.lambda;
         sol.lower_bound_multipliers = fin.z_lower;
         sol.upper_bound_multipliers = fin.z_upper;
-        finish_solution(nlp, fin.x.data(), problem, options_.verification, sol);
+        finish_solution(*nlp_, fin.x.data(), problem, options_.verification, sol);
       }
     } catch (const std::exception& e) {
       sol.status = Status::SolverError;
@@ -194,6 +143,65 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
   }
 
  private:
+  /// Reuses the NLP, its patterns and Ipopt's algorithm objects while the structure stays the
+  /// same (the closed-loop case: only values change, and Ipopt re-optimises). True if reused.
+  bool prepare_nlp(const Problem<Plant>& problem) {
+    const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && nlp_->same_structure(problem);
+    if (reuse) {
+      nlp_->update(problem);
+    } else {
+      tnlp_ = nullptr;
+      nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
+      tnlp_ = new IpoptTnlp<Plant>(*nlp_);
+    }
+    // Between callbacks Ipopt works for hundreds of microseconds, and MUMPS may start OpenMP
+    // threads of its own: a spinning helper would only compete with them.
+    nlp_->set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/0));
+    return reuse;
+  }
+
+  /// Ipopt's starting point: the warm start's trajectories (and multipliers, primal-dual) or
+  /// the paper's guess.
+  WarmStart set_start_point(const Problem<Plant>& problem, const Solution<Plant>* warm) {
+    ShootingNlp<Plant>& nlp = *nlp_;
+    IpoptStartPoint& start = tnlp_->start_point();
+    start.x.resize(static_cast<std::size_t>(nlp.variables()));
+    const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+    if (kind != WarmStart::None) {
+      // The primal point comes from the trajectories, so a shifted plan (the controller's
+      // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
+      nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
+    } else {
+      nlp.initial_guess(start.x.data());
+    }
+    if (kind == WarmStart::PrimalDual) {
+      start.lambda = warm->constraint_multipliers;
+      start.z_lower = warm->lower_bound_multipliers;
+      start.z_upper = warm->upper_bound_multipliers;
+    }
+    return kind;
+  }
+
+  /// Runs Ipopt (re-optimising a reused NLP) and maps its return code; the wall-clock budget
+  /// ends it through the TNLP's intermediate callback.
+  void optimize(bool reuse, std::chrono::steady_clock::time_point t0, Solution<Plant>& sol) {
+    const ForeignCodeScope ipopt;  // until the end of the solve; the callbacks are marked as ours
+    tnlp_->begin(deadline_after(t0, options_.max_wall_seconds));
+    const Ipopt::SmartPtr<Ipopt::TNLP> as_tnlp(GetRawPtr(tnlp_));
+    const Ipopt::ApplicationReturnStatus code =
+        (reuse && optimized_once_) ? app_->ReOptimizeTNLP(as_tnlp) : app_->OptimizeTNLP(as_tnlp);
+    optimized_once_ = true;
+    if (code == Ipopt::User_Requested_Stop && tnlp_->deadline_hit()) {
+      sol.status = Status::TimeLimit;
+      sol.message = "wall-clock budget max_wall_seconds exhausted";
+    } else {
+      sol.status = status_from_ipopt(code);
+      sol.message = describe_ipopt(code);
+    }
+    Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
+    if (IsValid(stats)) sol.iterations = stats->IterationCount();
+  }
+
   void drop_cache() {
     tnlp_ = nullptr;
     nlp_.reset();

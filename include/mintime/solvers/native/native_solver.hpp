@@ -121,13 +121,8 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
         start.mu = options_.warm_start_mu_init;
         start.bound_push = options_.warm_start_bound_push;
       }
-      double objective_scale = 1.0;
-      if (options_.normalize_objective) {
-        nlp.set_point(x0_.data());
-        const double f0 = nlp.objective();
-        if (std::isfinite(f0) && f0 > 0.0) objective_scale = 1.0 / f0;
-      }
-      const IpmOutcome outcome = ipm_.solve(nlp, start, options_, objective_scale, deadline_after(t0, options_.max_wall_seconds));
+      const double scale = objective_scale(nlp, x0_.data(), options_.normalize_objective);
+      const IpmOutcome outcome = ipm_.solve(nlp, start, options_, scale, deadline_after(t0, options_.max_wall_seconds));
       sol.status = status_from_native(outcome);
       sol.message = describe_native(outcome);
       sol.iterations = ipm_.iterations();
