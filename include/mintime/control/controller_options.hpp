@@ -25,8 +25,8 @@ struct ControllerOptions {
 
   /// The NLP solver of every step; its wall-clock budget is capped by step_budget_seconds.
   SolverOptions solver;
-  /// Wall-clock budget of one step's solve. Checked after every Ipopt iteration (~1 ms each
-  /// here and a step may overrun by one), so 3 ms keeps the max step under a 5 ms period.
+  /// Wall-clock budget of one step's solve. Ipopt checks it after every iteration and may
+  /// overrun by one, so the default leaves a 200 Hz period room for one more.
   double step_budget_seconds = 3.0e-3;
   /// Budget of a cold solve (first step, after a reset): no plan exists to fall back on, so
   /// the controller waits for one (call step() once before the loop starts to pay it early).
@@ -34,8 +34,8 @@ struct ControllerOptions {
   int cold_max_iterations = 3000;  ///< iteration cap of a cold solve
   /// Budget of a cold restart inside the loop (after reinit_after_failures failed steps);
   /// unset: the step budget. A restart that runs out of budget is continued by the next
-  /// steps like any interrupted solve, so no step overruns its period (a 1 kHz servo's cold
-  /// solve takes ~0.8 ms with the native solver, with Ipopt ~20 ms).
+  /// steps like any interrupted solve, so no step overruns its period even when a cold solve
+  /// takes longer than one.
   std::optional<double> restart_budget_seconds;
   int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
   MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0

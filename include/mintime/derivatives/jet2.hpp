@@ -26,8 +26,7 @@
 // Every operation below writes each entry of its result once, in plain loops, and is forced
 // inline. Why: Eigen's packet operations reading a jet that was just written entry by entry
 // stall on store forwarding, and GCC stops inlining small functions into large solver
-// translation units. Measured (rocket, RK4 x 50): the adjoint's forward pass 15.5 -> 7.8 µs
-// per interval; whole native solves 11–16% faster.
+// translation units (the measurements: docs/derivatives.md).
 #if defined(__GNUC__)
 #define MINTIME_JET_INLINE __attribute__((always_inline)) inline
 #else

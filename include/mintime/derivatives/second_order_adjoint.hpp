@@ -19,10 +19,9 @@
 // where Ŵ = ∂(x_stage, u)/∂z, F̄ and K̄ are the adjoints of the stage's f and of k = h·f, and
 // h = ΔT/N is the only other non-linear factor. The stage sums of Runge–Kutta are linear.
 // Same numbers as nested AutoDiff up to rounding (tests compare them to 1e-12). The work per
-// operation grows with nz instead of a jet's nz², so the gap widens with the plant's size;
-// in whole native solves the rocket (nz = 5) gains 13%, while on the servo and Van der Pol
-// (nz = 4) Jet2 is as fast or faster, so IntervalEdge uses the adjoint from nz = 5 on
-// (benchmarks/derivatives times both per interval).
+// operation grows with nz instead of a jet's nz², so the gap widens with the plant's size.
+// At nz = 4 a jet is still as fast inside a solve, so IntervalEdge uses the adjoint from
+// nz = 5 on (benchmarks/derivatives times both per interval; docs/derivatives.md).
 //
 // Memory: a tape of substeps × stages records (rocket, RK4 x 50: 200 records of 72 numbers,
 // 115 kB per interval), sized at the first evaluation and reused after (it grows, and so

@@ -79,10 +79,9 @@ class IntervalEdge {
 
   /// Exact second order through the second-order adjoint (compute_hessian then sweeps back with
   /// the multipliers) once z has 5 or more components: there a jet's Hessian, nz(nz+1)/2
-  /// entries per operation, dominates. Measured in whole native solves: rocket (nz = 5) 13%
-  /// faster; servo and Van der Pol (nz = 4) 5–10% slower, so they keep Jet2. (Timed alone,
-  /// the adjoint wins on those too; inside a solve its tape, read back in compute_hessian after
-  /// the other intervals, no longer sits in the cache.)
+  /// entries per operation, dominates. Below that a jet is as fast in whole solves: timed
+  /// alone the adjoint wins there too, but inside a solve its tape, read back in
+  /// compute_hessian after the other intervals, no longer sits in the cache.
   static constexpr bool kAdjointHessians = nz >= 5;
 
   /// Integrates the interval at the current vertex values; false on NaN/Inf. A fixed start

@@ -176,7 +176,7 @@ class ShootingNlp {
 
   /// Deferred Hessians: jacobian() integrates at first order only, and hessian() integrates
   /// again at second order. Pays when most points need no Hessian (the convergence test of
-  /// an interior-point method): first order costs ~1/9 of second order with Jet2 here.
+  /// an interior-point method): a first-order pass costs a fraction of a second-order one.
   void set_defer_hessians(bool defer) { defer_hessians_ = defer; }
 
   /// Integrates the intervals (and sweeps their Hessians) on `pool`'s threads; null: on the
@@ -342,10 +342,9 @@ class ShootingNlp {
   /// Plant evaluations per interval (sub-steps × stages): the unit of work below.
   int stage_evaluations() const { return problem_.substeps * stages_of(problem_.integrator); }
 
-  // A chunk must be worth a hand-over to another core (~1 µs with a spinning helper): a
-  // derivative stage costs ~0.1 µs, a value stage ~0.01 µs. Smaller jobs stay on the
-  // calling thread, e.g. the 76-node Euler grid (one stage per interval) and the lockstep
-  // values of a 4-node grid.
+  // A chunk must be worth a hand-over to another core, which costs about ten derivative
+  // stages or a hundred value stages. Smaller jobs stay on the calling thread, e.g. the
+  // 76-node Euler grid (one stage per interval) and the lockstep values of a 4-node grid.
   static constexpr int kMinDerivativeStagesPerChunk = 100;
   static constexpr int kMinValueStagesPerChunk = 2000;
 

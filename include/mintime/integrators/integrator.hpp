@@ -78,7 +78,7 @@ T step_factor(const T& h) {
 }
 
 /// y += a·x for the stage inputs of the dual-number path. A function of its own on purpose:
-/// g++ 12 then inlines the stage differently, 20% faster on the rocket's Jet2 interval.
+/// inlined, it changes how GCC schedules the whole jet stage, for the worse.
 template <class T>
 void add_scaled(T& y, double a, const T& x) {
   y += a * x;
@@ -90,8 +90,8 @@ struct Jet2;
 namespace detail {
 /// Number types whose stage is flattened (support/inlining.hpp): the solver's hot paths, plain
 /// values and Jet2. Eigen's AutoDiffScalar is left alone: it runs only in first-order passes
-/// near convergence and in comparisons (flattening it changed no solve time), and its nested,
-/// flattened stage is the largest function of the tests' builds.
+/// near convergence and in comparisons, so flattening it buys nothing, and its nested,
+/// flattened stage would be the largest function of the tests' builds.
 template <class T>
 struct flattened_stage : std::false_type {};
 template <>

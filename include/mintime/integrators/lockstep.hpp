@@ -10,8 +10,7 @@
 // Why: one interval's sub-steps form a single dependency chain (each stage needs the
 // previous one, and a plant evaluation is mostly latency: a division, a tanh), so the CPU
 // idles between dependent instructions. Advancing up to kLockstepLanes intervals stage by
-// stage gives it independent work to overlap: four RK4 x 50 rocket intervals take a third
-// of the time of four sequential ones. Each lane performs exactly the operations of
+// stage gives it independent work to overlap (docs/performance.md has the gain). Each lane performs exactly the operations of
 // integrate_interval in the same order, so the results are bit-identical.
 //
 // Doubles only (values for the line search and the verification); derivative passes use
@@ -24,7 +23,7 @@
 
 namespace mintime {
 
-/// Intervals advanced together by integrate_in_lockstep (more gave no further gain here).
+/// Intervals advanced together by integrate_in_lockstep (enough to hide the latency of a chain).
 constexpr int kLockstepLanes = 4;
 
 namespace detail {

@@ -51,8 +51,8 @@ struct MultiStageOptions {
   /// chattering by ~3e-5·T) that are not worth a control intervention.
   double value_tolerance = 1e-4;
   /// When starting from the paper's guess, solve the uniform grid of the same size first and
-  /// start the dynamic grid from it: one well-conditioned time variable instead of K (rocket,
-  /// 20 nodes: 14 instead of 101 Ipopt iterations; Van der Pol: avoids the 1.837 s minimum).
+  /// start the dynamic grid from it: one well-conditioned time variable instead of K, which
+  /// saves most of the first solve's iterations and steers Van der Pol clear of a poor minimum.
   bool uniform_initialization = true;
   /// reduce_at_once(): an interval is redundant if ΔT_k < length_tolerance · T, or if its
   /// control differs from the next one's by less than control_tolerance · range.

@@ -108,7 +108,7 @@ inline Problem<Servo> servo_problem(double from = 0.0, double to = 1.0, int inte
 }
 
 /// The closed loop of Section III-C as the controller sees it: 4 nodes, RK5 with 10 sub-steps
-/// per interval (accurate enough at ~1 ms per Ipopt iteration), ΔT_max = 2 s so a shifted plan
+/// per interval (accurate enough for the loop, cheap enough for its period), ΔT_max = 2 s so a shifted plan
 /// that cannot reach the target keeps bounded intervals. Start and target are replaced at
 /// every controller step.
 inline Problem<Servo> servo_controller_problem() {

@@ -8,8 +8,8 @@
 //
 // Ipopt + MUMPS allocate and free their workspaces on every solve. With glibc's defaults
 // large blocks are mmap'ed and returned to the kernel each time, so every solve pays page
-// faults again. Keeping them in the heap (high mmap and trim thresholds, a top pad) made
-// cold solves 20-25% faster here (benchmarks/table1 --no-allocator-tuning shows both).
+// faults again. Keeping them in the heap (high mmap and trim thresholds, a top pad) avoids
+// that (benchmarks/table1 --no-allocator-tuning measures both).
 // It is process-wide, so the library never does it behind your back; a no-op off glibc.
 
 #if defined(__GLIBC__)

@@ -4,10 +4,10 @@
 //   mintime::ParallelFor pool(2);                       // the caller plus one helper thread
 //   pool.run(intervals, [&](int k) { edges[k].evaluate(...); });   // every k exactly once
 //
-// Why: a shooting NLP's intervals are independent, and on the rocket's 4-node grid their
-// derivatives are 80% of a native iteration (three intervals of 11, 25 and 25 µs). Two
-// threads take the longest chain, 36 µs, instead of 61. The work items are that small, so
-// the pool is built for latency, not throughput:
+// Why: a shooting NLP's intervals are independent, and on short grids their derivatives are
+// most of a native iteration: with two threads an iteration takes its longest chain of
+// intervals instead of their sum. The work items are tens of microseconds, so the pool is
+// built for latency, not throughput:
 //   - The helpers are started once, in the constructor (the only allocation). run() hands
 //     them a pointer to the caller's loop body, never a std::function.
 //   - Indices are claimed one at a time from a shared ticket, the caller's from the front and
