@@ -21,7 +21,7 @@ mintime_add_test(test_integrators test_integrators.cpp)
 mintime_add_test(test_options test_options.cpp)
 mintime_add_test(test_derivatives test_derivatives.cpp)
 if(MINTIME_WITH_IPOPT)
-  mintime_add_test(test_solve test_solve.cpp)  # the Ipopt adapter
+  mintime_add_test(test_ipopt_adapter test_ipopt_adapter.cpp)
 endif()
 mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
