@@ -17,6 +17,7 @@ mintime_add_test(test_multistage test_multistage.cpp)
 mintime_add_test(test_control test_control.cpp)
 mintime_add_test(test_stress test_stress.cpp)
 mintime_add_test(test_native test_native.cpp)
+mintime_add_test(test_interior_point_parts test_interior_point_parts.cpp)
 mintime_add_test(test_parallel test_parallel.cpp)
 # Replaces operator new and interposes malloc to count allocations: its own executable, and
 # not built where a sanitizer owns the allocator.

@@ -33,7 +33,7 @@ struct IpmData {
   std::vector<double> hess, zero_hess;    ///< W's values; zeros (the restoration step's W)
   std::vector<int> jac_rows, jac_cols;
 
-  double mu = 0.1;
+  double mu = 0.0;     ///< barrier parameter
   double scale = 1.0;  ///< objective scale: the method sees scale·f
   double theta_min = 0.0, theta_max = 0.0;
   double alpha_last = 0.0;  ///< primal step of the last accepted line-search point

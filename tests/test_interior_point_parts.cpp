@@ -1,0 +1,241 @@
+// The native interior point's parts on their own: the filter, the inertia correction's
+// perturbation sequence, the fraction-to-the-boundary rule, and the per-iteration report.
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mintime/solvers/native/filter.hpp>
+#include <mintime/solvers/native/fraction_to_boundary.hpp>
+#include <mintime/solvers/native/inertia_correction.hpp>
+#include <mintime/solvers/native/interior_point.hpp>
+#include <vector>
+
+using mintime::ipm::AlgorithmParameters;
+using mintime::ipm::Filter;
+using mintime::ipm::InertiaCorrection;
+using mintime::ipm::Perturbation;
+
+TEST_CASE("filter: acceptance, domination, capacity and reset", "[native][parts][filter]") {
+  Filter filter;
+  CHECK(filter.acceptable(1e10, 1e10));  // empty: everything
+
+  filter.add(1.0, 1.0);
+  CHECK_FALSE(filter.acceptable(1.0, 1.0));  // equal in both: dominated
+  CHECK_FALSE(filter.acceptable(2.0, 3.0));
+  CHECK(filter.acceptable(0.5, 3.0));  // better θ
+  CHECK(filter.acceptable(3.0, 0.5));  // better φ
+
+  SECTION("a new entry removes the entries it dominates") {
+    filter.add(2.0, 0.0);
+    filter.add(0.0, 2.0);
+    REQUIRE(filter.size() == 3);
+    filter.add(1.0, -1.0);  // dominates (1, 1) and (2, 0), not (0, 2)
+    REQUIRE(filter.size() == 2);
+    CHECK(filter[0].theta == 0.0);
+    CHECK(filter[0].phi == 2.0);
+    CHECK(filter[1].theta == 1.0);
+    CHECK(filter[1].phi == -1.0);
+    CHECK_FALSE(filter.acceptable(1.5, 0.0));
+    CHECK(filter.acceptable(0.5, 0.0));
+  }
+  SECTION("when full, the oldest entry goes") {
+    filter.reset();
+    for (int k = 0; k <= Filter::capacity; ++k) filter.add(k, -k);  // none dominates another
+    REQUIRE(filter.size() == Filter::capacity);
+    CHECK(filter[0].theta == 1.0);
+    CHECK(filter[Filter::capacity - 1].theta == Filter::capacity);
+    CHECK(filter.acceptable(0.5, 0.5));  // only (0, 0) rejected this point
+  }
+  SECTION("reset empties it") {
+    filter.reset();
+    CHECK(filter.size() == 0);
+    CHECK(filter.acceptable(1.0, 1.0));
+  }
+}
+
+TEST_CASE("inertia correction: the δ_w sequence of Wächter & Biegler's Algorithm IC", "[native][parts][inertia]") {
+  using P = AlgorithmParameters;
+  const double mu = 0.1;
+  InertiaCorrection ic;
+  ic.reset();
+
+  // First step of a solve: 0, then δ_w⁰, growing by κ̄_w⁺.
+  Perturbation p = ic.first_trial(/*objective=*/true, mu);
+  CHECK(p.delta_w == 0.0);
+  CHECK(p.delta_c == 0.0);
+  ic.first_factorisation(/*factored=*/true);
+  REQUIRE(ic.next_trial(p, /*factored=*/true));
+  CHECK(p.delta_w == P::delta_w_0);
+  CHECK(p.delta_c == 0.0);  // a wrong inertia, not a singular matrix: no δ_c
+  REQUIRE(ic.next_trial(p, true));
+  CHECK(p.delta_w == P::delta_w_0 * P::kappa_w_plus_bar);
+  ic.accept(p);
+  CHECK(ic.last_delta_w() == P::delta_w_0 * P::kappa_w_plus_bar);
+
+  // Later steps: 0, then δ_w_last / 3, growing by κ_w⁺.
+  const double last = ic.last_delta_w();
+  p = ic.first_trial(true, mu);
+  CHECK(p.delta_w == 0.0);
+  ic.first_factorisation(true);
+  REQUIRE(ic.next_trial(p, true));
+  CHECK(p.delta_w == last / P::inverse_kappa_w_minus);
+  REQUIRE(ic.next_trial(p, true));
+  CHECK(p.delta_w == last / P::inverse_kappa_w_minus * P::kappa_w_plus);
+
+  SECTION("a singular matrix adds δ_c = δ̄_c μ^κ_c") {
+    Perturbation q = ic.first_trial(true, mu);
+    ic.first_factorisation(false);
+    REQUIRE(ic.next_trial(q, /*factored=*/false));
+    CHECK(q.delta_c == P::delta_c_bar * std::pow(mu, P::kappa_c));
+  }
+  SECTION("δ_w beyond δ_w_max gives up") {
+    Perturbation q = ic.first_trial(true, mu);
+    int trials = 0;
+    while (ic.next_trial(q, true)) ++trials;
+    CHECK(q.delta_w > P::delta_w_max);
+    CHECK(trials < P::max_perturbation_trials);
+  }
+  SECTION("a restoration step leaves δ_w_last alone") {
+    Perturbation q = ic.first_trial(/*objective=*/false, mu);
+    ic.first_factorisation(false);
+    REQUIRE(ic.next_trial(q, false));
+    ic.accept(q);
+    CHECK(ic.last_delta_w() == last);
+    CHECK(ic.singular_iterations() == 0);
+  }
+  SECTION("after max_degenerate_iterations singular iterations, steps start perturbed") {
+    for (int k = 0; k < P::max_degenerate_iterations; ++k) {
+      Perturbation q = ic.first_trial(true, mu);
+      CHECK(q.delta_w == 0.0);
+      ic.first_factorisation(/*factored=*/false);
+      REQUIRE(ic.next_trial(q, false));
+      ic.accept(q);
+    }
+    CHECK(ic.singular_iterations() == P::max_degenerate_iterations);
+    const double before = ic.last_delta_w();
+    const Perturbation q = ic.first_trial(true, mu);
+    CHECK(q.delta_w == std::max(P::delta_w_min, before / P::inverse_kappa_w_minus));
+    CHECK(q.delta_c == P::delta_c_bar * std::pow(mu, P::kappa_c));
+  }
+}
+
+TEST_CASE("fraction to the boundary: the longest steps keeping a fraction τ of each distance", "[native][parts][fraction]") {
+  using namespace mintime::ipm;
+  CHECK(fraction_to_boundary_tau(0.5) == AlgorithmParameters::tau_min);
+  CHECK(fraction_to_boundary_tau(1e-4) == 1.0 - 1e-4);
+
+  const double inf = std::numeric_limits<double>::infinity();
+  BoundBlock b;
+  b.resize(4);
+  b.lower = {0.0, 0.0, -inf, 0.0};
+  b.upper = {1.0, 1.0, 2.0, 0.0};
+  b.in_barrier = {1, 1, 1, 0};  // entry 3 is fixed: never limits the step
+  const double tau = 0.99;
+  std::vector<double> v = {0.5, 0.5, 1.0, 0.0};
+
+  SECTION("primal: the nearest bound along the direction") {
+    CHECK(step_to_bounds(b, v, {-1.0, 0.0, 0.0, -100.0}, tau, 1.0) == Approx(tau * 0.5));
+    CHECK(step_to_bounds(b, v, {0.0, 2.0, 0.0, 100.0}, tau, 1.0) == Approx(tau * 0.25));
+    CHECK(step_to_bounds(b, v, {0.0, 0.0, -1e6, 0.0}, tau, 1.0) == 1.0);  // no lower bound on entry 2
+    CHECK(step_to_bounds(b, v, {0.0, 0.0, 4.0, 0.0}, tau, 1.0) == Approx(tau * 0.25));
+    CHECK(step_to_bounds(b, v, {0.1, -0.1, 0.1, 0.0}, tau, 1.0) == 1.0);  // a full step stays inside
+    CHECK(step_to_bounds(b, v, {-1.0, 0.0, 0.0, 0.0}, tau, 0.1) == 0.1);  // min with the given α
+    const double alpha = step_to_bounds(b, v, {-1.0, 0.0, 0.0, 0.0}, tau, 1.0);
+    CHECK(v[0] + alpha * -1.0 == Approx((1.0 - tau) * v[0]));  // lands a fraction 1 - τ from the bound
+  }
+  SECTION("dual: positive multipliers stay positive") {
+    const std::vector<double> zl = {1.0, 2.0}, zu = {0.0, 4.0};
+    CHECK(step_to_zero(zl, {-2.0, 0.0}, zu, {0.0, 0.0}, tau, 1.0) == Approx(tau * 0.5));
+    CHECK(step_to_zero(zl, {0.0, 0.0}, zu, {-1.0, -8.0}, tau, 1.0) == Approx(tau * 0.5));  // zero multiplier: no limit
+    CHECK(step_to_zero(zl, {1.0, 1.0}, zu, {1.0, 1.0}, tau, 1.0) == 1.0);
+  }
+  SECTION("both blocks of the slack formulation") {
+    BarrierProblem problem;
+    problem.resize(4, 1);
+    problem.x_bounds = b;
+    problem.s_bounds.lower = {0.0};
+    problem.s_bounds.upper = {inf};
+    problem.s_bounds.in_barrier = {1};
+    Iterate it;
+    it.resize(4, 1);
+    it.x = v;
+    it.s = {1.0};
+    Direction d;
+    d.resize(4, 1);
+    d.x = {-1.0, 0.0, 0.0, 0.0};  // x limits at τ/2
+    d.s = {-4.0};                 // s limits at τ/4
+    CHECK(primal_step_max(problem, it, d, tau) == Approx(tau * 0.25));
+  }
+}
+
+namespace {
+// Powell's Maratos example (as in test_native.cpp): its full steps are rejected near the
+// optimum unless a second-order correction pulls them back onto the circle.
+struct MaratosNlp {
+  mintime::SparsityPattern jacobian_{{0, 0}, {0, 1}}, hessian_{{0, 1}, {0, 1}};
+  double x = 0.0, y = 0.0;
+  int variables() const { return 2; }
+  int constraints() const { return 1; }
+  const mintime::SparsityPattern& jacobian_pattern() const { return jacobian_; }
+  const mintime::SparsityPattern& hessian_pattern() const { return hessian_; }
+  void variable_bounds(double* lo, double* hi) const {
+    lo[0] = lo[1] = -1e20;
+    hi[0] = hi[1] = 1e20;
+  }
+  void constraint_bounds(double* lo, double* hi) const { lo[0] = hi[0] = 1.0; }
+  void set_point(const double* v) {
+    x = v[0];
+    y = v[1];
+  }
+  double objective() const { return 2.0 * (x * x + y * y - 1.0) - x; }
+  void objective_gradient(double* g) const {
+    g[0] = 4.0 * x - 1.0;
+    g[1] = 4.0 * y;
+  }
+  bool constraints(double* g) {
+    g[0] = x * x + y * y;
+    return true;
+  }
+  bool jacobian(double* v) {
+    v[0] = 2.0 * x;
+    v[1] = 2.0 * y;
+    return true;
+  }
+  bool hessian(double objective_factor, const double* lambda, double* v) {
+    v[0] = v[1] = 4.0 * objective_factor + 2.0 * lambda[0];
+    return true;
+  }
+  void set_defer_hessians(bool) {}
+};
+
+struct Log {
+  std::vector<mintime::IterationSummary> lines;
+};
+void record(void* context, const mintime::IterationSummary& s) { static_cast<Log*>(context)->lines.push_back(s); }
+}  // namespace
+
+TEST_CASE("the iteration callback: one summary per iteration, second-order corrections marked", "[native][parts][log]") {
+  MaratosNlp nlp;
+  mintime::InteriorPoint<MaratosNlp> ipm;
+  REQUIRE(ipm.setup(nlp, mintime::KktBackend::EigenLdlt));
+  Log log;
+  log.lines.reserve(100);
+  ipm.set_iteration_callback(&record, &log);
+  const double start[2] = {std::cos(0.3), std::sin(0.3)};
+  mintime::IpmStart from;
+  from.x = start;
+  mintime::IpmSettings settings;
+  const auto outcome = ipm.solve(nlp, from, settings, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
+  REQUIRE(outcome == mintime::IpmOutcome::Converged);
+  REQUIRE(static_cast<int>(log.lines.size()) == ipm.iterations());
+  int corrections = 0;
+  for (std::size_t k = 0; k < log.lines.size(); ++k) {
+    CHECK(log.lines[k].iteration == static_cast<int>(k) + 1);
+    CHECK_FALSE(log.lines[k].restoration_problem);
+    corrections += log.lines[k].event == mintime::IterationEvent::SecondOrderCorrection;
+  }
+  CHECK(corrections == ipm.second_order_corrections());
+  CHECK(corrections >= 1);
+  CHECK(log.lines.back().theta < 1e-8);
+  CHECK(log.lines.back().objective == Approx(-1.0));  // f(1, 0)
+}
