@@ -231,6 +231,7 @@ TEST_CASE("the iteration callback: one summary per iteration, second-order corre
   int corrections = 0;
   for (std::size_t k = 0; k < log.lines.size(); ++k) {
     CHECK(log.lines[k].iteration == static_cast<int>(k) + 1);
+    CHECK(log.lines[k].iterations == log.lines[k].iteration);  // no restoration steps here
     CHECK_FALSE(log.lines[k].restoration_problem);
     corrections += log.lines[k].event == mintime::IterationEvent::SecondOrderCorrection;
   }
@@ -238,4 +239,43 @@ TEST_CASE("the iteration callback: one summary per iteration, second-order corre
   CHECK(corrections >= 1);
   CHECK(log.lines.back().theta < 1e-8);
   CHECK(log.lines.back().objective == Approx(-1.0));  // f(1, 0)
+}
+
+TEST_CASE("second-order correction: the Maratos step is rejected, its correction accepted", "[native][parts][soc]") {
+  // One line search on its own, from a point on the circle with the optimal multiplier: the
+  // Newton step is tangent to the circle, so the full step raises θ and the filter rejects
+  // it; the correction bends it back onto the circle.
+  using namespace mintime::ipm;
+  MaratosNlp nlp;
+  IpmData data;
+  data.setup(2, 1, nlp.jacobian_pattern(), nlp.hessian_pattern().nonzeros());
+  SearchDirection direction;
+  REQUIRE(direction.setup(2, 1, nlp.hessian_pattern(), nlp.jacobian_pattern(), mintime::KktBackend::EigenLdlt));
+  FilterLineSearch line_search;
+  line_search.setup(2, 1);
+  data.problem.read_bounds(nlp);
+  direction.begin_solve();
+  const double angle = 0.3;
+  const double start_x[2] = {std::cos(angle), std::sin(angle)};
+  mintime::IpmStart start;
+  start.x = start_x;
+  REQUIRE(initialize(nlp, data, direction.workspace(), start));
+  data.it.lambda[0] = -1.5;
+  data.update_jtl();
+  data.theta_max = AlgorithmParameters::theta_max_fact;  // θ(x₀) ~ 0: max(1, θ₀) = 1
+  data.theta_min = AlgorithmParameters::theta_min_fact;
+  REQUIRE(nlp.hessian(1.0, data.it.lambda.data(), data.hess.data()));
+  REQUIRE(direction.compute(data, data.hess.data(), /*objective=*/true));
+
+  // The full step alone would leave the circle.
+  data.make_trial(1.0);
+  REQUIRE(data.evaluate_trial(nlp));
+  const double theta_full_step = data.trial_theta();
+  CHECK(theta_full_step > 1e-3);
+
+  REQUIRE(line_search.search(nlp, data, direction) == LineSearchResult::StepTaken);
+  CHECK(data.second_order_corrections == 1);
+  const double x = data.it.x[0], y = data.it.x[1];
+  CHECK(std::abs(x * x + y * y - 1.0) < 0.1 * theta_full_step);  // back near the circle
+  CHECK(std::abs(y) < 0.5 * std::sin(angle));   // and nearer the optimum (1, 0)
 }

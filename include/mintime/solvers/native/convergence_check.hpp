@@ -32,20 +32,22 @@ struct OptimalityError {
 /// E_μ at the current iterate (mu = 0: the NLP's own error).
 inline OptimalityError optimality_error(const IpmData& data, double mu) {
   const Iterate& it = data.it;
+  const BoundBlock& xb = data.problem.x_bounds;
+  const BoundBlock& sb = data.problem.s_bounds;
   OptimalityError e;
+  double multiplier_sum = 0.0, bound_sum = 0.0;  // summed in index order, x before s
+  int bounds = 0;
   for (int i = 0; i < data.n(); ++i) {
     if (data.problem.fixed(i)) continue;
     e.dual = std::max(e.dual, std::abs(data.grad[idx(i)] + data.jtl[idx(i)] - it.z_L[idx(i)] + it.z_U[idx(i)]));
+    xb.complementarity(i, it.x, it.z_L, it.z_U, mu, e.complementarity, bound_sum, bounds);
   }
-  double multiplier_sum = 0.0;
   for (int r = 0; r < data.m(); ++r) {
     multiplier_sum += std::abs(it.lambda[idx(r)]);
-    if (data.problem.inequality(r)) e.dual = std::max(e.dual, std::abs(-it.lambda[idx(r)] - it.v_L[idx(r)] + it.v_U[idx(r)]));
+    if (!data.problem.inequality(r)) continue;
+    e.dual = std::max(e.dual, std::abs(-it.lambda[idx(r)] - it.v_L[idx(r)] + it.v_U[idx(r)]));
+    sb.complementarity(r, it.s, it.v_L, it.v_U, mu, e.complementarity, bound_sum, bounds);
   }
-  double bound_sum = 0.0;
-  int bounds = 0;
-  data.problem.x_bounds.complementarity(it.x, it.z_L, it.z_U, mu, e.complementarity, bound_sum, bounds);
-  data.problem.s_bounds.complementarity(it.s, it.v_L, it.v_U, mu, e.complementarity, bound_sum, bounds);
   e.s_d = std::max(P::s_max, (multiplier_sum + bound_sum) / std::max(1, data.m() + bounds)) / P::s_max;
   e.s_c = std::max(P::s_max, bound_sum / std::max(1, bounds)) / P::s_max;
   e.primal = data.max_violation();

@@ -103,6 +103,7 @@ class InteriorPoint {
         data_.filter.reset();
       ++data_.iterations;
       summary_ = IterationSummary{};
+      summary_.iteration = data_.iterations;
       // The Hessian only now: the convergence test above needed first derivatives only.
       if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data())) return IpmOutcome::EvaluationError;
       if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
@@ -273,7 +274,7 @@ class InteriorPoint {
 
   void report() {
     if (!reporting_) return;
-    summary_.iteration = data_.iterations;
+    summary_.iterations = data_.iterations;
     summary_.restoration_problem = kNested;
     summary_.mu = data_.mu;
     summary_.theta = data_.theta();

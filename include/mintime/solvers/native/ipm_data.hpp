@@ -35,7 +35,7 @@ struct IpmData {
 
   double mu = 0.0;     ///< barrier parameter
   double scale = 1.0;  ///< objective scale: the method sees scale·f
-  double theta_min = 0.0, theta_max = 0.0;
+  double theta_min = 0.0, theta_max = 0.0;  ///< the filter's θ_min and θ_max, from θ at the starting point
   double alpha_last = 0.0;  ///< primal step of the last accepted line-search point
   int iterations = 0;
   int second_order_corrections = 0;  ///< accepted corrected steps in this solve

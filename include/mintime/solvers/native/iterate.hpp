@@ -10,7 +10,8 @@
 // The slack formulation has two blocks of bounded variables: x with x_L <= x <= x_U and
 // multipliers z_L, z_U, and s with g_L <= s <= g_U and multipliers v_L, v_U. Every formula
 // on bounds (barrier terms, Σ, complementarity, multiplier steps, safeguards, centring) is
-// written once, in BoundBlock, and called for each block.
+// written once, in BoundBlock, and called for each block; so is the fraction to the
+// boundary (fraction_to_boundary.hpp), which takes a block.
 
 #include <algorithm>
 #include <cmath>
@@ -124,22 +125,20 @@ struct BoundBlock {
     return sigma;
   }
 
-  /// Complementarity max |z·slack - μ| into `worst`; Σ z into `sum` (index order, lower before
-  /// upper) and the number of bounds into `count`, for the optimality error's scaling.
-  void complementarity(const std::vector<double>& v, const std::vector<double>& zl, const std::vector<double>& zu, double mu,
-                       double& worst, double& sum, int& count) const {
-    for (int i = 0; i < size(); ++i) {
-      if (!in_barrier[idx(i)]) continue;
-      if (finite_bound(lower[idx(i)])) {
-        worst = std::max(worst, std::abs(zl[idx(i)] * (v[idx(i)] - lower[idx(i)]) - mu));
-        sum += zl[idx(i)];
-        ++count;
-      }
-      if (finite_bound(upper[idx(i)])) {
-        worst = std::max(worst, std::abs(zu[idx(i)] * (upper[idx(i)] - v[idx(i)]) - mu));
-        sum += zu[idx(i)];
-        ++count;
-      }
+  /// Entry i's part of the optimality error: max |z·slack - μ| into `worst`, z into `sum`
+  /// (lower before upper) and its number of bounds into `count` (for the error's scaling).
+  void complementarity(int i, const std::vector<double>& v, const std::vector<double>& zl, const std::vector<double>& zu,
+                       double mu, double& worst, double& sum, int& count) const {
+    const std::size_t k = idx(i);
+    if (finite_bound(lower[k])) {
+      worst = std::max(worst, std::abs(zl[k] * (v[k] - lower[k]) - mu));
+      sum += zl[k];
+      ++count;
+    }
+    if (finite_bound(upper[k])) {
+      worst = std::max(worst, std::abs(zu[k] * (upper[k] - v[k]) - mu));
+      sum += zu[k];
+      ++count;
     }
   }
 

@@ -35,7 +35,8 @@ inline const char* to_string(IterationEvent e) {
 }
 
 struct IterationSummary {
-  int iteration = 0;                ///< iterations so far, restoration steps included
+  int iteration = 0;                ///< this iteration's number
+  int iterations = 0;               ///< iterations so far, its restoration steps included
   bool restoration_problem = false;  ///< from the nested solver of the elastic restoration problem
   IterationEvent event = IterationEvent::None;
   bool elastic_restoration = false;  ///< the restoration went on to the elastic problem
@@ -70,7 +71,7 @@ inline void print_iteration(std::FILE* out, const IterationSummary& s, int print
   if (print_level > 1)
     std::fprintf(out, "%s step: dx %.2e dlambda %.2e alpha_max %.2e%s\n", who, s.step_x, s.step_lambda, s.alpha_max,
                  s.event == IterationEvent::SecondOrderCorrection ? " (second-order correction taken)" : "");
-  std::fprintf(out, "%s it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", who, s.iteration, s.mu,
+  std::fprintf(out, "%s it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", who, s.iterations, s.mu,
                s.theta, s.objective, s.optimality_error, s.delta_w, s.alpha);
   if (print_level > 2)
     std::fprintf(out, "  error parts: dual %.2e (s_d %.2e) primal %.2e compl %.2e (s_c %.2e)\n", s.dual_infeasibility, s.s_d,
