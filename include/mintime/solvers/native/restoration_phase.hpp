@@ -38,12 +38,13 @@ class InteriorPoint;  // interior_point.hpp: the nested solver of the elastic pr
 
 namespace mintime::ipm {
 
-/// How a restoration ended; anything but Restored ends the solve.
+/// How a restoration ended. After a failed line search anything but Restored ends the solve;
+/// after crawling, only TimeLimit and MaxIterations do (the crawl resumes otherwise).
 enum class RestorationOutcome {
   Restored,          ///< at a point the filter accepts: back to normal iterations
   Infeasible,        ///< θ could not be reduced (a local minimiser of the infeasibility)
-  NumericalFailure,  ///< no Gauss–Newton step, and the constraints already within tolerance
-  EvaluationError,   ///< NaN/Inf at the restored point
+  NumericalFailure,  ///< no Gauss–Newton step, or none reducing θ while θ is within tolerance
+  EvaluationError,   ///< NaN/Inf where the restoration moved to
   TimeLimit,         ///< deadline passed (the point reached so far is kept)
   MaxIterations,     ///< iteration limit reached (the point reached so far is kept)
 };
