@@ -1,8 +1,11 @@
 # Benchmarks: separate executables, ctest label `benchmark` (excluded from the unit-test run
-# with `ctest -LE benchmark`), JSON written next to the binaries.
+# with `ctest -LE benchmark`), JSON written next to the binaries with nlohmann-json (Debian:
+# nlohmann-json3-dev), which the library itself does not use.
+find_package(nlohmann_json 3 REQUIRED)
+
 function(mintime_add_benchmark name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings)
+  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings nlohmann_json::nlohmann_json)
   target_compile_features(${name} PRIVATE cxx_std_17)
   add_test(NAME bench_${name} COMMAND ${name} ${ARGN} --out ${CMAKE_CURRENT_BINARY_DIR}/${name}.json)
   set_tests_properties(bench_${name} PROPERTIES LABELS benchmark TIMEOUT 1800)

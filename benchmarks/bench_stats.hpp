@@ -2,16 +2,19 @@
 // benchmarks/bench_stats.hpp — order statistics of repeated timings, as JSON.
 //
 //   Samples ms;  for (...) ms.add(solution.solve_ms);
-//   json.object("cold_ms", ms.json());   // {"median":..,"min":..,"max":..,"p99":..,"count":..}
+//   json["cold_ms"] = ms.json();   // {"median":..,"min":..,"max":..,"p99":..,"count":..}
 //
 // Medians and ranges, never means: the machines are shared and noisy.
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <vector>
 
-#include "../examples/common/json.hpp"
-
 namespace bench {
+
+/// Keys in the order written: nlohmann::json would sort them.
+using Json = nlohmann::ordered_json;
 
 class Samples {
  public:
@@ -27,11 +30,8 @@ class Samples {
   double median() const { return quantile(0.5); }
   double min() const { return quantile(0.0); }
   double max() const { return quantile(1.0); }
-  examples::JsonObject json() const {
-    examples::JsonObject o;
-    o.number("median", median()).number("min", min()).number("max", max()).number("p99", quantile(0.99));
-    o.integer("count", static_cast<long long>(values_.size()));
-    return o;
+  Json json() const {
+    return {{"median", median()}, {"min", min()}, {"max", max()}, {"p99", quantile(0.99)}, {"count", values_.size()}};
   }
 
  private:
@@ -88,9 +88,9 @@ inline bool parse(int argc, char** argv, std::initializer_list<Option> options, 
 }
 
 /// Writes the result to `out`, or to stdout when no file was given.
-inline void emit(const examples::JsonObject& root, const std::string& out) {
-  if (out.empty()) std::cout << root.str() << "\n";
-  else std::ofstream(out) << root.str() << "\n";
+inline void emit(const Json& root, const std::string& out) {
+  if (out.empty()) std::cout << root.dump(2) << "\n";
+  else std::ofstream(out) << root.dump(2) << "\n";
 }
 
 }  // namespace bench

@@ -32,7 +32,7 @@ namespace {
 
 /// Back-to-back steady_clock reads for `seconds`: how often, and how long, the process was
 /// held off the CPU. Steps of a closed loop run back to back, so they meet the same gaps.
-examples::JsonObject machine_probe(double seconds) {
+bench::Json machine_probe(double seconds) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   auto last = start;
@@ -50,15 +50,18 @@ examples::JsonObject machine_probe(double seconds) {
   }
   std::fprintf(stderr, "machine probe, %.0f s of back-to-back clock reads: gaps > 0.2 ms %lld, > 0.5 ms %lld, > 1 ms %lld, longest %.2f ms\n",
                seconds, over_200us, over_500us, over_1ms, max_gap_ms);
-  examples::JsonObject o;
-  o.number("seconds", seconds).integer("gaps_over_0_2_ms", over_200us).integer("gaps_over_0_5_ms", over_500us);
-  o.integer("gaps_over_1_ms", over_1ms).number("longest_gap_ms", max_gap_ms);
+  bench::Json o;
+  o["seconds"] = seconds;
+  o["gaps_over_0_2_ms"] = over_200us;
+  o["gaps_over_0_5_ms"] = over_500us;
+  o["gaps_over_1_ms"] = over_1ms;
+  o["longest_gap_ms"] = max_gap_ms;
   return o;
 }
 
 template <class Plant>
-examples::JsonObject summarize(const char* name, const std::vector<mintime::ClosedLoopLog<Plant>>& runs,
-                               const std::vector<bool>& reached) {
+bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog<Plant>>& runs,
+                      const std::vector<bool>& reached) {
   bench::Samples step_ms, iterations, first_ms;
   std::map<std::string, long long> counts;
   mintime::ControlStep<Plant> slowest;
@@ -81,19 +84,23 @@ examples::JsonObject summarize(const char* name, const std::vector<mintime::Clos
     }
   int ok = 0;
   for (bool r : reached) ok += r;
-  examples::JsonObject status;
-  for (const auto& [k, v] : counts) status.integer(k, v);
-  examples::JsonObject o;
-  o.integer("runs", static_cast<long long>(runs.size())).integer("runs_reaching_all_targets", ok);
-  o.object("step_ms", step_ms.json()).object("iterations_per_step", iterations.json());
-  o.object("first_step_ms", first_ms.json()).object("status_counts", status);
+  bench::Json o;
+  o["runs"] = static_cast<long long>(runs.size());
+  o["runs_reaching_all_targets"] = ok;
+  o["step_ms"] = step_ms.json();
+  o["iterations_per_step"] = iterations.json();
+  o["first_step_ms"] = first_ms.json();
+  o["status_counts"] = counts;
   // A step over 1 ms that ran no iteration lost its time before the solver could start one.
-  o.integer("steps_over_1_ms", over_1ms).integer("steps_over_1_ms_without_iterations", over_1ms_without_iterations);
+  o["steps_over_1_ms"] = over_1ms;
+  o["steps_over_1_ms_without_iterations"] = over_1ms_without_iterations;
   // What the slowest step did: tells a solve that overran its budget from a machine hiccup.
-  examples::JsonObject slow;
-  slow.number("ms", slowest.step_ms).string("status", mintime::to_string(slowest.status));
-  slow.string("solver_status", mintime::to_string(slowest.solver_status)).integer("iterations", slowest.iterations);
-  o.object("slowest_step", slow);
+  bench::Json slow;
+  slow["ms"] = slowest.step_ms;
+  slow["status"] = mintime::to_string(slowest.status);
+  slow["solver_status"] = mintime::to_string(slowest.solver_status);
+  slow["iterations"] = slowest.iterations;
+  o["slowest_step"] = slow;
   std::fprintf(stderr, "%-28s step ms: median %.3f, p99 %.2f, max %.2f (%s, %d it), %lld over 1 ms | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
                name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
                slowest.iterations, over_1ms, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
@@ -104,7 +111,7 @@ using mintime::SolverBackend;
 using mintime::plants::Rocket;
 using mintime::plants::Servo;
 
-examples::JsonObject servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs) {
+bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs) {
   std::vector<mintime::ClosedLoopLog<Servo>> logs;
   std::vector<bool> reached;
   const auto targets = mintime::plants::servo_set_points();
@@ -133,12 +140,14 @@ examples::JsonObject servo_case(const char* name, SolverBackend solver, double r
     }
     reached.push_back(all);
   }
-  examples::JsonObject o = summarize(name, logs, reached);
-  o.string("solver", mintime::to_string(solver)).number("rate_hz", rate_hz).number("step_budget_ms", budget * 1e3);
+  bench::Json o = summarize(name, logs, reached);
+  o["solver"] = mintime::to_string(solver);
+  o["rate_hz"] = rate_hz;
+  o["step_budget_ms"] = budget * 1e3;
   return o;
 }
 
-examples::JsonObject rocket_case(const char* name, SolverBackend solver, double budget, int runs) {
+bench::Json rocket_case(const char* name, SolverBackend solver, double budget, int runs) {
   std::vector<mintime::ClosedLoopLog<Rocket>> logs;
   std::vector<bool> reached;
   for (int r = 0; r < runs; ++r) {
@@ -161,8 +170,9 @@ examples::JsonObject rocket_case(const char* name, SolverBackend solver, double 
     for (const auto& s : logs.back()) vmax = std::max(vmax, s.x(1));
     reached.push_back(std::abs(last.x(0) - 10.0) < 1e-2 && std::abs(last.x(1)) < 1e-2 && vmax <= 1.7 + 1e-3);
   }
-  examples::JsonObject o = summarize(name, logs, reached);
-  o.string("solver", mintime::to_string(solver)).number("step_budget_ms", budget * 1e3);
+  bench::Json o = summarize(name, logs, reached);
+  o["solver"] = mintime::to_string(solver);
+  o["step_budget_ms"] = budget * 1e3;
   return o;
 }
 
@@ -179,14 +189,16 @@ int main(int argc, char** argv) {
   runs = std::max(1, runs);
   mintime::tune_allocator_for_solver();
 
-  examples::JsonObject root;
-  root.string("benchmark", "closed_loop").integer("runs", runs).number("servo_step_budget_ms", budget_ms);
-  root.object("machine_probe", machine_probe(probe_seconds));
-  root.object("servo_200hz_4_nodes", servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs));
-  root.object("servo_200hz_4_nodes_native", servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs));
-  root.object("servo_1khz_4_nodes_native", servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs));
-  root.object("rocket_10hz_4_nodes", rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs));
-  root.object("rocket_10hz_4_nodes_native", rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs));
+  bench::Json root;
+  root["benchmark"] = "closed_loop";
+  root["runs"] = runs;
+  root["servo_step_budget_ms"] = budget_ms;
+  root["machine_probe"] = machine_probe(probe_seconds);
+  root["servo_200hz_4_nodes"] = servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs);
+  root["servo_200hz_4_nodes_native"] = servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs);
+  root["servo_1khz_4_nodes_native"] = servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs);
+  root["rocket_10hz_4_nodes"] = rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs);
+  root["rocket_10hz_4_nodes_native"] = rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs);
   bench::emit(root, out);
   return 0;
 }

@@ -34,7 +34,7 @@ bench::Samples time_us(F&& f, int repeats) {
 }
 
 template <class Plant>
-examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+bench::Json compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
   using Eval = mintime::IntervalEvaluation<Plant>;
   Eval eval(p.interior_checks);
   typename Eval::Z z;
@@ -63,14 +63,19 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   });
   std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, adjoint %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
                name, values.median(), first.median(), jet.median(), adj.median(), eigen.median(), eigen.median() / jet.median(), fd.median());
-  examples::JsonObject o;
-  o.boolean("all_finite", ok).string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
-  o.integer("interior_checks", p.interior_checks);
-  o.object("values_us", values.json()).object("first_order_eigen_autodiff_us", first.json());
-  o.object("second_order_jet2_us", jet.json()).object("second_order_eigen_nested_autodiff_us", eigen.json());
-  o.object("second_order_finite_difference_us", fd.json());
-  o.object("second_order_adjoint_us", adj.json()).number("jet2_over_adjoint", jet.median() / adj.median());
-  o.number("eigen_over_jet2", eigen.median() / jet.median());
+  bench::Json o;
+  o["all_finite"] = ok;
+  o["integrator"] = mintime::to_string(p.integrator);
+  o["substeps"] = p.substeps;
+  o["interior_checks"] = p.interior_checks;
+  o["values_us"] = values.json();
+  o["first_order_eigen_autodiff_us"] = first.json();
+  o["second_order_jet2_us"] = jet.json();
+  o["second_order_eigen_nested_autodiff_us"] = eigen.json();
+  o["second_order_finite_difference_us"] = fd.json();
+  o["second_order_adjoint_us"] = adj.json();
+  o["jet2_over_adjoint"] = jet.median() / adj.median();
+  o["eigen_over_jet2"] = eigen.median() / jet.median();
   return o;
 }
 
@@ -86,13 +91,15 @@ int main(int argc, char** argv) {
   auto rocket_euler = mintime::plants::rocket_problem(75, mintime::Grid::Uniform);
   rocket_euler.integrator = mintime::Integrator::Euler;
   rocket_euler.substeps = 1;
-  examples::JsonObject cases;
-  cases.object("rocket_rk4_50", compare("rocket, RK4 x50", mintime::plants::rocket_problem(), repeats));
-  cases.object("rocket_euler_1", compare("rocket, Euler x1", rocket_euler, repeats));
-  cases.object("van_der_pol_rk4_50_checks_9", compare("Van der Pol, RK4 x50, 9 checks", vdp, repeats));
-  cases.object("servo_rk5_50", compare("servo, RK5 x50", mintime::plants::servo_problem(0, 2), repeats));
-  examples::JsonObject root;
-  root.string("benchmark", "derivatives").string("unit", "microseconds per interval evaluation").object("cases", cases);
+  bench::Json cases;
+  cases["rocket_rk4_50"] = compare("rocket, RK4 x50", mintime::plants::rocket_problem(), repeats);
+  cases["rocket_euler_1"] = compare("rocket, Euler x1", rocket_euler, repeats);
+  cases["van_der_pol_rk4_50_checks_9"] = compare("Van der Pol, RK4 x50, 9 checks", vdp, repeats);
+  cases["servo_rk5_50"] = compare("servo, RK5 x50", mintime::plants::servo_problem(0, 2), repeats);
+  bench::Json root;
+  root["benchmark"] = "derivatives";
+  root["unit"] = "microseconds per interval evaluation";
+  root["cases"] = cases;
   bench::emit(root, out);
   return 0;
 }

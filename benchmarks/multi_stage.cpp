@@ -21,8 +21,8 @@ namespace {
 enum class Mode { Sequential, Parallel, SingleStage };
 
 template <class Plant>
-examples::JsonObject run(const char* name, const mintime::Problem<Plant>& p, mintime::MultiStageOptions base, Mode mode,
-                         int repeats) {
+bench::Json run(const char* name, const mintime::Problem<Plant>& p, mintime::MultiStageOptions base, Mode mode,
+                int repeats) {
   bench::Samples wall;
   mintime::MultiStageResult<Plant> r;
   base.parallel = mode == Mode::Parallel;
@@ -34,11 +34,14 @@ examples::JsonObject run(const char* name, const mintime::Problem<Plant>& p, min
   const char* label = mode == Mode::Sequential ? "sequential" : mode == Mode::Parallel ? "parallel" : "single-stage";
   std::fprintf(stderr, "%-30s %-12s nodes %2d  T %.5f  NLP solves %3d  wall median %8.1f ms\n", name, label,
                r.solution.nodes(), r.solution.T, r.nlp_solves(), wall.median());
-  examples::JsonObject o;
-  o.string("mode", label).boolean("converged", r.converged).integer("nodes", r.solution.nodes()).number("T", r.solution.T);
-  o.integer("nlp_solves", r.nlp_solves()).object("wall_ms", wall.json());
-  std::vector<double> stages(r.nodes_per_stage.begin(), r.nodes_per_stage.end());
-  o.numbers("nodes_per_stage", stages);
+  bench::Json o;
+  o["mode"] = label;
+  o["converged"] = r.converged;
+  o["nodes"] = r.solution.nodes();
+  o["T"] = r.solution.T;
+  o["nlp_solves"] = r.nlp_solves();
+  o["wall_ms"] = wall.json();
+  o["nodes_per_stage"] = r.nodes_per_stage;
   return o;
 }
 
@@ -59,15 +62,17 @@ int main(int argc, char** argv) {
   mintime::MultiStageOptions rocket_options, vdp_options;
   vdp_options.value_tolerance = 5e-3;  // see tests/test_multistage.cpp: 0.5% per removed intervention
 
-  examples::JsonObject rocket_json, vdp_json;
+  bench::Json rocket_json, vdp_json;
   for (Mode m : {Mode::Sequential, Mode::Parallel, Mode::SingleStage}) {
     const char* key = m == Mode::Sequential ? "sequential" : m == Mode::Parallel ? "parallel" : "single_stage";
-    rocket_json.object(key, run("rocket from 20 nodes", rocket, rocket_options, m, repeats));
-    vdp_json.object(key, run("Van der Pol from 20 nodes", vdp, vdp_options, m, repeats));
+    rocket_json[key] = run("rocket from 20 nodes", rocket, rocket_options, m, repeats);
+    vdp_json[key] = run("Van der Pol from 20 nodes", vdp, vdp_options, m, repeats);
   }
-  examples::JsonObject root;
-  root.string("benchmark", "multi_stage").integer("repeats", repeats);
-  root.object("rocket_from_20_nodes", rocket_json).object("van_der_pol_from_20_nodes", vdp_json);
+  bench::Json root;
+  root["benchmark"] = "multi_stage";
+  root["repeats"] = repeats;
+  root["rocket_from_20_nodes"] = rocket_json;
+  root["van_der_pol_from_20_nodes"] = vdp_json;
   bench::emit(root, out);
   return 0;
 }

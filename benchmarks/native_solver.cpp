@@ -45,7 +45,7 @@ bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int
 }
 
 template <class Plant>
-examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+bench::Json compare(const char* name, const mintime::Problem<Plant>& p, int repeats) {
   // Both solvers on one and on two evaluation threads (SolverOptions::threads:
   // the same numbers, bit for bit). The four run in turn, one cold solve each per round, so
   // that every configuration sees the same moments of this shared machine (run one after
@@ -105,35 +105,45 @@ examples::JsonObject compare(const char* name, const mintime::Problem<Plant>& p,
   std::fprintf(stderr, "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms), paired x%5.1f | warm %.3f ms (%d it)\n",
                "", ipopt2_cold.median(), native2_cold.median(), best_ipopt_cold / native2_cold.median(), best_ipopt_cold,
                paired2.median(), native2_warm.median(), native2_warm_it);
-  examples::JsonObject o;
-  o.string("grid", mintime::to_string(p.grid)).integer("nodes", p.nodes());
-  o.string("integrator", mintime::to_string(p.integrator)).integer("substeps", p.substeps);
-  o.string("ipopt_status", mintime::to_string(ipopt_first.status)).string("native_status", mintime::to_string(native_first.status));
-  o.number("ipopt_T", ipopt_first.T).number("native_T", native_first.T).number("relative_T_difference", relative_T);
-  o.integer("ipopt_iterations", ipopt_first.iterations).integer("native_iterations", native_first.iterations);
-  o.object("ipopt_cold_ms", ipopt_cold.json()).object("native_cold_ms", native_cold.json());
-  o.number("cold_speedup", ipopt_cold.median() / native_cold.median());
-  o.number("cold_speedup_paired_median", paired.median());
-  o.integer("ipopt_warm_iterations", ipopt_warm_it).integer("native_warm_iterations", native_warm_it);
-  o.object("ipopt_warm_ms", ipopt_warm.json()).object("native_warm_ms", native_warm.json());
-  o.number("warm_speedup", ipopt_warm.median() / native_warm.median());
-  o.number("warm_speedup_paired_median", paired_warm.median());
-  examples::JsonObject two;
-  two.boolean("native_same_primal", native2_first.primal == native_first.primal);
-  two.boolean("ipopt_same_primal", ipopt2_first.primal == ipopt_first.primal);
-  two.object("ipopt_cold_ms", ipopt2_cold.json()).object("native_cold_ms", native2_cold.json());
-  two.object("native_warm_ms", native2_warm.json());
-  two.number("best_ipopt_cold_ms", best_ipopt_cold);
-  two.number("cold_speedup_vs_best_ipopt", best_ipopt_cold / native2_cold.median());
+  bench::Json o;
+  o["grid"] = mintime::to_string(p.grid);
+  o["nodes"] = p.nodes();
+  o["integrator"] = mintime::to_string(p.integrator);
+  o["substeps"] = p.substeps;
+  o["ipopt_status"] = mintime::to_string(ipopt_first.status);
+  o["native_status"] = mintime::to_string(native_first.status);
+  o["ipopt_T"] = ipopt_first.T;
+  o["native_T"] = native_first.T;
+  o["relative_T_difference"] = relative_T;
+  o["ipopt_iterations"] = ipopt_first.iterations;
+  o["native_iterations"] = native_first.iterations;
+  o["ipopt_cold_ms"] = ipopt_cold.json();
+  o["native_cold_ms"] = native_cold.json();
+  o["cold_speedup"] = ipopt_cold.median() / native_cold.median();
+  o["cold_speedup_paired_median"] = paired.median();
+  o["ipopt_warm_iterations"] = ipopt_warm_it;
+  o["native_warm_iterations"] = native_warm_it;
+  o["ipopt_warm_ms"] = ipopt_warm.json();
+  o["native_warm_ms"] = native_warm.json();
+  o["warm_speedup"] = ipopt_warm.median() / native_warm.median();
+  o["warm_speedup_paired_median"] = paired_warm.median();
+  bench::Json two;
+  two["native_same_primal"] = native2_first.primal == native_first.primal;
+  two["ipopt_same_primal"] = ipopt2_first.primal == ipopt_first.primal;
+  two["ipopt_cold_ms"] = ipopt2_cold.json();
+  two["native_cold_ms"] = native2_cold.json();
+  two["native_warm_ms"] = native2_warm.json();
+  two["best_ipopt_cold_ms"] = best_ipopt_cold;
+  two["cold_speedup_vs_best_ipopt"] = best_ipopt_cold / native2_cold.median();
   // Per round: the faster of Ipopt's two configurations in that round over native on two threads.
-  two.number("cold_speedup_vs_best_ipopt_paired_median", paired2.median());
-  two.number("native_speedup_over_one_thread", native_cold.median() / native2_cold.median());
-  o.object("two_threads", two);
+  two["cold_speedup_vs_best_ipopt_paired_median"] = paired2.median();
+  two["native_speedup_over_one_thread"] = native_cold.median() / native2_cold.median();
+  o["two_threads"] = two;
   return o;
 }
 
 /// One KKT system at the paper's initial guess: assemble + factorise + solve, per backend.
-examples::JsonObject kkt_systems(const mintime::Problem<Rocket>& p, int repeats) {
+bench::Json kkt_systems(const mintime::Problem<Rocket>& p, int repeats) {
   mintime::ShootingNlp<Rocket> nlp(p, mintime::Derivatives::Exact);
   const int n = nlp.variables(), m = nlp.constraints();
   std::vector<double> x(static_cast<std::size_t>(n)), lambda(static_cast<std::size_t>(m), 0.1);
@@ -145,8 +155,8 @@ examples::JsonObject kkt_systems(const mintime::Problem<Rocket>& p, int repeats)
   nlp.hessian(1.0, lambda.data(), h.data());
   std::vector<double> primal(static_cast<std::size_t>(n), 1.0), dual(static_cast<std::size_t>(m), -1e-8);
   std::vector<double> rhs(static_cast<std::size_t>(n + m), 1.0), step(static_cast<std::size_t>(n + m));
-  examples::JsonObject o;
-  o.integer("unknowns", n + m);
+  bench::Json o;
+  o["unknowns"] = n + m;
   std::fprintf(stderr, "  %-7s %5d nodes, %6d unknowns:", mintime::to_string(p.grid), p.nodes(), n + m);
   for (KktBackend backend : backends) {
     mintime::KktSolver kkt(backend);
@@ -163,10 +173,11 @@ examples::JsonObject kkt_systems(const mintime::Problem<Rocket>& p, int repeats)
       if (ok) kkt.solve(rhs.data(), step.data());
       numeric.add(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t1).count());
     }
-    examples::JsonObject b;
-    b.boolean("ok", ok).number("analyse_ms", analyse_ms);
-    if (ok) b.object("assemble_factorise_solve_us", numeric.json());
-    o.object(mintime::to_string(backend), b);
+    bench::Json b;
+    b["ok"] = ok;
+    b["analyse_ms"] = analyse_ms;
+    if (ok) b["assemble_factorise_solve_us"] = numeric.json();
+    o[mintime::to_string(backend)] = b;
     std::fprintf(stderr, "  %s %.1f us", mintime::to_string(backend), ok ? numeric.median() : -1.0);
   }
   std::fprintf(stderr, "\n");
@@ -174,8 +185,8 @@ examples::JsonObject kkt_systems(const mintime::Problem<Rocket>& p, int repeats)
 }
 
 template <class Plant>
-examples::JsonObject solves_per_backend(const char* name, const mintime::Problem<Plant>& p, int repeats) {
-  examples::JsonObject o;
+bench::Json solves_per_backend(const char* name, const mintime::Problem<Plant>& p, int repeats) {
+  bench::Json o;
   std::fprintf(stderr, "  %-40s", name);
   for (KktBackend backend : backends) {
     mintime::SolverOptions options(mintime::SolverBackend::Native);
@@ -186,10 +197,12 @@ examples::JsonObject solves_per_backend(const char* name, const mintime::Problem
     mintime::NativeSolver<Plant> solver(options);
     mintime::Solution<Plant> first;
     const bench::Samples s = cold_solves(solver, p, repeats, first);
-    examples::JsonObject b;
-    b.string("status", mintime::to_string(first.status)).number("T", first.T).integer("iterations", first.iterations);
-    b.object("cold_ms", s.json());
-    o.object(mintime::to_string(backend), b);
+    bench::Json b;
+    b["status"] = mintime::to_string(first.status);
+    b["T"] = first.T;
+    b["iterations"] = first.iterations;
+    b["cold_ms"] = s.json();
+    o[mintime::to_string(backend)] = b;
     std::fprintf(stderr, "  %s %.2f ms (%d it)", mintime::to_string(backend), s.median(), first.iterations);
   }
   std::fprintf(stderr, "\n");
@@ -213,36 +226,39 @@ int main(int argc, char** argv) {
   mintime::tune_allocator_for_solver();  // Ipopt's best setting; the native solver does not allocate
 
   std::fprintf(stderr, "Table I (Ipopt / native)\n");
-  examples::JsonObject table;
-  table.object("rocket_dynamic_4_nodes", compare("rocket, dynamic, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3), repeats));
-  table.object("rocket_uniform_4_nodes",
-               compare("rocket, uniform, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3, Grid::Uniform), repeats));
-  table.object("rocket_uniform_76_nodes", compare("rocket, uniform, 76 nodes, Euler", euler_uniform(76), repeats));
+  bench::Json table;
+  table["rocket_dynamic_4_nodes"] =
+      compare("rocket, dynamic, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3), repeats);
+  table["rocket_uniform_4_nodes"] =
+      compare("rocket, uniform, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3, Grid::Uniform), repeats);
+  table["rocket_uniform_76_nodes"] = compare("rocket, uniform, 76 nodes, Euler", euler_uniform(76), repeats);
   auto vdp20 = mintime::plants::van_der_pol_problem(19, Grid::Uniform);
   vdp20.integrator = mintime::Integrator::Euler;
   vdp20.substeps = 1;
-  table.object("van_der_pol_uniform_20_nodes", compare("Van der Pol, uniform, 20 nodes, Euler", vdp20, repeats));
+  table["van_der_pol_uniform_20_nodes"] = compare("Van der Pol, uniform, 20 nodes, Euler", vdp20, repeats);
   auto vdp5 = mintime::plants::van_der_pol_problem(4);
   vdp5.interior_checks = 9;
-  table.object("van_der_pol_dynamic_5_nodes", compare("Van der Pol, dynamic, 5 nodes, RK4 x50, 9 checks", vdp5, repeats));
-  table.object("servo_dynamic_4_nodes", compare("servo, dynamic, 4 nodes, RK5 x50", mintime::plants::servo_problem(0, 1, 3), repeats));
+  table["van_der_pol_dynamic_5_nodes"] = compare("Van der Pol, dynamic, 5 nodes, RK4 x50, 9 checks", vdp5, repeats);
+  table["servo_dynamic_4_nodes"] =
+      compare("servo, dynamic, 4 nodes, RK5 x50", mintime::plants::servo_problem(0, 1, 3), repeats);
 
   std::fprintf(stderr, "KKT backends: one assemble + factorise + solve (median us)\n");
-  examples::JsonObject kkt;
+  bench::Json kkt = bench::Json::object();  // {} even when --max-nodes leaves out every size
   for (int nodes : {4, 100, 1000, 5000}) {
     if (nodes > max_nodes) continue;
     const int reps = nodes <= 1000 ? repeats : std::max(3, repeats / 4);
-    kkt.object("dynamic_" + std::to_string(nodes), kkt_systems(mintime::plants::rocket_problem(nodes - 1), reps));
-    kkt.object("uniform_" + std::to_string(nodes), kkt_systems(euler_uniform(nodes), reps));
+    kkt["dynamic_" + std::to_string(nodes)] = kkt_systems(mintime::plants::rocket_problem(nodes - 1), reps);
+    kkt["uniform_" + std::to_string(nodes)] = kkt_systems(euler_uniform(nodes), reps);
   }
   std::fprintf(stderr, "KKT backends: whole native solves (median)\n");
-  examples::JsonObject per_backend;
-  per_backend.object("rocket_dynamic_4_nodes", solves_per_backend("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats));
-  per_backend.object("rocket_uniform_1000_nodes",
-                     solves_per_backend("rocket, uniform, 1000 nodes, Euler", euler_uniform(1000), std::max(3, repeats / 4)));
+  bench::Json per_backend;
+  per_backend["rocket_dynamic_4_nodes"] =
+      solves_per_backend("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats);
+  per_backend["rocket_uniform_1000_nodes"] =
+      solves_per_backend("rocket, uniform, 1000 nodes, Euler", euler_uniform(1000), std::max(3, repeats / 4));
 
   std::fprintf(stderr, "scaling: rocket, uniform grid, Euler (native / Ipopt)\n");
-  examples::JsonObject scaling;
+  bench::Json scaling = bench::Json::object();
   double native_base = 0.0, ipopt_base = 0.0;
   for (int nodes : {100, 1000, 2000, 5000}) {
     if (nodes > max_nodes) continue;
@@ -257,22 +273,34 @@ int main(int argc, char** argv) {
       native_base = ns.median();
       ipopt_base = is.median();
     }
-    examples::JsonObject o;
-    o.number("native_ms", ns.median()).number("ipopt_ms", is.median()).number("speedup", is.median() / ns.median());
-    o.string("native_status", mintime::to_string(a.status)).string("ipopt_status", mintime::to_string(b.status));
-    o.integer("native_iterations", a.iterations).integer("ipopt_iterations", b.iterations);
-    o.number("native_T", a.T).number("ipopt_T", b.T);
-    o.number("native_us_per_node", 1e3 * ns.median() / nodes).number("ipopt_us_per_node", 1e3 * is.median() / nodes);
-    o.number("native_ratio_to_100_nodes", ns.median() / native_base).number("ipopt_ratio_to_100_nodes", is.median() / ipopt_base);
-    scaling.object("nodes_" + std::to_string(nodes), o);
+    bench::Json o;
+    o["native_ms"] = ns.median();
+    o["ipopt_ms"] = is.median();
+    o["speedup"] = is.median() / ns.median();
+    o["native_status"] = mintime::to_string(a.status);
+    o["ipopt_status"] = mintime::to_string(b.status);
+    o["native_iterations"] = a.iterations;
+    o["ipopt_iterations"] = b.iterations;
+    o["native_T"] = a.T;
+    o["ipopt_T"] = b.T;
+    o["native_us_per_node"] = 1e3 * ns.median() / nodes;
+    o["ipopt_us_per_node"] = 1e3 * is.median() / nodes;
+    o["native_ratio_to_100_nodes"] = ns.median() / native_base;
+    o["ipopt_ratio_to_100_nodes"] = is.median() / ipopt_base;
+    scaling["nodes_" + std::to_string(nodes)] = o;
     std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, x%.1f vs 100 nodes) | ipopt %9.2f ms (%s, %3d it, x%.1f) | ipopt/native x%.1f\n",
                  nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / native_base, is.median(),
                  mintime::to_string(b.status), b.iterations, is.median() / ipopt_base, is.median() / ns.median());
   }
 
-  examples::JsonObject root;
-  root.string("benchmark", "native_solver").integer("repeats", repeats).string("default_backend", "eigen_ldlt");
-  root.object("table_i", table).object("kkt_systems", kkt).object("solves_per_backend", per_backend).object("scaling_uniform", scaling);
+  bench::Json root;
+  root["benchmark"] = "native_solver";
+  root["repeats"] = repeats;
+  root["default_backend"] = "eigen_ldlt";
+  root["table_i"] = table;
+  root["kkt_systems"] = kkt;
+  root["solves_per_backend"] = per_backend;
+  root["scaling_uniform"] = scaling;
   bench::emit(root, out);
   return 0;
 }

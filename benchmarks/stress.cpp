@@ -34,14 +34,17 @@ struct Tally {
   int cases = 0, verified = 0, wrong = 0, crashes = 0, known_optimum_misses = 0;
   std::map<std::string, long long> status;
   bench::Samples solve_ms;
-  examples::JsonObject json() const {
-    examples::JsonObject s;
-    for (const auto& [k, v] : status) s.integer(k, v);
-    examples::JsonObject o;
-    o.integer("cases", cases).integer("verified_successes", verified).integer("wrong_successes", wrong);
-    o.integer("crashes", crashes).object("status_counts", s);
-    o.number("solve_ms_median", solve_ms.median()).number("solve_ms_p99", solve_ms.quantile(0.99)).number("solve_ms_max", solve_ms.max());
-    o.integer("known_optimum_misses", known_optimum_misses);
+  bench::Json json() const {
+    bench::Json o;
+    o["cases"] = cases;
+    o["verified_successes"] = verified;
+    o["wrong_successes"] = wrong;
+    o["crashes"] = crashes;
+    o["status_counts"] = status;
+    o["solve_ms_median"] = solve_ms.median();
+    o["solve_ms_p99"] = solve_ms.quantile(0.99);
+    o["solve_ms_max"] = solve_ms.max();
+    o["known_optimum_misses"] = known_optimum_misses;
     return o;
   }
 };
@@ -95,7 +98,7 @@ std::pair<Tally, Tally> open_loop(Make make, int cases, int multi_stage_cases, s
 }
 
 template <class Plant, class Make>
-examples::JsonObject closed_loop(const char* name, Make make, int runs, std::mt19937& rng) {
+bench::Json closed_loop(const char* name, Make make, int runs, std::mt19937& rng) {
   bench::Samples latency;
   int reached = 0, crashes = 0, non_finite = 0;
   std::map<std::string, long long> counts;
@@ -122,12 +125,15 @@ examples::JsonObject closed_loop(const char* name, Make make, int runs, std::mt1
       ++crashes;
     }
   }
-  examples::JsonObject s;
-  for (const auto& [k, v] : counts) s.integer(k, v);
-  examples::JsonObject o;
-  o.integer("runs", runs).integer("final_target_reached", reached).integer("crashes", crashes);
-  o.integer("non_finite_controls", non_finite).object("status_counts", s);
-  o.number("step_ms_median", latency.median()).number("step_ms_p99", latency.quantile(0.99)).number("step_ms_max", latency.max());
+  bench::Json o;
+  o["runs"] = runs;
+  o["final_target_reached"] = reached;
+  o["crashes"] = crashes;
+  o["non_finite_controls"] = non_finite;
+  o["status_counts"] = counts;
+  o["step_ms_median"] = latency.median();
+  o["step_ms_p99"] = latency.quantile(0.99);
+  o["step_ms_max"] = latency.max();
   std::fprintf(stderr, "%-18s closed loop: %d runs, final target reached in %d, crashes %d, non-finite controls %d, step ms median %.2f p99 %.2f max %.2f\n",
                name, runs, reached, crashes, non_finite, latency.median(), latency.quantile(0.99), latency.max());
   return o;
@@ -197,8 +203,10 @@ int main(int argc, char** argv) {
   };
   double_integrator_problem(1.0, 1.0);  // the held-out plant is checked against its closed form below
 
-  examples::JsonObject root, open;
-  root.string("benchmark", "stress").integer("seed", static_cast<long long>(seed)).string("solver", mintime::to_string(solver_options.backend));
+  bench::Json root, open;
+  root["benchmark"] = "stress";
+  root["seed"] = static_cast<long long>(seed);
+  root["solver"] = mintime::to_string(solver_options.backend);
   auto [r1, r2] = open_loop<Rocket>(rocket, cases, ms_cases, rng);
   auto [v1, v2] = open_loop<VanDerPol>(vdp, cases, ms_cases, rng);
   auto [s1, s2] = open_loop<Servo>(servo, cases, ms_cases, rng);
@@ -223,14 +231,17 @@ int main(int argc, char** argv) {
   print("double integrator (held out)", di);
   std::fprintf(stderr, "double integrator: %d successes differ from the closed-form optimum by > 1e-5 s\n", di.known_optimum_misses);
 
-  open.object("rocket_dynamic", r1.json()).object("rocket_multi_stage", r2.json());
-  open.object("van_der_pol_dynamic", v1.json()).object("van_der_pol_multi_stage", v2.json());
-  open.object("servo_dynamic", s1.json()).object("servo_multi_stage", s2.json());
-  open.object("double_integrator_dynamic", di.json());
-  root.object("open_loop", open);
+  open["rocket_dynamic"] = r1.json();
+  open["rocket_multi_stage"] = r2.json();
+  open["van_der_pol_dynamic"] = v1.json();
+  open["van_der_pol_multi_stage"] = v2.json();
+  open["servo_dynamic"] = s1.json();
+  open["servo_multi_stage"] = s2.json();
+  open["double_integrator_dynamic"] = di.json();
+  root["open_loop"] = open;
 
-  examples::JsonObject cl;
-  cl.object("servo", closed_loop<Servo>("servo", [](std::mt19937& g) {
+  bench::Json cl;
+  cl["servo"] = closed_loop<Servo>("servo", [](std::mt19937& g) {
     ClosedLoopSetup<Servo> s{servo_controller_problem(), {}, Servo{}, {}, mintime::StateOf<Servo>::Zero(), {}, 0.01};
     s.options.state_scale << 1.0, 5.0;
     s.options.sample_time = 0.005;
@@ -244,8 +255,8 @@ int main(int argc, char** argv) {
     s.x0 << uniform(g, -1, 1), 0.0;
     s.commands = {{0.0, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)}, {1.5, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)}};
     return s;
-  }, cl_runs, rng));
-  cl.object("rocket", closed_loop<Rocket>("rocket", [](std::mt19937& g) {
+  }, cl_runs, rng);
+  cl["rocket"] = closed_loop<Rocket>("rocket", [](std::mt19937& g) {
     ClosedLoopSetup<Rocket> s{rocket_problem(3), {}, Rocket{}, {}, mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
     s.problem.substeps = 20;
     s.problem.interval_max = 20.0;
@@ -260,8 +271,8 @@ int main(int argc, char** argv) {
     const double first = uniform(g, 3, 6);
     s.commands = {{0.0, mintime::StateOf<Rocket>(first, 0, 0)}, {2.0, mintime::StateOf<Rocket>(first + uniform(g, 1, 4), 0, 0)}};
     return s;
-  }, cl_runs, rng));
-  root.object("closed_loop", cl);
+  }, cl_runs, rng);
+  root["closed_loop"] = cl;
 
   bench::emit(root, out);
   return 0;

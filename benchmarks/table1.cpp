@@ -24,8 +24,8 @@ using mintime::Grid;
 using mintime::Integrator;
 
 template <class Plant>
-examples::JsonObject run_case(const mintime::Problem<Plant>& problem, Derivatives mode, int repeats,
-                              bool with_warm, double reference_cold_ms) {
+bench::Json run_case(const mintime::Problem<Plant>& problem, Derivatives mode, int repeats,
+                     bool with_warm, double reference_cold_ms) {
   mintime::SolverOptions options(mintime::SolverBackend::Ipopt);
   options.derivatives = mode;
   mintime::IpoptSolver<Plant> solver(options);
@@ -48,15 +48,25 @@ examples::JsonObject run_case(const mintime::Problem<Plant>& problem, Derivative
       warm_iterations = again.iterations;
     }
   }
-  examples::JsonObject o;
-  o.string("status", mintime::to_string(first.status)).boolean("all_solved", all_solved);
-  o.string("grid", mintime::to_string(problem.grid)).integer("nodes", problem.nodes());
-  o.string("integrator", mintime::to_string(problem.integrator)).integer("substeps", problem.substeps);
-  o.integer("interior_checks", problem.interior_checks).string("derivatives", mintime::to_string(mode));
-  o.number("T", first.T).integer("iterations", first.iterations).object("cold_ms", cold.json());
-  if (!warm.empty()) o.integer("warm_iterations", warm_iterations).object("warm_ms", warm.json());
+  bench::Json o;
+  o["status"] = mintime::to_string(first.status);
+  o["all_solved"] = all_solved;
+  o["grid"] = mintime::to_string(problem.grid);
+  o["nodes"] = problem.nodes();
+  o["integrator"] = mintime::to_string(problem.integrator);
+  o["substeps"] = problem.substeps;
+  o["interior_checks"] = problem.interior_checks;
+  o["derivatives"] = mintime::to_string(mode);
+  o["T"] = first.T;
+  o["iterations"] = first.iterations;
+  o["cold_ms"] = cold.json();
+  if (!warm.empty()) {
+    o["warm_iterations"] = warm_iterations;
+    o["warm_ms"] = warm.json();
+  }
   if (reference_cold_ms > 0) {
-    o.number("reference_cold_ms", reference_cold_ms).number("speedup_vs_reference", reference_cold_ms / cold.median());
+    o["reference_cold_ms"] = reference_cold_ms;
+    o["speedup_vs_reference"] = reference_cold_ms / cold.median();
   }
   std::fprintf(stderr, "%-34s %-17s T=%.5f it=%3d cold median %7.2f ms (min %.2f, max %.2f)", "", mintime::to_string(mode),
                first.T, first.iterations, cold.median(), cold.min(), cold.max());
@@ -66,11 +76,11 @@ examples::JsonObject run_case(const mintime::Problem<Plant>& problem, Derivative
 }
 
 template <class Plant>
-examples::JsonObject all_modes(const char* name, const mintime::Problem<Plant>& problem, int repeats, double reference) {
+bench::Json all_modes(const char* name, const mintime::Problem<Plant>& problem, int repeats, double reference) {
   std::fprintf(stderr, "%s\n", name);
-  examples::JsonObject o;
+  bench::Json o;
   for (auto mode : {Derivatives::Exact, Derivatives::FiniteDifference, Derivatives::LimitedMemory})
-    o.object(mintime::to_string(mode), run_case(problem, mode, repeats, true, mode == Derivatives::Exact ? reference : 0.0));
+    o[mintime::to_string(mode)] = run_case(problem, mode, repeats, true, mode == Derivatives::Exact ? reference : 0.0);
   return o;
 }
 
@@ -92,31 +102,33 @@ int main(int argc, char** argv) {
   if (repeats < 1) repeats = 1;
   const bool allocator_tuned = tune_allocator && mintime::tune_allocator_for_solver();
 
-  examples::JsonObject cases;
-  cases.object("rocket_dynamic_4_nodes", all_modes("rocket, dynamic grid, 4 nodes (RK4 x50)",
-                                                   mintime::plants::rocket_problem(3, Grid::Dynamic), repeats, 46.0));
-  cases.object("rocket_uniform_4_nodes", all_modes("rocket, uniform grid, 4 nodes (RK4 x50)",
-                                                   mintime::plants::rocket_problem(3, Grid::Uniform), repeats, 0.0));
-  cases.object("rocket_uniform_76_nodes", all_modes("rocket, uniform grid, 76 nodes (Euler)",
-                                                    euler(mintime::plants::rocket_problem(75, Grid::Uniform)), repeats, 45.0));
-  cases.object("van_der_pol_uniform_20_nodes",
-               all_modes("Van der Pol, uniform grid, 20 nodes (Euler)",
-                         euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)), repeats, 0.0));
+  bench::Json cases;
+  cases["rocket_dynamic_4_nodes"] = all_modes("rocket, dynamic grid, 4 nodes (RK4 x50)",
+                                              mintime::plants::rocket_problem(3, Grid::Dynamic), repeats, 46.0);
+  cases["rocket_uniform_4_nodes"] = all_modes("rocket, uniform grid, 4 nodes (RK4 x50)",
+                                              mintime::plants::rocket_problem(3, Grid::Uniform), repeats, 0.0);
+  cases["rocket_uniform_76_nodes"] = all_modes("rocket, uniform grid, 76 nodes (Euler)",
+                                               euler(mintime::plants::rocket_problem(75, Grid::Uniform)), repeats, 45.0);
+  cases["van_der_pol_uniform_20_nodes"] = all_modes("Van der Pol, uniform grid, 20 nodes (Euler)",
+                                                    euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)), repeats, 0.0);
   auto vdp5 = mintime::plants::van_der_pol_problem(4, Grid::Dynamic);
   vdp5.interior_checks = 9;
-  cases.object("van_der_pol_dynamic_5_nodes",
-               all_modes("Van der Pol, dynamic grid, 5 nodes (RK4 x50, 9 checks)", vdp5, repeats, 32.0));
+  cases["van_der_pol_dynamic_5_nodes"] =
+      all_modes("Van der Pol, dynamic grid, 5 nodes (RK4 x50, 9 checks)", vdp5, repeats, 32.0);
 
   std::fprintf(stderr, "scaling: rocket, uniform grid, Euler\n");
-  examples::JsonObject scaling;
+  bench::Json scaling;
   for (int nodes : {76, 200, 500, 1000}) {
     const int reps = nodes <= 200 ? repeats : std::max(3, repeats / 4);
-    scaling.object("nodes_" + std::to_string(nodes),
-                   run_case(euler(mintime::plants::rocket_problem(nodes - 1, Grid::Uniform)), Derivatives::Exact, reps,
-                            false, 0.0));
+    scaling["nodes_" + std::to_string(nodes)] = run_case(euler(mintime::plants::rocket_problem(nodes - 1, Grid::Uniform)),
+                                                         Derivatives::Exact, reps, false, 0.0);
   }
-  examples::JsonObject root;
-  root.string("benchmark", "table1").integer("repeats", repeats).boolean("allocator_tuned", allocator_tuned).object("cases", cases).object("scaling_uniform", scaling);
+  bench::Json root;
+  root["benchmark"] = "table1";
+  root["repeats"] = repeats;
+  root["allocator_tuned"] = allocator_tuned;
+  root["cases"] = cases;
+  root["scaling_uniform"] = scaling;
   bench::emit(root, out);
   return 0;
 }

@@ -1,11 +1,14 @@
 # quickstart: the README's snippet. rocket, van_der_pol, servo: Sections III-A, III-B and III-C of
-# the paper, each a single .cpp on top of the shared helpers in common/ (argument parsing, JSON,
-# summaries, gnuplot figures).
+# the paper, each a single .cpp on top of the presentation helpers in common/ (flags, summaries,
+# JSON, gnuplot figures). Only these three use CLI11 and nlohmann-json (Debian: libcli11-dev,
+# nlohmann-json3-dev); the library itself does not.
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 function(mintime_add_example name)
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings)
+  target_link_libraries(${name} PRIVATE mintime::mintime mintime_warnings ${ARGN})
   target_compile_features(${name} PRIVATE cxx_std_17)
   # Pin the language to ISO C++17 (not a newer compiler default, not GNU extensions), and keep
   # the binaries in build/examples/ even for multi-config generators.
@@ -21,9 +24,9 @@ function(mintime_add_example name)
 endfunction()
 
 mintime_add_example(quickstart)
-mintime_add_example(rocket)
-mintime_add_example(van_der_pol)
-mintime_add_example(servo)
+foreach(example rocket van_der_pol servo)
+  mintime_add_example(${example} CLI11::CLI11 nlohmann_json::nlohmann_json)
+endforeach()
 
 # The README's snippet is quickstart.cpp; the tests run it and check that the two agree.
 if(_mintime_testing)

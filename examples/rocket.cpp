@@ -17,68 +17,95 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 
-#include <algorithm>
-#include <limits>
+#include <CLI/CLI.hpp>
 
-#include "common/cli.hpp"
-#include "common/modes.hpp"
+#include <algorithm>
+#include <vector>
+
+#include "common/closed_loop_report.hpp"
+#include "common/flags.hpp"
+#include "common/report.hpp"
 
 namespace {
 
+using mintime::Integrator;
 using mintime::plants::Rocket;
 
-examples::ExampleInfo rocket_info() {
-  examples::ExampleInfo info;
-  info.program = "rocket";
-  info.title = "Free-space rocket (Section III-A)";
-  info.dynamic_defaults = {4, mintime::Integrator::RK4, 50, 0};
-  info.uniform_defaults = {76, mintime::Integrator::Euler, 1, 0};  // the paper's 0.1 s Euler reference
-  info.states = {{"s", "s [m]", "distance"}, {"v", "v [m/s]", "velocity"}, {"m", "m [kg]", "mass"}};
-  info.controls = {{"u", "u [N]", "thrust"}};
-  info.closed_loop_setup = "4 nodes, RK4 x 20, 10 Hz, 9 s, to s = 10, v = 0";
-  return info;
-}
+const examples::ExampleInfo info{"rocket",
+                                 "Free-space rocket (Section III-A)",
+                                 {{"s", "s [m]", "distance"}, {"v", "v [m/s]", "velocity"}, {"m", "m [kg]", "mass"}},
+                                 {{"u", "u [N]", "thrust"}}};
 
 /// --closed-loop: the Controller on the 4-node dynamic grid steers the same Rocket model,
 /// integrated more finely (RK5, 20 steps per 0.1 s sample), from rest at s = 0 to rest at
 /// s = 10. The mass is free and not scheduled: the controller sees it as part of the state.
-int closed_loop(const examples::ExampleInfo& info, const examples::Settings& settings) {
-  examples::ClosedLoopSetup<Rocket, Rocket> setup;
-  setup.problem = mintime::plants::rocket_problem(3);  // the paper's bounds, start and target
-  setup.problem.substeps = 20;       // 20 RK4 steps per interval: enough for a 0.1 s loop
-  setup.problem.interval_max = 20.0;  // keeps dT bounded if a shifted plan cannot reach the target
-  // Distance to the target in "full-scale" units (10 m, the velocity bound, the mass), for the
-  // regulation near the target.
-  setup.controller.state_scale << 10.0, 1.7, 1.0;
-  setup.controller.sample_time = 0.1;           // u_0 is held 0.1 s: the plan's first interval too
-  setup.controller.step_budget_seconds = 0.05;  // half the sampling period
-  setup.start = setup.problem.start;
-  setup.targets = {{0.0, setup.problem.target}};
-  setup.simulation.sample_time = 0.1;
-  setup.simulation.substeps = 20;
-  setup.simulation.integrator = mintime::Integrator::RK5;
-  setup.simulation.duration = 9.0;
-  setup.description = "rest at s = 0 to rest at s = 10, 10 Hz, same model as the plant";
-  const examples::ExtraValues<Rocket> extras = [](const mintime::ClosedLoopLog<Rocket>& log) {
-    double v_max = -std::numeric_limits<double>::infinity();
-    for (const auto& sample : log) v_max = std::max(v_max, sample.x[1]);
-    return std::vector<examples::ExtraValue>{{"max_velocity", "max velocity", v_max, "m/s (bound 1.7)"}};
-  };
-  return examples::run_closed_loop(info, settings, setup, extras);
+int closed_loop(const examples::Flags& flags) {
+  mintime::Problem<Rocket> problem = mintime::plants::rocket_problem(3);  // the paper's bounds, start and target
+  problem.substeps = 20;        // 20 RK4 steps per interval: enough for a 0.1 s loop
+  problem.interval_max = 20.0;  // keeps dT bounded if a shifted plan cannot reach the target
+
+  mintime::ControllerOptions<Rocket> options(flags.solver.backend);
+  options.solver.derivatives = flags.solver.derivatives;
+  options.solver.threads = flags.solver.threads;
+  // Distance to the target in "full-scale" units (10 m, the velocity bound, the mass), for
+  // the regulation near the target.
+  options.state_scale << 10.0, 1.7, 1.0;
+  options.sample_time = 0.1;           // u_0 is held 0.1 s: the plan's first interval too
+  options.step_budget_seconds = 0.05;  // half the sampling period
+
+  mintime::ClosedLoopOptions<Rocket> simulation;
+  simulation.sample_time = 0.1;
+  simulation.substeps = 20;
+  simulation.integrator = Integrator::RK5;
+  simulation.duration = 9.0;
+
+  mintime::Controller<Rocket> controller(problem, options);
+  const mintime::ClosedLoopLog<Rocket> log =
+      mintime::simulate_closed_loop(Rocket{}, controller, problem.start, {{0.0, problem.target}}, simulation);
+
+  double v_max = log.front().x[1];
+  for (const auto& sample : log) v_max = std::max(v_max, sample.x[1]);
+  return examples::report_closed_loop(info, flags, "rest at s = 0 to rest at s = 10, 10 Hz, same model as the plant",
+                                      controller, options, simulation, log,
+                                      {{"max_velocity", "max velocity", v_max, "m/s (bound 1.7)"}});
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const examples::ExampleInfo info = rocket_info();
-  const examples::Settings settings = examples::parse_cli(argc, argv, info);
+  CLI::App app{info.title + ": time-optimal transition on a dynamic shooting grid.", info.program};
+  examples::Flags flags;
+  examples::add_problem_flags(app, flags, "4 nodes, RK4 x 20, 10 Hz, 9 s, to s = 10, v = 0");
+  app.footer(
+      "--nodes, --integrator, --substeps and --checks default to the grid's:\n"
+      "  dynamic: 4 nodes, rk4, 50 substeps, 0 checks\n"
+      "  uniform: 76 nodes, euler, 1 substep, 0 checks (the paper's reference)\n\n"
+      "exit status: 0 solved (closed loop: target reached), 1 not solved or a file could not be\n"
+      "written, 2 bad arguments");
+  examples::parse(app, argc, argv);
   mintime::tune_allocator_for_solver();  // keeps Ipopt's workspaces in the heap (faster solves)
 
-  if (settings.mode == examples::Mode::ClosedLoop) return closed_loop(info, settings);
+  if (flags.mode == examples::Mode::ClosedLoop) return closed_loop(flags);
 
-  mintime::Problem<Rocket> problem = mintime::plants::rocket_problem();  // the paper's bounds, start, target
-  examples::apply(settings, problem);
-  // --multi-stage/--single-stage: the default MultiStageOptions (value_tolerance 1e-4 keeps
-  // an interval only if it buys more than 0.01% of T).
-  return examples::run_open_loop(info, settings, problem);
+  // The paper's bounds, start and target, on the grid the flags ask for.
+  const bool uniform = flags.grid == mintime::Grid::Uniform;
+  mintime::Problem<Rocket> problem = mintime::plants::rocket_problem();
+  problem.grid = flags.grid;
+  problem.intervals = flags.nodes.value_or(uniform ? 76 : 4) - 1;
+  problem.integrator = flags.integrator.value_or(uniform ? Integrator::Euler : Integrator::RK4);
+  problem.substeps = flags.substeps.value_or(uniform ? 1 : 50);
+  problem.interior_checks = flags.checks.value_or(0);
+
+  if (flags.mode == examples::Mode::Solve) {
+    // An invalid combination (e.g. --substeps 7 --checks 2) comes back as
+    // Status::InvalidProblem with the reason in solution.message.
+    const mintime::Solution<Rocket> solution = mintime::Solver<Rocket>(flags.solver).solve(problem);
+    return examples::report(info, flags, problem, solution);
+  }
+  // The default MultiStageOptions: value_tolerance 1e-4 keeps an interval only if it buys
+  // more than 0.01% of T.
+  mintime::MultiStageSolver<Rocket> solver(flags.solver);
+  const mintime::MultiStageResult<Rocket> result =
+      flags.mode == examples::Mode::MultiStage ? solver.solve(problem) : solver.reduce_at_once(problem);
+  return examples::report(info, flags, problem, result.solution, &result);
 }

@@ -1,302 +1,170 @@
 #pragma once
-// examples/common/closed_loop_report.hpp — how the examples judge and present a closed-loop
-// run (mintime::simulate_closed_loop): per target whether it was reached, the controller's
-// step timing and statuses, as a readable summary or as one JSON object.
+// examples/common/closed_loop_report.hpp — how the examples judge and show a closed-loop run:
+// per target whether it was reached, the controller's step times and statuses, as a summary
+// or with --json as one JSON object; --csv and --plot.
 //
-//   const auto log = mintime::simulate_closed_loop(plant, controller, x0, targets, sim);
-//   const auto summary = examples::summarize(info, log, targets, problem, controller_options, sim,
-//                                            controller.timing(), controller.timing(1));
-//   examples::print_closed_loop(std::cout, info, summary);   // or closed_loop_json(...)
+//   const auto log = mintime::simulate_closed_loop(plant, controller, start, targets, simulation);
+//   return examples::report_closed_loop(info, flags, "10 Hz", controller, options, simulation, log);
 //
-// A target counts as reached when every fixed (not target_free) component of the true plant
-// state is within `tolerance` of it at the last sample before the next target is commanded
-// (the last sample of the run for the last target). The targets of the paper's examples
-// are all at rest, so this includes |velocity| < tolerance.
+// A target is reached when the fixed (not target_free) components of the true state are
+// within 0.01 of it at the last sample before the next target (the examples' targets are at
+// rest, so this includes |velocity| < 0.01).
 
 #include <mintime/mintime.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <iostream>
 #include <limits>
-#include <ostream>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "example_info.hpp"
-#include "json.hpp"
+#include "flags.hpp"
+#include "plot.hpp"
 #include "report.hpp"
 
 namespace examples {
 
-/// How one commanded target went.
-struct TargetOutcome {
-  double commanded_at = 0.0;    ///< first sample at which the controller saw it
-  std::vector<double> target;   ///< the commanded state, NaN for free components
-  double checked_at = std::numeric_limits<double>::quiet_NaN();  ///< the sample it is judged at
-  std::vector<double> state;    ///< true plant state at checked_at
-  double error = std::numeric_limits<double>::quiet_NaN();       ///< max |x_i - target_i| over fixed i
-  bool reached = false;         ///< error < tolerance
-  /// Time from commanded_at to the first sample from which the state stays within
-  /// tolerance up to checked_at (NaN if not reached).
-  double settle_time = std::numeric_limits<double>::quiet_NaN();
-};
-
-/// An example-specific figure, e.g. the rocket's largest velocity.
-struct ExtraValue {
-  std::string key;    ///< JSON member name
-  std::string label;  ///< for the summary
+/// An example's own figure of the run, e.g. the rocket's largest velocity.
+struct Extra {
+  std::string key;    ///< in the JSON
+  std::string label;  ///< in the summary, followed by the value and the unit
   double value;
-  std::string unit;   ///< appended in the summary
+  std::string unit;
 };
 
-struct ClosedLoopSummary {
-  std::string description;  ///< one line: the scenario
-  std::string controller;   ///< one line: the controller's grid, integrator, budgets
-  std::string solver;       ///< "ipopt" or "native"
-  int threads = 1;          ///< evaluation threads of the controller's solver (after clamping)
-  std::string plant;        ///< one line: the simulated plant's integration and duration
-  std::vector<TargetOutcome> targets;
-  int targets_reached = 0;
-  double tolerance = 1e-2;
-  int steps = 0;
-  double sample_time = 0.0, duration = 0.0, step_budget_ms = 0.0;
-  /// Wall time of the controller's steps over the whole run, the first (cold) one included.
-  double step_ms_median = 0.0, step_ms_p99 = 0.0, step_ms_max = 0.0;
-  double first_step_ms = 0.0;            ///< the cold initialisation (no plan yet)
-  double step_ms_max_after_first = 0.0;  ///< the worst warm-started step
-  int steps_over_sample_time = 0;        ///< steps that took longer than the sampling period
-  /// Steps per StepStatus (every status, zeros included, in declaration order).
-  std::vector<std::pair<std::string, int>> status_counts;
-  std::vector<double> final_state;       ///< true state at the last sample
-  std::vector<double> state_min, state_max;  ///< of the true state over the run
-  /// Largest violation of the problem's state bounds by the true state (0: none).
-  double max_bound_violation = 0.0;
-  std::vector<double> measurement_noise;  ///< standard deviation per state (zeros: none)
-  std::vector<std::string> state_names;  ///< for the summary
-  std::vector<ExtraValue> extras;
-
-  bool all_reached() const { return !targets.empty() && targets_reached == static_cast<int>(targets.size()); }
-};
-
-/// Judges a closed-loop log (see the file comment). `problem` and `controller` are what the
-/// controller was built from, `simulation` the simulator's settings; the step timing is the
-/// controller's own (Controller::timing), over every step and after the first.
+/// Prints the summary or the JSON object, writes --csv and --plot; returns the exit status:
+/// 0 when every target was reached and every file written, 1 otherwise.
 template <class Plant>
-ClosedLoopSummary summarize(const ExampleInfo& info, const mintime::ClosedLoopLog<Plant>& log,
-                            const std::vector<mintime::TargetCommand<Plant>>& targets,
-                            const mintime::Problem<Plant>& problem, const mintime::ControllerOptions<Plant>& controller,
-                            const mintime::ClosedLoopOptions<Plant>& simulation, const mintime::StepTiming& all_steps,
-                            const mintime::StepTiming& after_first, double tolerance = 1e-2) {
-  using detail::format;
+int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::string& description,
+                       const mintime::Controller<Plant>& controller, const mintime::ControllerOptions<Plant>& options,
+                       const mintime::ClosedLoopOptions<Plant>& simulation, const mintime::ClosedLoopLog<Plant>& log,
+                       const std::vector<Extra>& extras = {}) {
+  constexpr double tolerance = 1e-2;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  ClosedLoopSummary s;
-  s.tolerance = tolerance;
-  s.steps = static_cast<int>(log.size());
-  s.sample_time = simulation.sample_time;
-  s.duration = simulation.duration;
-  s.step_budget_ms = controller.step_budget_seconds * 1e3;
-  s.solver = mintime::to_string(controller.solver.backend);
-  s.threads = mintime::effective_threads(controller.solver.threads);
-  s.measurement_noise = to_vector(simulation.measurement_noise);
-  for (const auto& c : info.states) s.state_names.push_back(c.name);
-  s.controller = std::string(mintime::to_string(problem.grid)) + " grid, " + std::to_string(problem.nodes()) + " nodes, " +
-                 mintime::to_string(problem.integrator) + " x " + std::to_string(problem.substeps) + " substeps, " +
-                 std::to_string(problem.interior_checks) + " interior checks, " + mintime::to_string(controller.solver.backend) +
-                 " solver; step budget " +
-                 format("%.4g", s.step_budget_ms) + " ms, cold solve budget " +
-                 format("%.4g", controller.cold_budget_seconds * 1e3) + " ms";
-  s.plant = std::string(mintime::to_string(simulation.integrator)) + " x " + std::to_string(simulation.substeps) +
-            " substeps per " + format("%.4g", simulation.sample_time * 1e3) + " ms sample (" +
-            format("%.4g", 1.0 / simulation.sample_time) + " Hz), " + format("%.4g", simulation.duration) + " s, " +
-            std::to_string(s.steps) + " steps";
-  if (!simulation.measurement_noise.isZero()) {
-    s.plant += ", measurement noise (std)";
-    for (int i = 0; i < Plant::nx; ++i) s.plant += " " + format("%.3g", simulation.measurement_noise[i]);
-  }
-
-  const auto fixed = [&](int i) { return !problem.target_free[static_cast<std::size_t>(i)]; };
-  const auto error = [&](const mintime::StateOf<Plant>& x, const mintime::StateOf<Plant>& target) {
+  const mintime::Problem<Plant>& problem = controller.problem();
+  const auto error = [&](const mintime::ClosedLoopSample<Plant>& s) {
     double e = 0.0;
     for (int i = 0; i < Plant::nx; ++i)
-      if (fixed(i)) e = std::max(e, std::abs(x[i] - target[i]));
+      if (!problem.target_free[static_cast<std::size_t>(i)]) e = std::max(e, std::abs(s.x[i] - s.target[i]));
     return e;
   };
+  const auto describe = [&](const std::vector<double>& x) {  // "x = 2, x' = 0", free components "m free"
+    std::string out;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      out += (i ? ", " : "") + info.states[i].name + (std::isnan(x[i]) ? " free" : format(" = %.6g", x[i]));
+    return out;
+  };
 
-  // Which command each sample saw: the same rule as simulate_closed_loop (the first target
-  // applies from the start, later ones from the first sample at or after their time).
-  std::vector<int> active(log.size(), 0);
-  {
-    std::size_t next = 0;
-    int current = 0;
-    for (std::size_t k = 0; k < log.size(); ++k) {
-      while (next < targets.size() && targets[next].time <= log[k].t + 1e-12) current = static_cast<int>(next++);
-      active[k] = current;
-    }
-  }
-  for (std::size_t j = 0; j < targets.size(); ++j) {
-    TargetOutcome o;
-    o.commanded_at = targets[j].time;
-    for (int i = 0; i < Plant::nx; ++i) o.target.push_back(fixed(i) ? targets[j].target[i] : nan);
-    std::size_t first = log.size(), last = log.size();
-    for (std::size_t k = 0; k < log.size(); ++k)
-      if (active[k] == static_cast<int>(j)) {
-        if (first == log.size()) first = k;
-        last = k;
-      }
-    if (last < log.size()) {
-      o.commanded_at = log[first].t;
-      o.checked_at = log[last].t;
-      o.state = to_vector(log[last].x);
-      o.error = error(log[last].x, targets[j].target);
-      o.reached = o.error < tolerance;
-      if (o.reached) {
-        std::size_t k = last;
-        while (k > first && error(log[k - 1].x, targets[j].target) < tolerance) --k;
-        o.settle_time = log[k].t - o.commanded_at;
-      }
-    }
-    s.targets_reached += o.reached ? 1 : 0;
-    s.targets.push_back(o);
-  }
-
-  s.step_ms_median = all_steps.median_ms;
-  s.step_ms_p99 = all_steps.p99_ms;
-  s.step_ms_max = all_steps.max_ms;
-  s.step_ms_max_after_first = after_first.steps > 0 ? after_first.max_ms : nan;
-  if (!log.empty()) s.first_step_ms = log.front().step.step_ms;
-  s.steps_over_sample_time = static_cast<int>(std::count_if(
-      log.begin(), log.end(), [&](const auto& sample) { return sample.step.step_ms > simulation.sample_time * 1e3; }));
-
-  using mintime::StepStatus;
-  for (const StepStatus status : {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback,
-                                  StepStatus::NoPlan, StepStatus::InvalidInput})
-    s.status_counts.emplace_back(mintime::to_string(status), 0);
-  for (const auto& sample : log) {
-    const std::string name = mintime::to_string(sample.step.status);
-    auto it = std::find_if(s.status_counts.begin(), s.status_counts.end(), [&](const auto& c) { return c.first == name; });
-    if (it == s.status_counts.end()) it = s.status_counts.insert(s.status_counts.end(), {name, 0});
-    ++it->second;
-  }
-
-  if (!log.empty()) {
-    s.final_state = to_vector(log.back().x);
-    s.state_min = s.state_max = s.final_state;
-  }
-  for (const auto& sample : log)
-    for (int i = 0; i < Plant::nx; ++i) {
-      const auto n = static_cast<std::size_t>(i);
-      s.state_min[n] = std::min(s.state_min[n], sample.x[i]);
-      s.state_max[n] = std::max(s.state_max[n], sample.x[i]);
-      s.max_bound_violation = std::max({s.max_bound_violation, problem.state_lower[i] - sample.x[i],
-                                        sample.x[i] - problem.state_upper[i]});
-    }
-  return s;
-}
-
-namespace detail {
-
-/// "x = 2, x' = 0" (free components: "m free").
-inline std::string describe_state(const std::vector<std::string>& names, const std::vector<double>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const std::string name = i < names.size() ? names[i] : "x" + std::to_string(i);
-    out += (i ? ", " : "") + (std::isnan(values[i]) ? name + " free" : name + " = " + format("%.6g", values[i]));
-  }
-  return out;
-}
-
-}  // namespace detail
-
-inline void print_closed_loop(std::ostream& out, const ExampleInfo& info, const ClosedLoopSummary& s) {
-  using detail::format;
-  out << info.title << ", closed loop\n" << s.description << "\n"
-      << "controller  " << s.controller << "\n"
-      << "plant       " << s.plant << "\n\n";
-  for (std::size_t j = 0; j < s.targets.size(); ++j) {
-    const TargetOutcome& o = s.targets[j];
-    out << "target " << j + 1 << "  " << detail::describe_state(s.state_names, o.target) << "  (from t = "
-        << format("%.3f", o.commanded_at) << " s): ";
-    if (std::isnan(o.checked_at)) {
-      out << "NOT REACHED (never active)\n";
-      continue;
-    }
-    out << (o.reached ? "reached" : "NOT REACHED") << ", error " << format("%.2e", o.error) << " at t = "
-        << format("%.3f", o.checked_at) << " s";
-    if (o.reached) out << ", within " << format("%g", s.tolerance) << " after " << format("%.3f", o.settle_time) << " s";
-    out << "\n";
-  }
-  out << "\ntargets reached     " << s.targets_reached << " of " << s.targets.size() << "\n"
-      << "step time [ms]      median " << format("%.2f", s.step_ms_median) << ", p99 " << format("%.2f", s.step_ms_p99)
-      << ", max " << format("%.2f", s.step_ms_max) << " over " << s.steps << " steps\n"
-      << "                    first (cold) step " << format("%.2f", s.first_step_ms) << ", max after it "
-      << format("%.2f", s.step_ms_max_after_first) << "; steps longer than the "
-      << format("%.4g", s.sample_time * 1e3) << " ms sample time: " << s.steps_over_sample_time << "\n"
-      << "step status        ";
-  for (std::size_t i = 0; i < s.status_counts.size(); ++i)
-    out << (i ? ", " : " ") << s.status_counts[i].first << " " << s.status_counts[i].second;
-  out << "\nfinal state         " << detail::describe_state(s.state_names, s.final_state) << "\n"
-      << "bound violation     " << format("%.3g", s.max_bound_violation) << " (true state vs the state bounds)\n";
-  for (const ExtraValue& e : s.extras)
-    out << format("%-20s", e.label.c_str()) << format("%.7g", e.value) << (e.unit.empty() ? "" : " " + e.unit) << "\n";
-}
-
-/// `target_component` >= 0: `targets` lists that component of each target (the servo's
-/// angles); -1: the whole target states, null for free components.
-inline JsonObject closed_loop_json(const ExampleInfo& info, const ClosedLoopSummary& s, int target_component = -1) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> times, errors, settle, checked, component;
-  std::vector<std::vector<double>> rows;
+  // Per target, i.e. per run of samples [first, last] with the same command: the target
+  // (NaN for free components), when it was commanded and judged, the error then, and the time
+  // from which the state stayed within the tolerance (NaN: not reached).
+  std::vector<std::vector<double>> targets;
+  std::vector<double> commanded_at, checked_at, final_error, settle_time;
   std::vector<bool> reached;
-  for (const TargetOutcome& o : s.targets) {
-    times.push_back(o.commanded_at);
-    errors.push_back(o.error);
-    settle.push_back(o.settle_time);
-    checked.push_back(o.checked_at);
-    reached.push_back(o.reached);
-    rows.push_back(o.target);
-    component.push_back(target_component >= 0 && static_cast<std::size_t>(target_component) < o.target.size()
-                            ? o.target[static_cast<std::size_t>(target_component)]
-                            : nan);
+  for (std::size_t first = 0, last = 0; first < log.size(); first = ++last) {
+    while (last + 1 < log.size() && log[last + 1].target == log[first].target) ++last;
+    std::size_t settled = last + 1;
+    while (settled > first && error(log[settled - 1]) < tolerance) --settled;
+    targets.push_back(to_vector(log[first].target));
+    for (int i = 0; i < Plant::nx; ++i)
+      if (problem.target_free[static_cast<std::size_t>(i)]) targets.back()[static_cast<std::size_t>(i)] = nan;
+    commanded_at.push_back(log[first].t);
+    checked_at.push_back(log[last].t);
+    final_error.push_back(error(log[last]));
+    reached.push_back(settled <= last);
+    settle_time.push_back(settled <= last ? log[settled].t - log[first].t : nan);
   }
-  JsonObject counts;
-  for (const auto& [name, count] : s.status_counts) counts.integer(name, count);
-  JsonObject json;
-  json.string("example", info.program).string("mode", "closed-loop").string("description", s.description);
-  if (target_component >= 0) json.numbers("targets", component);
-  else json.rows("targets", rows);
-  json.numbers("target_times", times)
-      .integer("targets_reached", s.targets_reached)
-      .boolean("all_reached", s.all_reached())
-      .booleans("reached", reached)
-      .numbers("final_error", errors)
-      .numbers("checked_at", checked)
-      .numbers("settle_time", settle)
-      .number("tolerance", s.tolerance)
-      .integer("steps", s.steps)
-      .number("sample_time", s.sample_time)
-      .number("rate_hz", 1.0 / s.sample_time)
-      .number("duration", s.duration)
-      .number("step_budget_ms", s.step_budget_ms)
-      .number("step_ms_median", s.step_ms_median)
-      .number("step_ms_p99", s.step_ms_p99)
-      .number("step_ms_max", s.step_ms_max)
-      .number("step_ms_max_after_first", s.step_ms_max_after_first)
-      .number("first_step_ms", s.first_step_ms)
-      .integer("steps_over_sample_time", s.steps_over_sample_time)
-      .object("status_counts", counts)
-      .numbers("final_state", s.final_state)
-      .numbers("state_min", s.state_min)
-      .numbers("state_max", s.state_max)
-      .number("max_bound_violation", s.max_bound_violation)
-      .numbers("measurement_noise", s.measurement_noise)
-      .string("controller", s.controller)
-      .string("solver", s.solver)
-      .integer("threads", s.threads)
-      .string("plant", s.plant);
-  for (const ExtraValue& e : s.extras) json.number(e.key, e.value);
-  return json;
+  const auto targets_reached = std::count(reached.begin(), reached.end(), true);
+  const bool all_reached = !reached.empty() && targets_reached == static_cast<std::ptrdiff_t>(reached.size());
+
+  const mintime::StepTiming all = controller.timing(), warm = controller.timing(1);  // warm: after the cold first step
+  const double warm_max_ms = warm.steps > 0 ? warm.max_ms : nan;
+  const double sample_ms = simulation.sample_time * 1e3;
+  const auto over_sample_time =
+      std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.step_ms > sample_ms; });
+  Json status_counts = Json::object();
+  using mintime::StepStatus;
+  for (const StepStatus status : {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback, StepStatus::NoPlan,
+                                  StepStatus::InvalidInput})
+    status_counts[mintime::to_string(status)] =
+        std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.status == status; });
+  mintime::StateOf<Plant> state_min = log.front().x, state_max = state_min;
+  double bound_violation = 0.0;  // of the problem's state bounds by the true state
+  for (const auto& s : log) {
+    state_min = state_min.cwiseMin(s.x);
+    state_max = state_max.cwiseMax(s.x);
+    bound_violation = std::max({bound_violation, (problem.state_lower - s.x).maxCoeff(), (s.x - problem.state_upper).maxCoeff()});
+  }
+  const std::string controller_setup = format(
+      "%s grid, %d nodes, %s x %d substeps, %d interior checks, %s solver; step budget %.4g ms, cold solve budget %.4g ms",
+      mintime::to_string(problem.grid), problem.nodes(), mintime::to_string(problem.integrator), problem.substeps,
+      problem.interior_checks, mintime::to_string(options.solver.backend), options.step_budget_seconds * 1e3,
+      options.cold_budget_seconds * 1e3);
+  std::string plant_setup = format("%s x %d substeps per %.4g ms sample (%.4g Hz), %.4g s, %d steps",
+                                   mintime::to_string(simulation.integrator), simulation.substeps, sample_ms,
+                                   1.0 / simulation.sample_time, simulation.duration, static_cast<int>(log.size()));
+  if (!simulation.measurement_noise.isZero()) {
+    plant_setup += ", measurement noise (std)";
+    for (int i = 0; i < Plant::nx; ++i) plant_setup += format(" %.3g", simulation.measurement_noise[i]);
+  }
+
+  if (flags.json) {
+    Json listed = Json::array();  // the whole targets, or one component of each (the servo's angles)
+    for (const auto& target : targets)
+      if (info.target_component >= 0) listed.push_back(target[static_cast<std::size_t>(info.target_component)]);
+      else listed.push_back(target);
+    Json json{{"example", info.program}, {"mode", "closed-loop"}, {"description", description}, {"targets", listed},
+              {"target_times", commanded_at}, {"targets_reached", targets_reached}, {"all_reached", all_reached},
+              {"reached", reached}, {"final_error", final_error}, {"checked_at", checked_at}, {"settle_time", settle_time},
+              {"tolerance", tolerance}, {"steps", log.size()}, {"sample_time", simulation.sample_time},
+              {"rate_hz", 1.0 / simulation.sample_time}, {"duration", simulation.duration},
+              {"step_budget_ms", options.step_budget_seconds * 1e3}, {"step_ms_median", all.median_ms},
+              {"step_ms_p99", all.p99_ms}, {"step_ms_max", all.max_ms}, {"step_ms_max_after_first", warm_max_ms},
+              {"first_step_ms", log.front().step.step_ms}, {"steps_over_sample_time", over_sample_time},
+              {"status_counts", status_counts}, {"final_state", to_vector(log.back().x)},
+              {"state_min", to_vector(state_min)}, {"state_max", to_vector(state_max)},
+              {"max_bound_violation", bound_violation}, {"measurement_noise", to_vector(simulation.measurement_noise)},
+              {"controller", controller_setup}, {"solver", mintime::to_string(options.solver.backend)},
+              {"threads", mintime::effective_threads(options.solver.threads)}, {"plant", plant_setup}};
+    for (const Extra& e : extras) json[e.key] = e.value;
+    std::cout << json.dump(2) << "\n";
+  } else {
+    std::cout << info.title << ", closed loop\n" << description << "\ncontroller  " << controller_setup
+              << "\nplant       " << plant_setup << "\n\n";
+    for (std::size_t j = 0; j < targets.size(); ++j)
+      std::cout << "target " << j + 1 << "  " << describe(targets[j])
+                << format("  (from t = %.3f s): %s, error %.2e at t = %.3f s", commanded_at[j],
+                          reached[j] ? "reached" : "NOT REACHED", final_error[j], checked_at[j])
+                << (reached[j] ? format(", within %g after %.3f s", tolerance, settle_time[j]) : "") << "\n";
+    std::cout << "\ntargets reached     " << targets_reached << " of " << targets.size() << "\n"
+              << format("step time [ms]      median %.2f, p99 %.2f, max %.2f over %d steps\n", all.median_ms, all.p99_ms,
+                        all.max_ms, all.steps)
+              << format("                    first (cold) step %.2f, max after it %.2f; steps longer than the %.4g ms "
+                        "sample time: %d\n",
+                        log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
+              << "step status        ";
+    for (auto it = status_counts.begin(); it != status_counts.end(); ++it)
+      std::cout << (it == status_counts.begin() ? " " : ", ") << it.key() << " " << it.value();
+    std::cout << "\nfinal state         " << describe(to_vector(log.back().x)) << "\n"
+              << format("bound violation     %.3g (true state vs the state bounds)\n", bound_violation);
+    for (const Extra& e : extras) std::cout << format("%-20s%.7g ", e.label.c_str(), e.value) << e.unit << "\n";
+  }
+
+  std::ostream& notes = flags.json ? std::cerr : std::cout;  // stdout holds only the JSON object
+  bool written = true;
+  if (!flags.csv_file.empty()) {
+    written = mintime::write_csv(log, flags.csv_file);
+    if (written) notes << "log written to " << flags.csv_file << "\n";
+    else std::cerr << info.program << ": error: cannot write " << flags.csv_file << "\n";
+  }
+  if (!flags.plot_file.empty()) {
+    const std::string title = info.title + ", closed loop: " + description;
+    const bool plotted = plot_closed_loop(flags.plot_file, info, title, problem, log, simulation.sample_time);
+    if (plotted) notes << "plot written to " << flags.plot_file << "\n";
+    written = written && plotted;
+  }
+  return all_reached && written ? 0 : 1;
 }
 
 }  // namespace examples

@@ -1,358 +1,223 @@
 #pragma once
-// examples/common/plot.hpp — draws a solution like the paper's Figures 1 and 2 with gnuplot:
-// one panel per state over time, then one per control as a step function.
-//
-//   if (!examples::plot_solution("/tmp/rocket.png", info, title, problem, solution)) return 1;
-//
-// The states are a fine re-simulation of the piecewise-constant controls from the start
-// state (what the plant would really do), with the solver's shooting nodes as points on
-// top, so any mismatch between the two is visible. Needs `gnuplot` with the pngcairo
-// terminal on PATH (Debian: gnuplot-nox).
-//
-// plot_closed_loop() draws a closed-loop log the same way (the paper's Figure 4): the true
-// state per sample with the commanded target as a dashed step, the applied controls as
-// steps, the bounds dashed.
+// examples/common/plot.hpp — the figures, like the paper's Figures 1, 2 and 4: one panel per
+// state, then one per control, drawn by gnuplot's pngcairo terminal (Debian: gnuplot-nox).
+// plot_solution shows the states re-simulated finely with the piecewise-constant controls
+// (what the plant would really do) under the solver's shooting nodes, so any mismatch shows;
+// plot_closed_loop the true state, the commanded target and the applied controls.
 
 #include <mintime/mintime.hpp>
 
 #include <algorithm>
-#include <functional>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
-
-#include "example_info.hpp"
-#include "report.hpp"
 
 namespace examples {
 
-template <class Plant>
-struct Trajectory {
-  std::vector<double> t;
-  std::vector<mintime::StateOf<Plant>> x;
+/// One state or control component.
+struct Channel {
+  std::string name;   ///< table column ("v")
+  std::string axis;   ///< y-axis label with unit ("v [m/s]")
+  std::string title;  ///< panel title ("velocity")
 };
 
-/// Applies the controls open loop from the start state with RK4, sampling each interval at
-/// `samples` equally spaced points (4 RK4 steps between samples).
+/// What an example tells the presentation helpers about itself.
+struct ExampleInfo {
+  std::string program;  ///< for messages and the JSON's "example"
+  std::string title;    ///< "Free-space rocket (Section III-A)"
+  std::vector<Channel> states, controls;
+  /// >= 0: the closed-loop JSON lists only this component of each target (the servo's angles).
+  int target_component = -1;
+};
+
+/// t_k: the sums of the preceding interval lengths, one per node.
 template <class Plant>
-Trajectory<Plant> fine_trajectory(const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution,
-                                  int samples = 50) {
-  Trajectory<Plant> out;
-  mintime::StateOf<Plant> x = problem.start;
-  double t0 = 0.0;
-  out.t.push_back(t0);
-  out.x.push_back(x);
-  for (int k = 0; k < solution.intervals(); ++k) {
-    const double dt = solution.dt[static_cast<std::size_t>(k)];
-    // The interior check points of the integrator are exactly the sample points we want.
-    x = mintime::integrate_interval(problem.plant, mintime::Integrator::RK4, x, solution.u[static_cast<std::size_t>(k)],
-                                    dt, 4 * samples, samples - 1, [&](int point, const mintime::StateOf<Plant>& xi) {
-                                      out.t.push_back(t0 + (point + 1) * dt / samples);
-                                      out.x.push_back(xi);
-                                    });
-    t0 += dt;
-    out.t.push_back(t0);
-    out.x.push_back(x);
-  }
+std::vector<double> node_times(const mintime::Solution<Plant>& solution) {
+  std::vector<double> t;
+  for (std::size_t k = 0; k < solution.s.size(); ++k) t.push_back(k == 0 ? 0.0 : t.back() + solution.dt[k - 1]);
+  return t;
+}
+
+/// printf into a std::string.
+template <class... Args>
+std::string format(const char* pattern, Args... args) {
+  std::string out(static_cast<std::size_t>(std::snprintf(nullptr, 0, pattern, args...)), '\0');
+  std::snprintf(out.data(), out.size() + 1, pattern, args...);
   return out;
 }
 
 namespace detail {
 
-/// Single-quoted gnuplot string: the only special character is the quote itself.
-inline std::string gnuplot_quote(const std::string& text) {
+// One style per kind of curve, shared by the panels and the single legend above them.
+inline const std::string kState = "lw 2 lc rgb '#1f5fa8'", kNode = "pt 7 ps 0.7 lc rgb '#d62728'",
+                         kControl = "lw 2 lc rgb '#2ca02c'", kBound = "dt 2 lw 1.5 lc rgb 'gray40'",
+                         kTarget = "dt (8, 5) lw 1.5 lc rgb '#ff7f0e'";
+
+inline std::string quote(const std::string& text) {  // gnuplot's single quotes: '' is a quote
   std::string out = "'";
   for (const char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
   return out + "'";
 }
 
-inline std::string shell_quote(const std::string& text) {
-  std::string out = "'";
-  for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-inline std::filesystem::path unique_temp_path(const std::string& stem, const std::string& extension) {
-  std::random_device random;
-  std::ostringstream name;
-  name << stem << '-' << std::hex << random() << random() << extension;
-  return std::filesystem::temp_directory_path() / name.str();
-}
-
-/// Three data blocks, addressed with gnuplot's `index`: 0 the fine trajectory, 1 the
-/// shooting nodes, 2 the controls as step points with the last one repeated at T so the
-/// final step is drawn to its end.
-template <class Plant>
-void write_data(std::ostream& out, const Trajectory<Plant>& fine, const mintime::Solution<Plant>& solution) {
-  out.precision(17);  // round-trip, so the last node matches the x range exactly
-  const auto write_row = [&](double t, const auto& values) {
-    out << t;
-    for (int i = 0; i < values.size(); ++i) out << ' ' << values[i];
+/// A gnuplot datablock: per row t[k] and the components of rows[k] (t may be longer).
+template <class Vectors>
+std::string datablock(const std::string& name, const std::vector<double>& t, const Vectors& rows) {
+  std::ostringstream out;
+  out.precision(17);  // round-trip, so that the last node is not clipped by the x range
+  out << name << " << EOD\n";
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    out << t[k];
+    for (int i = 0; i < rows[k].size(); ++i) out << ' ' << rows[k][i];
     out << '\n';
+  }
+  return out.str() + "EOD\n";
+}
+
+/// Smallest and largest component i over the lists of vectors.
+template <class... Lists>
+std::pair<double, double> span(int i, const Lists&... lists) {
+  std::pair<double, double> s{mintime::infinity, -mintime::infinity};
+  const auto include = [&](const auto& list) {
+    for (const auto& v : list) s = {std::min(s.first, v[i]), std::max(s.second, v[i])};
   };
-  out << "# t x...  (fine RK4 re-simulation)\n";
-  for (std::size_t i = 0; i < fine.t.size(); ++i) write_row(fine.t[i], fine.x[i]);
-  out << "\n\n# t_k s_k...  (shooting nodes)\n";
-  const std::vector<double> t = node_times(solution);
-  for (std::size_t k = 0; k < solution.s.size(); ++k) write_row(t[k], solution.s[k]);
-  out << "\n\n# t_k u_k...  (piecewise-constant controls)\n";
-  for (std::size_t k = 0; k < solution.u.size(); ++k) write_row(t[k], solution.u[k]);
-  write_row(t.back(), solution.u.back());
+  (include(lists), ...);
+  return s;
 }
 
-// One style per kind of curve, shared by the panels and the figure's single legend.
-inline const std::string kStateStyle = "lw 2 lc rgb '#1f5fa8'";
-inline const std::string kNodeStyle = "pt 7 ps 0.7 lc rgb '#d62728'";
-inline const std::string kControlStyle = "lw 2 lc rgb '#2ca02c'";
-inline const std::string kBoundStyle = "dt 2 lw 1.5 lc rgb 'gray40'";
-
-/// The legend, drawn once above all panels: per-panel keys would hide parts of the curves.
-/// NaN entries draw nothing but still appear in the key.
-inline std::string legend_entries() {
-  return ", NaN with lines " + kStateStyle + " title 'state (fine RK4 re-simulation)'" +
-         ", NaN with points " + kNodeStyle + " title 'shooting nodes'" +
-         ", NaN with steps " + kControlStyle + " title 'control'" +
-         ", NaN with lines " + kBoundStyle + " title 'bound'";
-}
-
-/// Dashed bound lines for one panel. A bound far outside the plotted values (e.g. the
-/// rocket's m >= 0 while m stays near 1) is left out: drawing it would squash the curve.
-inline std::string bound_lines(double lower, double upper, double data_min, double data_max) {
-  const double span = std::max(data_max - data_min, 1e-6 * std::max(1.0, std::abs(data_max)));
-  const auto near = [&](double b) { return std::isfinite(b) && b >= data_min - span && b <= data_max + span; };
+/// Dashed lines at the bounds near the plotted values: a far one (the rocket's m >= 0 while
+/// m stays near 1) would squash the curve.
+inline std::string bounds(double lower, double upper, std::pair<double, double> s) {
+  const double margin = std::max(s.second - s.first, 1e-6 * std::max(1.0, std::abs(s.second)));
   std::string out;
   for (const double b : {lower, upper})
-    if (near(b)) out += ", " + json::number(b) + " with lines " + kBoundStyle + " notitle";
+    if (std::isfinite(b) && b >= s.first - margin && b <= s.second + margin)
+      out += format(", %.17g with lines ", b) + kBound + " notitle";
   return out;
 }
 
-/// Smallest and largest component `i` over one or more lists of vectors.
-struct Range {
-  double lo = mintime::infinity, hi = -mintime::infinity;
-  template <class Vectors>
-  Range& include(const Vectors& vectors, int i) {
-    for (const auto& v : vectors) {
-      lo = std::min(lo, v[i]);
-      hi = std::max(hi, v[i]);
-    }
-    return *this;
-  }
-};
-
-struct Panel {
-  const Channel* channel;
-  std::string series;  ///< gnuplot plot clauses for this panel, bounds included
-};
-
-template <class Plant>
-std::vector<Panel> panels(const ExampleInfo& info, const mintime::Problem<Plant>& problem,
-                          const Trajectory<Plant>& fine, const mintime::Solution<Plant>& solution,
-                          const std::string& data) {
-  std::vector<Panel> out;
-  for (int i = 0; i < Plant::nx; ++i) {
-    const Range range = Range().include(fine.x, i).include(solution.s, i);
-    const std::string column = std::to_string(i + 2);
-    out.push_back({&info.states[static_cast<std::size_t>(i)],
-                   data + " index 0 using 1:" + column + " with lines " + kStateStyle + " notitle, " + data +
-                       " index 1 using 1:" + column + " with points " + kNodeStyle + " notitle" +
-                       bound_lines(problem.state_lower[i], problem.state_upper[i], range.lo, range.hi)});
-  }
-  for (int j = 0; j < Plant::nu; ++j) {
-    const Range range = Range().include(solution.u, j);
-    out.push_back({&info.controls[static_cast<std::size_t>(j)],
-                   data + " index 2 using 1:" + std::to_string(j + 2) +
-                       " with steps " + kControlStyle + " notitle" +
-                       bound_lines(problem.control_lower[j], problem.control_upper[j], range.lo, range.hi)});
-  }
-  return out;
-}
-
-/// The gnuplot script of stacked panels over [0, t_end], the legend drawn with the first one.
-inline std::string multiplot_script(const std::string& png, const std::string& title, double t_end,
-                                    const std::vector<Panel>& all, const std::string& legend) {
+/// `data` (datablocks), then one stacked panel per series over [0, t_end] with the legend
+/// (NaN curves, which draw nothing) once above them all: per-panel keys would hide curves.
+/// On failure says why on stderr and returns false.
+inline bool render(const ExampleInfo& info, const std::string& png, const std::string& title, double t_end,
+                   const std::string& data, const std::vector<std::string>& series, const std::string& legend) {
+  std::vector<Channel> channels = info.states;
+  channels.insert(channels.end(), info.controls.begin(), info.controls.end());
   std::ostringstream gp;
-  gp << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\n"
-     << "set output " << gnuplot_quote(png) << "\n"
+  gp.precision(17);
+  gp << data << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\nset output " << quote(png) << "\n"
      // Fixed screen margins keep the time axes aligned and leave room for title and legend.
-     << "set multiplot layout " << all.size() << ",1 title " << gnuplot_quote(title)
+     << "set multiplot layout " << series.size() << ",1 title " << quote(title)
      << " font 'Sans,11' margins 0.1, 0.97, 0.07, 0.86 spacing 0, 0.085\n"
-     << "set xrange [0:" << json::number(t_end) << "]\n"
-     << "set offsets 0, 0, graph 0.1, graph 0.1\n"  // keep curves on a bound off the frame
-     << "set grid\n"
+     << "set xrange [0:" << t_end << "]\nset offsets 0, 0, graph 0.1, graph 0.1\nset grid\n"  // curves on a bound stay off the frame
      << "set key horizontal reverse Left center at screen 0.5, 0.935 font 'Sans,9' samplen 3\n";
-  for (std::size_t p = 0; p < all.size(); ++p) {
-    gp << "set title " << gnuplot_quote(all[p].channel->title) << "\n"
-       << "set ylabel " << gnuplot_quote(all[p].channel->axis) << "\n"
-       << (p + 1 == all.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n")
-       << "plot " << all[p].series << (p == 0 ? legend : "") << "\n"
-       << (p == 0 ? "unset key\n" : "");
-  }
+  for (std::size_t p = 0; p < series.size(); ++p)
+    gp << "set title " << quote(channels[p].title) << "\nset ylabel " << quote(channels[p].axis) << "\n"
+       << (p + 1 == series.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot " << series[p]
+       << (p == 0 ? legend + "\nunset key" : "") << "\n";
   gp << "unset multiplot\n";
-  return gp.str();
+  // gnuplot's stdout is dropped: --json keeps stdout to itself, and after a failed `set
+  // output` pngcairo would write the image there. SIGPIPE is ignored so that a missing
+  // gnuplot fails the write instead of ending this process.
+  std::signal(SIGPIPE, SIG_IGN);
+  FILE* pipe = popen("gnuplot >/dev/null", "w");
+  const std::string script = gp.str();
+  const bool written = pipe && std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
+  if (pipe && pclose(pipe) == 0 && written) return true;
+  std::cerr << info.program << ": error: cannot plot " << png << ": gnuplot failed or is missing (Debian: gnuplot-nox)\n";
+  return false;
 }
 
-template <class Plant>
-std::string script(const std::string& png, const std::string& title, const ExampleInfo& info,
-                   const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution,
-                   const Trajectory<Plant>& fine, const std::string& data_file) {
-  const std::vector<Panel> all = panels(info, problem, fine, solution, gnuplot_quote(data_file));
-  // The summed interval lengths, not solution.T: they may differ in the last ulp, and the
-  // final node must not fall just outside the range and be clipped.
-  return multiplot_script(png, title, node_times(solution).back(), all, legend_entries());
-}
-
-}  // namespace detail
-
-/// "<info.title>: dynamic grid, 4 nodes, T = 7.6500 s" — the default figure title.
-template <class Plant>
-std::string figure_title(const ExampleInfo& info, const mintime::Problem<Plant>& problem,
-                         const mintime::Solution<Plant>& solution) {
-  char time[32];
-  std::snprintf(time, sizeof time, "%.4f", solution.T);
-  return info.title + ": " + mintime::to_string(problem.grid) + " grid, " + std::to_string(problem.nodes()) +
-         " nodes, T = " + time + " s";
-}
-
-namespace detail {
-
-/// Checks for gnuplot, writes the data and the script (from the data file's path) to
-/// temporary files and runs it. On failure prints why to stderr (keeping the files when
-/// gnuplot itself failed) and returns false.
-inline bool render(const ExampleInfo& info, const std::function<void(std::ostream&)>& write_data_to,
-                   const std::function<std::string(const std::string& data_file)>& script_for) {
-  const auto fail = [&](const std::string& why) {
-    std::cerr << info.program << ": error: cannot plot: " << why << "\n";
-    return false;
-  };
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0)
-    return fail("gnuplot not found on PATH (Debian: apt-get install gnuplot-nox)");
-
-  const std::filesystem::path data = unique_temp_path(info.program, ".dat");
-  const std::filesystem::path gp = unique_temp_path(info.program, ".gp");
-  {
-    std::ofstream data_out(data), gp_out(gp);
-    if (!data_out || !gp_out) return fail("cannot create temporary files in " + data.parent_path().string());
-    write_data_to(data_out);
-    gp_out << script_for(data.string());
-  }
-  // gnuplot's stdout goes to stderr so that --json output stays a single clean object.
-  const int rc = std::system(("gnuplot " + shell_quote(gp.string()) + " 1>&2").c_str());
-  if (rc != 0) return fail("gnuplot failed (script kept at " + gp.string() + ", data at " + data.string() + ")");
-  std::error_code ignored;
-  std::filesystem::remove(data, ignored);
-  std::filesystem::remove(gp, ignored);
-  return true;
+template <class Plant, class Controls>
+void add_control_panels(std::vector<std::string>& series, const mintime::Problem<Plant>& problem, const Controls& u) {
+  for (int j = 0; j < Plant::nu; ++j)
+    series.push_back("$u using 1:" + std::to_string(j + 2) + " with steps " + kControl + " notitle" +
+                     bounds(problem.control_lower[j], problem.control_upper[j], span(j, u)));
 }
 
 }  // namespace detail
 
-/// Writes `png`; on failure prints why to stderr and returns false.
+/// Writes `png`; on failure says why on stderr and returns false.
 template <class Plant>
 bool plot_solution(const std::string& png, const ExampleInfo& info, const std::string& title,
                    const mintime::Problem<Plant>& problem, const mintime::Solution<Plant>& solution) {
-  const auto fail = [&](const std::string& why) {
-    std::cerr << info.program << ": error: cannot plot: " << why << "\n";
+  using namespace detail;
+  const std::vector<double> t = node_times(solution);
+  if (solution.intervals() < 1 || !(t.back() > 0.0)) {
+    std::cerr << info.program << ": error: cannot plot: the solution has no trajectory\n";
     return false;
-  };
-  if (solution.intervals() < 1 || !std::isfinite(solution.T)) return fail("the solution has no trajectory");
-  if (!(node_times(solution).back() > 0.0)) return fail("the solution has zero duration (T = 0)");
-  const Trajectory<Plant> fine = fine_trajectory(problem, solution);
-  return detail::render(
-      info, [&](std::ostream& out) { detail::write_data(out, fine, solution); },
-      [&](const std::string& data) { return detail::script(png, title, info, problem, solution, fine, data); });
-}
-
-namespace detail {
-
-inline const std::string kTargetStyle = "dt (8, 5) lw 1.5 lc rgb '#ff7f0e'";
-
-/// One row per sample: t, true state..., commanded target..., applied control...; then a
-/// row at the end of the last sampling period repeating the last target and control (the
-/// state there is not logged: NaN), so that their steps are drawn to the end.
-template <class Plant>
-void write_log_data(std::ostream& out, const mintime::ClosedLoopLog<Plant>& log, double sample_time) {
-  out.precision(12);
-  out << "# t x... target... u...  (closed loop, one row per sample)\n";
-  const auto write_row = [&](double t, const auto& x, bool state_known, const auto& target, const auto& u) {
-    out << t;
-    for (int i = 0; i < x.size(); ++i) {
-      out << ' ';
-      if (state_known) out << x[i];
-      else out << "NaN";
-    }
-    for (int i = 0; i < target.size(); ++i) out << ' ' << target[i];
-    for (int i = 0; i < u.size(); ++i) out << ' ' << u[i];
-    out << '\n';
-  };
-  for (const auto& s : log) write_row(s.t, s.x, true, s.target, s.u);
-  if (!log.empty()) write_row(log.back().t + sample_time, log.back().x, false, log.back().target, log.back().u);
-}
-
-template <class Plant>
-std::string closed_loop_script(const std::string& png, const std::string& title, const ExampleInfo& info,
-                               const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log,
-                               double t_end, const std::string& data_file) {
-  const std::string data = gnuplot_quote(data_file);
-  std::vector<Panel> all;
+  }
+  // The fine re-simulation: RK4, sampled at the 49 interior check points of each interval.
+  constexpr int samples = 50;
+  std::vector<double> fine_t{0.0};
+  std::vector<mintime::StateOf<Plant>> fine_x{problem.start};
+  for (std::size_t k = 0; k < solution.u.size(); ++k) {
+    const double dt = solution.dt[k];
+    const mintime::StateOf<Plant> start = fine_x.back();
+    const mintime::StateOf<Plant> end = mintime::integrate_interval(
+        problem.plant, mintime::Integrator::RK4, start, solution.u[k], dt, 4 * samples, samples - 1,
+        [&](int point, const mintime::StateOf<Plant>& x) {
+          fine_t.push_back(t[k] + (point + 1) * dt / samples);
+          fine_x.push_back(x);
+        });
+    fine_t.push_back(t[k + 1]);
+    fine_x.push_back(end);
+  }
+  // The controls as steps, the last one repeated at T so that it is drawn to its end.
+  std::vector<mintime::ControlOf<Plant>> u = solution.u;
+  u.push_back(u.back());
+  std::vector<std::string> series;
   for (int i = 0; i < Plant::nx; ++i) {
-    Range range;
-    for (const auto& s : log) {
-      range.lo = std::min(range.lo, s.x[i]);
-      range.hi = std::max(range.hi, s.x[i]);
-    }
-    const bool fixed = !problem.target_free[static_cast<std::size_t>(i)];
-    std::string series = data + " using 1:" + std::to_string(2 + i) + " with lines " + kStateStyle + " notitle";
-    if (fixed) {
-      series += ", " + data + " using 1:" + std::to_string(2 + Plant::nx + i) + " with steps " + kTargetStyle + " notitle";
-      for (const auto& s : log) {
-        range.lo = std::min(range.lo, s.target[i]);
-        range.hi = std::max(range.hi, s.target[i]);
-      }
-    }
-    all.push_back({&info.states[static_cast<std::size_t>(i)],
-                   series + bound_lines(problem.state_lower[i], problem.state_upper[i], range.lo, range.hi)});
+    const std::string column = std::to_string(i + 2);
+    series.push_back("$fine using 1:" + column + " with lines " + kState + " notitle, $nodes using 1:" + column +
+                     " with points " + kNode + " notitle" +
+                     bounds(problem.state_lower[i], problem.state_upper[i], span(i, fine_x, solution.s)));
   }
-  for (int j = 0; j < Plant::nu; ++j) {
-    Range range;
-    for (const auto& s : log) {
-      range.lo = std::min(range.lo, s.u[j]);
-      range.hi = std::max(range.hi, s.u[j]);
-    }
-    all.push_back({&info.controls[static_cast<std::size_t>(j)],
-                   data + " using 1:" + std::to_string(2 + 2 * Plant::nx + j) + " with steps " + kControlStyle +
-                       " notitle" + bound_lines(problem.control_lower[j], problem.control_upper[j], range.lo, range.hi)});
-  }
-  const std::string legend = ", NaN with lines " + kStateStyle + " title 'plant state'" + ", NaN with steps " +
-                             kTargetStyle + " title 'commanded target'" + ", NaN with steps " + kControlStyle +
-                             " title 'applied control'" + ", NaN with lines " + kBoundStyle + " title 'bound'";
-  return multiplot_script(png, title, t_end, all, legend);
+  add_control_panels(series, problem, u);
+  const std::string legend = ", NaN with lines " + kState + " title 'state (fine RK4 re-simulation)', NaN with points " +
+                             kNode + " title 'shooting nodes', NaN with steps " + kControl +
+                             " title 'control', NaN with lines " + kBound + " title 'bound'";
+  return render(info, png, title, t.back(),
+                datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u), series, legend);
 }
 
-}  // namespace detail
-
-/// Draws a closed-loop log over [0, last sample + sample_time]: one panel per state (true
-/// state, commanded target dashed for the fixed components, bounds) and one per control
-/// (zero-order hold steps, bounds). `problem` is the controller's (bounds, target_free).
-/// Writes `png`; on failure prints why to stderr and returns false.
+/// Writes `png` for a closed-loop log over [0, last sample + sample_time]; `problem` is the
+/// controller's (bounds, free target components). On failure says why and returns false.
 template <class Plant>
 bool plot_closed_loop(const std::string& png, const ExampleInfo& info, const std::string& title,
-                      const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log,
-                      double sample_time) {
-  if (log.empty()) {
-    std::cerr << info.program << ": error: cannot plot: the closed-loop log is empty\n";
-    return false;
+                      const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log, double sample_time) {
+  using namespace detail;
+  std::vector<double> t;
+  std::vector<mintime::StateOf<Plant>> x, target;
+  std::vector<mintime::ControlOf<Plant>> u;
+  for (const auto& sample : log) {
+    t.push_back(sample.t);
+    x.push_back(sample.x);
+    target.push_back(sample.target);
+    u.push_back(sample.u);
   }
-  const double t_end = log.back().t + sample_time;
-  return detail::render(
-      info, [&](std::ostream& out) { detail::write_log_data(out, log, sample_time); },
-      [&](const std::string& data) { return detail::closed_loop_script(png, title, info, problem, log, t_end, data); });
+  // The last target and control held to the end of the last period.
+  t.push_back(t.back() + sample_time);
+  target.push_back(target.back());
+  u.push_back(u.back());
+  std::vector<std::string> series;
+  for (int i = 0; i < Plant::nx; ++i) {
+    const std::string column = std::to_string(i + 2);
+    const bool fixed = !problem.target_free[static_cast<std::size_t>(i)];
+    series.push_back("$x using 1:" + column + " with lines " + kState + " notitle" +
+                     (fixed ? ", $target using 1:" + column + " with steps " + kTarget + " notitle" : "") +
+                     bounds(problem.state_lower[i], problem.state_upper[i], fixed ? span(i, x, target) : span(i, x)));
+  }
+  add_control_panels(series, problem, u);
+  const std::string legend = ", NaN with lines " + kState + " title 'plant state', NaN with steps " + kTarget +
+                             " title 'commanded target', NaN with steps " + kControl + " title 'applied control', NaN with lines " +
+                             kBound + " title 'bound'";
+  return render(info, png, title, t.back(), datablock("$x", t, x) + datablock("$target", t, target) + datablock("$u", t, u),
+                series, legend);
 }
 
 }  // namespace examples
