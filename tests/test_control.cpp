@@ -1,6 +1,8 @@
 // The closed-loop controller: plan shifting, the servo of Section III-C with model mismatch and
-// target changes, the rocket in closed loop, and bad input during the loop.
+// target changes, the rocket in closed loop, bad input during the loop, and the servo at
+// 1 kHz on the native solver with its cold retries.
 #include "catch.hpp"
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
@@ -169,3 +171,84 @@ TEST_CASE("closed loop is deterministic: the same inputs give bit-identical cont
   CHECK(differences == 0);
 }
 #endif
+
+namespace {
+
+/// The servo of Section III-C against a drive with 15% more inertia and 15% less Coulomb
+/// friction than the model, on the native solver with an iteration budget per step (so the
+/// run is deterministic on a loaded machine), through the first `target_count` set points.
+mintime::ClosedLoopLog<Servo> servo_with_mismatch(mintime::ControllerOptions<Servo> options, double rate_hz,
+                                                  int target_count) {
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Servo truth;
+  truth.J *= 1.15;
+  truth.Fc *= 0.85;
+  mintime::ClosedLoopOptions<Servo> sim;
+  sim.sample_time = 1.0 / rate_hz;
+  sim.duration = 2.5 * target_count;
+  sim.substeps = std::max(1, static_cast<int>(std::lround(sim.sample_time / 1e-3)));
+  const auto targets = mintime::plants::servo_set_points();
+  std::vector<mintime::TargetCommand<Servo>> commands;
+  for (int i = 0; i < target_count; ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[static_cast<std::size_t>(i)], 0.0)});
+  return mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
+}
+
+int count_steps(const mintime::ClosedLoopLog<Servo>& log, mintime::StepStatus status) {
+  int n = 0;
+  for (const auto& s : log) n += s.step.status == status;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismatch", "[native][control]") {
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 8;
+  const auto log = servo_with_mismatch(options, 1000.0, 2);
+  const auto targets = mintime::plants::servo_set_points();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& before = log[(i + 1) * 2500 - 1];
+    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+  for (const auto& s : log) REQUIRE(s.u.allFinite());
+  CHECK(count_steps(log, mintime::StepStatus::NoPlan) == 0);
+  CHECK(count_steps(log, mintime::StepStatus::Optimal) > static_cast<int>(log.size()) * 9 / 10);
+}
+
+TEST_CASE("a warm start that ends infeasible is retried cold within the same step", "[native][control]") {
+  // Model mismatch carries the servo past where its plan can stop; warm starts from that
+  // plan then converge to infeasible points. Without the retry the controller follows the
+  // old plan (Fallback) until three failures in a row force a restart.
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 15;
+  options.cold_retry_on_failure = false;
+  const auto without = servo_with_mismatch(options, 200.0, 4);
+  options.cold_retry_on_failure = true;
+  const auto with = servo_with_mismatch(options, 200.0, 4);
+  const int fallback_without = count_steps(without, mintime::StepStatus::Fallback);
+  const int fallback_with = count_steps(with, mintime::StepStatus::Fallback);
+  int retries = 0, retries_continued = 0;
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    if (!with[i].step.cold_retry) continue;
+    ++retries;
+    // A retry that ran out of the step's 15 iterations is continued by the next step.
+    if (with[i].step.status == mintime::StepStatus::EarlyTerminated && i + 1 < with.size()) ++retries_continued;
+    CHECK(with[i].step.iterations <= 15);
+  }
+  INFO("Fallback steps: " << fallback_without << " without the retry, " << fallback_with << " with it; "
+                          << retries << " retries, " << retries_continued << " of them interrupted");
+  CHECK(fallback_without >= 10);  // the scenario does produce failing warm starts
+  CHECK(retries > 0);
+  CHECK(fallback_with <= fallback_without / 4);
+  CHECK(count_steps(with, mintime::StepStatus::NoPlan) == 0);
+  const auto targets = mintime::plants::servo_set_points();
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& before = with[(i + 1) * 500 - 1];
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+}

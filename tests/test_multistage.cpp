@@ -182,3 +182,32 @@ TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 10, the multi-
   solver.backend = mintime::SolverBackend::Native;
   check_van_der_pol_reaches_5_nodes(p, solver);
 }
+
+TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {
+  mintime::MultiStageOptions ms;
+  ms.parallel = false;
+  mintime::MultiStageSolver<Rocket> solver(mintime::SolverOptions(mintime::SolverBackend::Native), ms);
+  const auto r = solver.solve(mintime::plants::rocket_problem(19));
+  INFO(r.message);
+  CHECK(r.converged);
+  CHECK(r.solution.nodes() == 4);
+  CHECK(r.solution.T == Approx(7.55411).epsilon(1e-5));
+  CHECK(r.solution.verification.passed);
+}
+
+TEST_CASE("parallel multi-stage steps on the native solver match the sequential ones", "[native][parallel]") {
+  // The native solver shares no state between solver objects, so the n-1 and n+1 solves run
+  // on two threads without the MUMPS serialisation Ipopt needs (run under TSan in CI).
+  auto p = mintime::plants::rocket_problem(9);
+  mintime::MultiStageOptions sequential, parallel;
+  sequential.parallel = false;
+  parallel.parallel = true;
+  const mintime::SolverOptions native(mintime::SolverBackend::Native);
+  const auto a = mintime::MultiStageSolver<Rocket>(native, sequential).solve(p);
+  const auto b = mintime::MultiStageSolver<Rocket>(native, parallel).solve(p);
+  REQUIRE(a.converged);
+  REQUIRE(b.converged);
+  CHECK(a.solution.nodes() == b.solution.nodes());
+  CHECK(a.solution.T == b.solution.T);  // bit-identical
+  CHECK(a.solution.u == b.solution.u);
+}

@@ -1,6 +1,7 @@
 // The native interior-point solver: its KKT matrix and backends against dense linear algebra,
 // the same optimum as Ipopt on every plant and grid of the paper, the same statuses for
-// failures, and the multi-stage solver and the controller running on it unchanged.
+// failures, restoration, second-order corrections and evaluation threads. (The multi-stage
+// search and the controller on it are tested in test_multistage.cpp and test_control.cpp.)
 #include <Eigen/Dense>
 #include "catch.hpp"
 #include <chrono>
@@ -469,116 +470,6 @@ TEST_CASE("second-order corrections: the Maratos example converges in Newton ste
   }
   // Corrected full steps instead of halved ones: 4 + 2 + 1 iterations (14 without corrections).
   CHECK(total_iterations <= 9);
-}
-
-TEST_CASE("multi-stage on the native solver: rocket from 20 nodes to 4", "[native][multistage]") {
-  mintime::MultiStageOptions ms;
-  ms.parallel = false;
-  mintime::MultiStageSolver<Rocket> solver(mintime::SolverOptions(mintime::SolverBackend::Native), ms);
-  const auto r = solver.solve(mintime::plants::rocket_problem(19));
-  INFO(r.message);
-  CHECK(r.converged);
-  CHECK(r.solution.nodes() == 4);
-  CHECK(r.solution.T == Approx(7.55411).epsilon(1e-5));
-  CHECK(r.solution.verification.passed);
-}
-
-namespace {
-
-/// The servo of Section III-C against a drive with 15% more inertia and 15% less Coulomb
-/// friction than the model, on the native solver with an iteration budget per step (so the
-/// run is deterministic on a loaded machine), through the first `target_count` set points.
-mintime::ClosedLoopLog<Servo> servo_with_mismatch(mintime::ControllerOptions<Servo> options, double rate_hz,
-                                                  int target_count) {
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
-  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
-  Servo truth;
-  truth.J *= 1.15;
-  truth.Fc *= 0.85;
-  mintime::ClosedLoopOptions<Servo> sim;
-  sim.sample_time = 1.0 / rate_hz;
-  sim.duration = 2.5 * target_count;
-  sim.substeps = std::max(1, static_cast<int>(std::lround(sim.sample_time / 1e-3)));
-  const auto targets = mintime::plants::servo_set_points();
-  std::vector<mintime::TargetCommand<Servo>> commands;
-  for (int i = 0; i < target_count; ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[static_cast<std::size_t>(i)], 0.0)});
-  return mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
-}
-
-int count_steps(const mintime::ClosedLoopLog<Servo>& log, mintime::StepStatus status) {
-  int n = 0;
-  for (const auto& s : log) n += s.step.status == status;
-  return n;
-}
-
-}  // namespace
-
-TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismatch", "[native][control]") {
-  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
-  options.solver.max_iterations = 8;
-  const auto log = servo_with_mismatch(options, 1000.0, 2);
-  const auto targets = mintime::plants::servo_set_points();
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto& before = log[(i + 1) * 2500 - 1];
-    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
-    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
-    CHECK(std::abs(before.x(1)) < 0.01);
-  }
-  for (const auto& s : log) REQUIRE(s.u.allFinite());
-  CHECK(count_steps(log, mintime::StepStatus::NoPlan) == 0);
-  CHECK(count_steps(log, mintime::StepStatus::Optimal) > static_cast<int>(log.size()) * 9 / 10);
-}
-
-TEST_CASE("a warm start that ends infeasible is retried cold within the same step", "[native][control]") {
-  // Model mismatch carries the servo past where its plan can stop; warm starts from that
-  // plan then converge to infeasible points. Without the retry the controller follows the
-  // old plan (Fallback) until three failures in a row force a restart.
-  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
-  options.solver.max_iterations = 15;
-  options.cold_retry_on_failure = false;
-  const auto without = servo_with_mismatch(options, 200.0, 4);
-  options.cold_retry_on_failure = true;
-  const auto with = servo_with_mismatch(options, 200.0, 4);
-  const int fallback_without = count_steps(without, mintime::StepStatus::Fallback);
-  const int fallback_with = count_steps(with, mintime::StepStatus::Fallback);
-  int retries = 0, retries_continued = 0;
-  for (std::size_t i = 0; i < with.size(); ++i) {
-    if (!with[i].step.cold_retry) continue;
-    ++retries;
-    // A retry that ran out of the step's 15 iterations is continued by the next step.
-    if (with[i].step.status == mintime::StepStatus::EarlyTerminated && i + 1 < with.size()) ++retries_continued;
-    CHECK(with[i].step.iterations <= 15);
-  }
-  INFO("Fallback steps: " << fallback_without << " without the retry, " << fallback_with << " with it; "
-                          << retries << " retries, " << retries_continued << " of them interrupted");
-  CHECK(fallback_without >= 10);  // the scenario does produce failing warm starts
-  CHECK(retries > 0);
-  CHECK(fallback_with <= fallback_without / 4);
-  CHECK(count_steps(with, mintime::StepStatus::NoPlan) == 0);
-  const auto targets = mintime::plants::servo_set_points();
-  for (std::size_t i = 0; i < 4; ++i) {
-    const auto& before = with[(i + 1) * 500 - 1];
-    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
-    CHECK(std::abs(before.x(1)) < 0.01);
-  }
-}
-
-TEST_CASE("parallel multi-stage steps on the native solver match the sequential ones", "[native][parallel]") {
-  // The native solver shares no state between solver objects, so the n-1 and n+1 solves run
-  // on two threads without the MUMPS serialisation Ipopt needs (run under TSan in CI).
-  auto p = mintime::plants::rocket_problem(9);
-  mintime::MultiStageOptions sequential, parallel;
-  sequential.parallel = false;
-  parallel.parallel = true;
-  const mintime::SolverOptions native(mintime::SolverBackend::Native);
-  const auto a = mintime::MultiStageSolver<Rocket>(native, sequential).solve(p);
-  const auto b = mintime::MultiStageSolver<Rocket>(native, parallel).solve(p);
-  REQUIRE(a.converged);
-  REQUIRE(b.converged);
-  CHECK(a.solution.nodes() == b.solution.nodes());
-  CHECK(a.solution.T == b.solution.T);  // bit-identical
-  CHECK(a.solution.u == b.solution.u);
 }
 
 namespace {
