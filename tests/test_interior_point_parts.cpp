@@ -1,6 +1,7 @@
 // The native interior point's parts on their own: the filter, the inertia correction's
 // perturbation sequence, the fraction-to-the-boundary rule, and the per-iteration report.
 #include "catch.hpp"
+#include "maratos_nlp.hpp"
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -169,44 +170,6 @@ TEST_CASE("fraction to the boundary: the longest steps keeping a fraction τ of 
 }
 
 namespace {
-// Powell's Maratos example (as in test_native.cpp): its full steps are rejected near the
-// optimum unless a second-order correction pulls them back onto the circle.
-struct MaratosNlp {
-  mintime::SparsityPattern jacobian_{{0, 0}, {0, 1}}, hessian_{{0, 1}, {0, 1}};
-  double x = 0.0, y = 0.0;
-  int variables() const { return 2; }
-  int constraints() const { return 1; }
-  const mintime::SparsityPattern& jacobian_pattern() const { return jacobian_; }
-  const mintime::SparsityPattern& hessian_pattern() const { return hessian_; }
-  void variable_bounds(double* lo, double* hi) const {
-    lo[0] = lo[1] = -1e20;
-    hi[0] = hi[1] = 1e20;
-  }
-  void constraint_bounds(double* lo, double* hi) const { lo[0] = hi[0] = 1.0; }
-  void set_point(const double* v) {
-    x = v[0];
-    y = v[1];
-  }
-  double objective() const { return 2.0 * (x * x + y * y - 1.0) - x; }
-  void objective_gradient(double* g) const {
-    g[0] = 4.0 * x - 1.0;
-    g[1] = 4.0 * y;
-  }
-  bool constraints(double* g) {
-    g[0] = x * x + y * y;
-    return true;
-  }
-  bool jacobian(double* v) {
-    v[0] = 2.0 * x;
-    v[1] = 2.0 * y;
-    return true;
-  }
-  bool hessian(double objective_factor, const double* lambda, double* v) {
-    v[0] = v[1] = 4.0 * objective_factor + 2.0 * lambda[0];
-    return true;
-  }
-  void set_defer_hessians(bool) {}
-};
 
 struct Log {
   std::vector<mintime::IterationSummary> lines;
