@@ -58,9 +58,14 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
     CHECK(solve(p, o).status == Status::MaxIterations);
   }
   SECTION("CPU-time budget") {
+    // Ipopt reads user CPU time, which Linux splits from system time by sampling at the
+    // scheduler tick: a solve of a few milliseconds can see none pass. Fine integration
+    // makes every iteration long enough for the budget to be seen to run out.
+    auto slow = p;
+    slow.substeps = 2000;
     mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
     o.ipopt.max_cpu_seconds = 1e-9;
-    CHECK(solve(p, o).status == Status::TimeLimit);
+    CHECK(solve(slow, o).status == Status::TimeLimit);
   }
   SECTION("wall-clock budget") {
     mintime::SolverOptions o(mintime::SolverBackend::Ipopt);
