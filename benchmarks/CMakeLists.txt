@@ -20,3 +20,4 @@ mintime_add_benchmark(native_solver)
 # The stress suite again on the native solver.
 add_test(NAME bench_stress_native COMMAND stress --native --out ${CMAKE_CURRENT_BINARY_DIR}/stress_native.json)
 set_tests_properties(bench_stress_native PROPERTIES LABELS benchmark TIMEOUT 1800)
+mintime_add_benchmark(zoo)

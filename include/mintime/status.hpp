@@ -22,8 +22,13 @@ enum class Status {
   /// the verification tolerances: the NLP's integration is too coarse for this plan.
   /// `Solution::verification` has the measured errors. Not a success.
   SolvedInaccurate,
-  /// The solver concluded that the constraints cannot be satisfied: the target is not
-  /// reachable with this number of intervals and these bounds (Ipopt: Infeasible_Problem_Detected).
+  /// Every start ended at a point of local infeasibility: a local minimiser of the constraint
+  /// violation with the violation above tolerance (Ipopt: Infeasible_Problem_Detected; the
+  /// native solver: restoration cannot reduce the violation). With Solver's default cold
+  /// start that held from all eight starts of solvers/cold_start.hpp, which in practice means
+  /// the target is not reachable with this number of intervals and these bounds; it is not a
+  /// proof. From a warm start or ColdStart::PaperGuess it is one start's verdict. A start that
+  /// failed otherwise (max_iterations, numerical_failure) is reported instead of this.
   Infeasible,
   /// The iteration limit (`max_iterations`) was reached before convergence.
   MaxIterations,

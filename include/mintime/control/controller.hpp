@@ -179,14 +179,14 @@ class Controller {
         out.cold_retry = true;
         problem_.first_interval_min = 0.0;
         const int warm_iterations = sol.iterations;
-        cold_solve(left, iterations_left, sol);
+        cold_solve(left, iterations_left, ColdStart::PaperGuess, sol);
         sol.iterations += warm_iterations;
       }
     } else {
       const double budget = !restarting_ ? options_.cold_budget_seconds
                                          : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
       restarting_ = false;
-      cold_solve(budget, options_.cold_max_iterations, sol);
+      cold_solve(budget, options_.cold_max_iterations, options_.solver.cold_start, sol);
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
@@ -260,9 +260,9 @@ class Controller {
     restarting_ = true;
   }
 
-  void cold_solve(double budget_seconds, int max_iterations, Solution<Plant>& sol) {
+  void cold_solve(double budget_seconds, int max_iterations, ColdStart how, Solution<Plant>& sol) {
     solver_.set_budget(budget_seconds, max_iterations);
-    solver_.solve_into(problem_, nullptr, sol);
+    solver_.solve_cold(problem_, how, sol);
     const SolverOptions& step = options_.solver;
     solver_.set_budget(std::min(step.max_wall_seconds, options_.step_budget_seconds), step.max_iterations);
   }

@@ -10,9 +10,14 @@
 // solve, not a virtual call), and builds without Ipopt (MINTIME_WITH_IPOPT off), where
 // asking for SolverBackend::Ipopt makes every solve return Status::InvalidOptions.
 
+#include <chrono>
+#include <cstdio>
+#include <iterator>
+#include <string>
 #include <utility>
 #include <variant>
 
+#include "cold_start.hpp"
 #include "native/native_solver.hpp"
 #include "solver_options.hpp"
 #if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
@@ -59,10 +64,104 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);  // reports InvalidOptions
       return;
     }
-    std::visit([&](auto& s) { s.solve_into(problem, warm, sol); }, backend_);
+    if (warm == nullptr) return solve_cold(problem, options().cold_start, sol);
+    solve_once(problem, warm, sol);
+  }
+  /// A solve without a warm start, from one start or the cascade (cold_start.hpp) whatever
+  /// the options say; the controller's retry inside a step uses the single start.
+  void solve_cold(const Problem<Plant>& problem, ColdStart how, Solution<Plant>& sol) {
+    if (requested_ == SolverBackend::Ipopt && !ipopt_available()) {
+      begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);
+      return;
+    }
+    if (how == ColdStart::Cascade) return solve_cascade(problem, sol);
+    solve_once(problem, nullptr, sol);
   }
 
  private:
+  void solve_once(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
+    std::visit([&](auto& s) { s.solve_into(problem, warm, sol); }, backend_);
+  }
+
+  /// The starts of cold_start.hpp until one succeeds, within one wall-clock budget.
+  void solve_cascade(const Problem<Plant>& problem, Solution<Plant>& sol) {
+    const auto t0 = std::chrono::steady_clock::now();
+    solve_once(problem, nullptr, sol);
+    if (!worth_another_start(sol.status)) return;
+    const double budget = max_wall_seconds();
+    const int iteration_cap = max_iterations();
+    kept_ = false;
+    int iterations = sol.iterations;
+    std::string tried = std::string(to_string(StartKind::PaperGuess)) + ": " + to_string(sol.status);
+    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    char label[96];
+    for (std::size_t a = 1; a < std::size(kColdStartCascade); ++a) {
+      const ColdStartAttempt start = kColdStartCascade[a];
+      if (elapsed() >= budget) break;
+      set_budget(budget - elapsed(), iteration_cap);
+      if (!solve_from(start, problem, attempt_)) continue;
+      iterations += attempt_.iterations;
+      std::snprintf(label, sizeof label, "; %s over %gx time_guess: %s", to_string(start.kind), start.time_factor,
+                    to_string(attempt_.status));
+      tried += label;
+      if (is_success(attempt_.status)) {
+        std::swap(sol, attempt_);
+        sol.message = std::string("cold start cascade: ") + tried;
+        break;
+      }
+      // Keep a converged-but-inaccurate plan, else the first failure that is not
+      // "infeasible": one start that did not end at a point of local infeasibility means
+      // infeasibility was not established.
+      const bool better = attempt_.status == Status::SolvedInaccurate ||
+                          (!kept_ && sol.status == Status::Infeasible && attempt_.status != Status::Infeasible);
+      if (better && !(kept_ && kept_status_ == Status::SolvedInaccurate)) {
+        fallback_ = attempt_;
+        kept_ = true;
+        kept_status_ = attempt_.status;
+      }
+      if (attempt_.status == Status::TimeLimit) break;
+    }
+    set_budget(budget, iteration_cap);
+    if (!is_success(sol.status)) {
+      if (kept_) std::swap(sol, fallback_);
+      sol.message += std::string(" (cold start cascade, no start succeeded: ") + tried + ")";
+    }
+    kept_ = false;
+    sol.iterations = iterations;
+    sol.solve_ms = 1e3 * elapsed();
+  }
+
+  /// One start of the cascade into `out`; false if the start does not apply.
+  bool solve_from(ColdStartAttempt start, const Problem<Plant>& problem, Solution<Plant>& out) {
+    Problem<Plant> stretched = problem;
+    stretched.time_guess = problem.time_guess * start.time_factor;
+    switch (start.kind) {
+      case StartKind::PaperGuess: solve_once(stretched, nullptr, out); return true;
+      case StartKind::ForwardSimulation:
+        if (!forward_simulation_guess(problem, stretched.time_guess, guess_)) return false;
+        solve_once(problem, &guess_, out);
+        return true;
+      case StartKind::UniformThenDynamic: {
+        if (problem.grid != Grid::Dynamic) return false;
+        Problem<Plant> uniform = stretched;
+        uniform.grid = Grid::Uniform;
+        solve_once(uniform, nullptr, guess_);
+        if (!is_success(guess_.status)) {
+          std::swap(out, guess_);
+          out.grid = problem.grid;
+          return true;
+        }
+        const int uniform_iterations = guess_.iterations;
+        guess_.primal.clear();  // the uniform layout differs: a trajectory guess
+        guess_.grid = Grid::Dynamic;
+        solve_once(problem, &guess_, out);
+        out.iterations += uniform_iterations;
+        return true;
+      }
+    }
+    return false;
+  }
+
   template <class Backend>
   void hold(SolverOptions&& options) {
     if (auto* held = std::get_if<Backend>(&backend_)) held->set_options(std::move(options));
@@ -70,6 +169,9 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
   }
 
   SolverBackend requested_ = default_backend();
+  Solution<Plant> attempt_, guess_, fallback_;  // the cascade's buffers
+  bool kept_ = false;                            // fallback_ holds a failed start worth reporting
+  Status kept_status_ = Status::SolverError;
 #if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
   std::variant<NativeSolver<Plant>, IpoptSolver<Plant>> backend_;
 #else

@@ -70,6 +70,12 @@ struct IpoptOptions {
   std::vector<std::pair<std::string, double>> extra_numeric;
 };
 
+/// What a solve without a warm start starts from (see cold_start.hpp).
+enum class ColdStart {
+  PaperGuess,  ///< one solve from the paper's guess
+  Cascade,     ///< the paper's guess, then further starting points until one succeeds
+};
+
 struct SolverOptions {
   SolverBackend backend = default_backend();
 
@@ -115,6 +121,9 @@ struct SolverOptions {
   /// Use a warm start's multipliers (primal-dual warm start) when its layout matches;
   /// otherwise only its trajectories are used.
   bool warm_start_multipliers = true;
+  /// Without a warm start (Solver only; IpoptSolver and NativeSolver always start from the
+  /// paper's guess): one start, or the cascade of cold_start.hpp.
+  ColdStart cold_start = ColdStart::Cascade;
   double warm_start_mu_init = 1e-6;
   double warm_start_bound_push = 1e-6;
 
@@ -158,6 +167,7 @@ inline std::string validate(const SolverOptions& o) {
     return "derivatives is not a Derivatives value";
   if (o.backend == SolverBackend::Native && o.derivatives == Derivatives::LimitedMemory)
     return "derivatives: the native solver needs second derivatives; use Derivatives::Exact or FiniteDifference";
+  if (o.cold_start != ColdStart::PaperGuess && o.cold_start != ColdStart::Cascade) return "cold_start is not a ColdStart value";
   if (o.threads < 1) return option_error("threads", "must be >= 1", o.threads);
   if (!positive(o.mu_init)) return option_error("mu_init", "must be positive and finite", o.mu_init);
   if (!push(o.bound_push)) return option_error("bound_push", "must lie in (0, 0.5]", o.bound_push);

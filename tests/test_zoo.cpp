@@ -1,0 +1,92 @@
+// The problem zoo (plants/zoo.hpp) on every backend: cold solves from the default start reach
+// the optima computed without this library (tools/zoo_optima, closed forms), and the cold-start
+// cascade (solvers/cold_start.hpp) turns the paper's guess's false "infeasible" into the optimum.
+// The full grid sweep, the multi-stage search and the closed loops are in benchmarks/zoo.
+#include "backends.hpp"
+#include "catch.hpp"
+#include <cmath>
+#include <mintime/mintime.hpp>
+#include <mintime/plants/zoo.hpp>
+#include <string>
+
+using mintime::SolverBackend;
+using mintime::Status;
+
+namespace {
+
+template <class Plant>
+void check_optimum(const mintime::plants::ZooProblem<Plant>& z, const mintime::Problem<Plant>& p,
+                   const mintime::Solution<Plant>& sol) {
+  INFO(z.name << " on " << p.intervals << " intervals: " << mintime::to_string(sol.status) << ", T = " << sol.T
+              << " (T* = " << z.optimal_time << "), " << sol.message);
+  REQUIRE(mintime::is_success(sol.status));
+  const auto check = mintime::resimulate(p, sol);
+  CHECK(check.target_error < 1e-3);
+  CHECK(check.bound_violation < 1e-4);
+  CHECK(std::abs(sol.T - z.optimal_time) <= z.tolerance * z.optimal_time);
+}
+
+}  // namespace
+
+TEST_CASE("zoo: every problem on its minimal grid reaches T* from the default start", "[zoo]") {
+  for (SolverBackend backend : tests::backends()) {
+    DYNAMIC_SECTION(mintime::to_string(backend)) {
+      mintime::plants::for_each_zoo_problem([&](const auto& z) {
+        using Plant = decltype(z.problem.plant);
+        auto sol = mintime::Solver<Plant>(mintime::SolverOptions(backend)).solve(z.problem);
+        if (z.name == "harmonic_oscillator") {
+          // Known miss (docs/zoo.md): from the straight line through the oscillator's rest
+          // points every start either fails or lands on a longer local minimum (T* + 2π·j).
+          // Still a correct plan: verified, and never faster than the optimum.
+          INFO(mintime::to_string(sol.status) << " T = " << sol.T);
+          REQUIRE(mintime::is_success(sol.status));
+          CHECK(sol.T >= z.optimal_time * (1.0 - z.tolerance));
+          return;
+        }
+        check_optimum(z, z.problem, sol);
+      });
+    }
+  }
+}
+
+TEST_CASE("zoo: the cascade finds the reversal that the straight-line guess calls infeasible", "[zoo][cold_start]") {
+  const auto z = mintime::plants::zoo_double_integrator_reversal();
+  using Plant = mintime::plants::DoubleIntegrator;
+  for (SolverBackend backend : tests::backends()) {
+    for (int intervals : {2, 10, 20}) {
+      DYNAMIC_SECTION(mintime::to_string(backend) << ", " << intervals << " intervals") {
+        auto p = z.problem;
+        p.intervals = intervals;
+        check_optimum(z, p, mintime::Solver<Plant>(mintime::SolverOptions(backend)).solve(p));
+      }
+    }
+  }
+}
+
+TEST_CASE("zoo: an unreachable target stays infeasible after every start", "[zoo][cold_start]") {
+  auto z = mintime::plants::zoo_double_integrator();
+  z.problem.interval_max = 0.5;  // 2 intervals of at most 0.5 s: T <= 1 < T* = 4
+  using Plant = mintime::plants::DoubleIntegrator;
+  for (SolverBackend backend : tests::backends()) {
+    DYNAMIC_SECTION(mintime::to_string(backend)) {
+      const auto sol = mintime::Solver<Plant>(mintime::SolverOptions(backend)).solve(z.problem);
+      INFO(sol.message);
+      CHECK(sol.status == Status::Infeasible);
+      CHECK(sol.message.find("no start succeeded") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("zoo: the paper's guess alone is one solve", "[zoo][cold_start]") {
+  const auto z = mintime::plants::zoo_double_integrator_reversal();
+  mintime::SolverOptions options(SolverBackend::Native);
+  options.cold_start = mintime::ColdStart::PaperGuess;
+  const auto single = mintime::Solver<mintime::plants::DoubleIntegrator>(options).solve(z.problem);
+  options.cold_start = mintime::ColdStart::Cascade;
+  const auto cascade = mintime::Solver<mintime::plants::DoubleIntegrator>(options).solve(z.problem);
+  // The single start is not a success here (the native interior point ends at a local
+  // minimiser of the violation); the cascade's later starts are what solve it.
+  CHECK_FALSE(mintime::is_success(single.status));
+  CHECK(mintime::is_success(cascade.status));
+  CHECK(cascade.iterations > single.iterations);
+}
