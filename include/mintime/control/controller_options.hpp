@@ -61,15 +61,17 @@ struct ControllerOptions {
   /// over the fixed target components.
   /// Small on purpose: it only has to pick u among plans of (almost) equal T. A large weight
   /// makes a slow creep with tiny u cheaper than finishing, and the receding horizon then
-  /// creeps forever (servo: 0.03 rad short with weight 1).
-  Control regulation_weight = Control::Constant(0.01);
+  /// creeps forever (servo: 0.03 rad short with weight 1). Too small a weight or radius lets
+  /// chains of integrators (x''' = u) chatter around the target on measurement noise; the
+  /// defaults settle every resting plant of the zoo but the two-mass spring (docs/zoo.md).
+  Control regulation_weight = Control::Constant(0.1);
   Control target_control = Control::Zero();
   State state_scale = State::Constant(1.0);
-  double regulation_radius = 0.05;
+  double regulation_radius = 0.2;
   /// Near the target the interval lengths get a floor of β · regulation_min_interval, so
   /// the remaining manoeuvre is a short, gentle regulation instead of a vanishing bang-bang
   /// pulse that a sampled loop cannot follow (the "conventional" cost of Section II-C).
-  double regulation_min_interval = 0.02;
+  double regulation_min_interval = 0.05;
   /// A converged plan that misses the independent verification (Status::SolvedInaccurate)
   /// is still applied if its re-simulated target error and bound excess stay below this (in
   /// problem units): the loop corrects errors of this size at the next step, while treating
