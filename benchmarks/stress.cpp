@@ -8,7 +8,9 @@
 // For the rocket, Van der Pol, the servo and a held-out double integrator with a velocity
 // bound: N random start/target pairs from a seeded generator (inside the bounds, near them,
 // and some made unreachable by a short ΔT_max), solved open loop on the dynamic grid, plus a
-// multi-stage subset; closed-loop runs with model mismatch, noise and a target change mid-run.
+// multi-stage subset; closed-loop runs with model mismatch, noise and a target change mid-run,
+// for the servo and the rocket and for two zoo plants (the pendulum swing-up, the stiff lag;
+// one run for every five of the paper's).
 //
 // A "wrong success" is a success whose independent fine re-simulation (RK4, >= 1000 steps per
 // interval) misses the target by more than 1e-3 or a bound by more than 1e-4: must be 0.
@@ -23,6 +25,7 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <mintime/plants/zoo.hpp>
 #include <random>
 #include <string>
 
@@ -272,6 +275,44 @@ int main(int argc, char** argv) {
     s.commands = {{0.0, mintime::StateOf<Rocket>(first, 0, 0)}, {2.0, mintime::StateOf<Rocket>(first + uniform(g, 1, 4), 0, 0)}};
     return s;
   }, cl_runs, rng);
+  // Zoo plants beyond the paper (plants/zoo.hpp): a swing-up with a pumping optimum and a
+  // stiff actuator lag, with a mismatched model and noise.
+  const int zoo_runs = std::max(1, cl_runs / 5);
+  cl["pendulum_swing_up"] = closed_loop<Pendulum>("pendulum swing-up", [](std::mt19937& g) {
+    const auto z = zoo_pendulum_swing_up();
+    ClosedLoopSetup<Pendulum> s{z.problem, {}, Pendulum{}, {}, mintime::StateOf<Pendulum>::Zero(), {}, 0.02};
+    s.problem.intervals = z.arcs + 1;
+    s.problem.interval_max = 10.0;
+    s.options.sample_time = 0.04;
+    s.truth.gravity = uniform(g, 0.95, 1.05);
+    s.sim.sample_time = 0.04;
+    s.sim.duration = 25.0;
+    s.sim.substeps = 8;
+    s.sim.measurement_noise << 1e-4, 1e-4;
+    s.sim.seed = static_cast<unsigned>(g());
+    s.x0 << uniform(g, -0.1, 0.1), 0.0;
+    s.commands = {{0.0, z.problem.target}};
+    return s;
+  }, zoo_runs, rng);
+  cl["stiff_lag"] = closed_loop<LaggedDoubleIntegrator>("stiff lag", [](std::mt19937& g) {
+    const auto z = zoo_stiff_lag();
+    ClosedLoopSetup<LaggedDoubleIntegrator> s{z.problem, {}, LaggedDoubleIntegrator{}, {},
+                                              mintime::StateOf<LaggedDoubleIntegrator>::Zero(), {}, 0.02};
+    s.problem.intervals = z.arcs + 1;
+    s.problem.substeps = 50;
+    s.problem.interval_max = 2.0;
+    s.options.sample_time = 0.01;
+    s.truth.lag *= uniform(g, 0.8, 1.5);
+    s.sim.sample_time = 0.01;
+    s.sim.duration = 8.0;
+    s.sim.substeps = 4;
+    s.sim.measurement_noise << 1e-4, 1e-4, 1e-4;
+    s.sim.seed = static_cast<unsigned>(g());
+    const double first = uniform(g, 0.5, 1.5);
+    s.commands = {{0.0, mintime::StateOf<LaggedDoubleIntegrator>(first, 0, 0)},
+                  {4.0, mintime::StateOf<LaggedDoubleIntegrator>(first + uniform(g, -1, 1), 0, 0)}};
+    return s;
+  }, zoo_runs, rng);
   root["closed_loop"] = cl;
 
   bench::emit(root, out);

@@ -47,16 +47,17 @@ struct HarmonicOscillator {
   }
 };
 
-/// Pendulum with unit length and gravity, x = [angle from hanging, rate], u = torque:
-/// θ'' = -sin θ + u. With |u| < 1 it cannot lift itself up in one go.
+/// Pendulum, x = [angle from hanging, rate], u = torque: θ'' = -gravity · sin θ + u (unit
+/// length and mass; gravity 1 in the zoo). With |u| < gravity it cannot lift itself up in one go.
 struct Pendulum {
   static constexpr int nx = 2;
   static constexpr int nu = 1;
+  double gravity = 1.0;
   template <class T>
   void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
     using std::sin;
     dx(0) = x(1);
-    dx(1) = -sin(x(0)) + u(0);
+    dx(1) = -gravity * sin(x(0)) + u(0);
   }
 };
 
