@@ -19,13 +19,13 @@ namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
-/// A value from the hostile set one time in three, otherwise `ordinary`.
+/// A value from the hostile set one time in `rate`, otherwise `ordinary`.
 class Hostile {
  public:
-  explicit Hostile(unsigned seed) : rng_(seed) {}
+  explicit Hostile(unsigned seed, int rate = 3) : rng_(seed), rate_(rate) {}
   double value(double ordinary) {
     static constexpr double special[] = {nan, inf, -inf, 1e300, -1e300, 1e-300, 0.0, -1.0, 1e-12, 1e12};
-    if (std::uniform_int_distribution<int>(0, 2)(rng_) != 0) return ordinary;
+    if (std::uniform_int_distribution<int>(0, rate_ - 1)(rng_) != 0) return ordinary;
     return special[std::uniform_int_distribution<std::size_t>(0, std::size(special) - 1)(rng_)];
   }
   int integer(int ordinary, int lo, int hi) {
@@ -36,6 +36,7 @@ class Hostile {
 
  private:
   std::mt19937 rng_;
+  int rate_;
 };
 
 template <class Plant>
@@ -82,22 +83,30 @@ mintime::Problem<mintime::plants::Pendulum> hostile_pendulum(Hostile& h) {
 TEST_CASE("fuzz: hostile problem fields give a documented status on every backend", "[fuzz]") {
   for (SolverBackend backend : tests::backends()) {
     DYNAMIC_SECTION(mintime::to_string(backend)) {
-      Hostile h(2026);
+      Hostile h(2026, /*rate=*/8);  // ~17 fields: one in eight keeps some problems valid
       mintime::SolverOptions options(backend);
       options.max_wall_seconds = 0.3;  // a hostile problem may be slow, never endless
       options.max_iterations = 300;
       mintime::Solver<mintime::plants::Pendulum> solver(options);
       int invalid = 0;
-      for (int i = 0; i < 60; ++i) {
+      const int cases = 80;
+      for (int i = 0; i < cases; ++i) {
         const auto p = hostile_pendulum(h);
         const auto s = solver.solve(p);
+        INFO("case " << i << ": " << mintime::to_string(s.status) << ", " << s.message << " | validate: " << mintime::validate(p));
+        INFO("start " << p.start.transpose() << " target " << p.target.transpose() << " u [" << p.control_lower[0] << ", "
+                      << p.control_upper[0] << "] x_lo " << p.state_lower.transpose() << " x_hi " << p.state_upper.transpose()
+                      << " dt [" << p.interval_min << ", " << p.interval_max << "] first " << p.first_interval_min << " guess "
+                      << p.time_guess << " w " << p.control_weight[0] << " ref " << p.control_reference[0] << " K " << p.intervals
+                      << " sub " << p.substeps << " checks " << p.interior_checks << " free " << p.target_free[0] << p.target_free[1]);
         check_documented(p, s);
         invalid += s.status == Status::InvalidProblem;
         // validate() is the gate: whatever it accepts reaches the solver, whatever it refuses does not.
         CHECK((s.status == Status::InvalidProblem) == !mintime::validate(p).empty());
       }
-      CHECK(invalid > 10);  // the generator does produce refusals
-      CHECK(invalid < 55);  // and problems that reach the solver
+      INFO(invalid << " of " << cases << " refused");
+      CHECK(invalid > 10);          // the generator does produce refusals
+      CHECK(invalid < cases - 15);  // and problems that reach the solver
     }
   }
 }

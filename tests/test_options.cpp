@@ -124,3 +124,22 @@ TEST_CASE("a Solver holds the backend its options choose and switches when they 
     CHECK(second.message.find("MINTIME_WITH_IPOPT") != std::string::npos);
   }
 }
+
+TEST_CASE("validate refuses finite bounds that the solvers would read as no bound", "[options][validation]") {
+  // Both solvers read |bound| >= 1e19 as absent; Ipopt 3.14 called a first interval of at
+  // least 1e300 s an invalid problem definition (found by tests/test_fuzz.cpp).
+  auto p = mintime::plants::double_integrator_problem(1.0, 2.0);
+  CHECK(mintime::validate(p).empty());
+  auto first = p;
+  first.first_interval_min = 1e300;
+  CHECK(mintime::validate(first).find("interval bounds") != std::string::npos);
+  auto state = p;
+  state.state_lower[0] = -1e20;
+  CHECK(mintime::validate(state).find("state bound 0") != std::string::npos);
+  auto control = p;
+  control.control_upper[0] = 1e19;
+  CHECK(mintime::validate(control).find("control bound 0") != std::string::npos);
+  auto infinite = p;
+  infinite.state_lower[0] = -mintime::infinity;  // an infinite bound is the way to say "none"
+  CHECK(mintime::validate(infinite).empty());
+}

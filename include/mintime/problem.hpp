@@ -74,6 +74,8 @@ struct Problem {
 };
 
 namespace detail {
+/// |bound| >= this is no bound, for both solvers (Ipopt's nlp_upper_bound_inf).
+constexpr double kNoBound = 1e19;
 template <class Vec>
 bool all_finite(const Vec& v) {
   for (int i = 0; i < v.size(); ++i)
@@ -104,6 +106,17 @@ std::string validate(const Problem<Plant>& p) {
     return fail("interval_min must be finite and >= 0 (got ", p.interval_min, ")");
   if (!(p.first_interval_min >= 0.0) || !std::isfinite(p.first_interval_min))
     return fail("first_interval_min must be finite and >= 0 (got ", p.first_interval_min, ")");
+  // Both solvers read a bound of magnitude >= 1e19 as no bound at all (Ipopt's convention), so
+  // such a finite bound would mean something else to them than to this check.
+  auto huge = [](double b) { return std::isfinite(b) && std::abs(b) >= detail::kNoBound; };
+  if (huge(p.interval_min) || huge(p.first_interval_min) || huge(p.interval_max))
+    return fail("interval bounds must be below 1e19 in magnitude (the solvers read larger ones as no bound; write infinity)");
+  for (int i = 0; i < Plant::nx; ++i)
+    if (huge(p.state_lower[i]) || huge(p.state_upper[i]))
+      return fail("state bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+  for (int i = 0; i < Plant::nu; ++i)
+    if (huge(p.control_lower[i]) || huge(p.control_upper[i]))
+      return fail("control bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   if (p.interval_min > p.interval_max)
     return fail("interval_min (", p.interval_min, ") > interval_max (", p.interval_max, ")");
   if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
