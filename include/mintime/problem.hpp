@@ -111,12 +111,6 @@ std::string validate(const Problem<Plant>& p) {
   auto huge = [](double b) { return std::isfinite(b) && std::abs(b) >= detail::kNoBound; };
   if (huge(p.interval_min) || huge(p.first_interval_min) || huge(p.interval_max))
     return fail("interval bounds must be below 1e19 in magnitude (the solvers read larger ones as no bound; write infinity)");
-  for (int i = 0; i < Plant::nx; ++i)
-    if (huge(p.state_lower[i]) || huge(p.state_upper[i]))
-      return fail("state bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
-  for (int i = 0; i < Plant::nu; ++i)
-    if (huge(p.control_lower[i]) || huge(p.control_upper[i]))
-      return fail("control bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   if (p.interval_min > p.interval_max)
     return fail("interval_min (", p.interval_min, ") > interval_max (", p.interval_max, ")");
   if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
@@ -125,12 +119,18 @@ std::string validate(const Problem<Plant>& p) {
       !detail::all_finite(p.control_reference))
     return fail("control_weight must be finite and >= 0, control_reference finite");
 
-  for (int i = 0; i < Plant::nx; ++i)
+  for (int i = 0; i < Plant::nx; ++i) {
     if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i])
       return fail("state bound ", i, ": lower (", p.state_lower[i], ") > upper (", p.state_upper[i], ") or NaN");
-  for (int i = 0; i < Plant::nu; ++i)
+    if (huge(p.state_lower[i]) || huge(p.state_upper[i]))
+      return fail("state bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+  }
+  for (int i = 0; i < Plant::nu; ++i) {
     if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) || p.control_lower[i] > p.control_upper[i])
       return fail("control bound ", i, ": lower (", p.control_lower[i], ") > upper (", p.control_upper[i], ") or NaN");
+    if (huge(p.control_lower[i]) || huge(p.control_upper[i]))
+      return fail("control bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+  }
   for (int i = 0; i < Plant::nx; ++i) {
     if (!std::isfinite(p.start[i])) return fail("start[", i, "] is not finite (", p.start[i], ")");
     if (p.start[i] < p.state_lower[i] || p.start[i] > p.state_upper[i])

@@ -60,25 +60,26 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
   // solve(problem) and solve(problem, warm_start): see SolveByValue.
   /// See IpoptSolver::solve_into: reuses `sol`'s buffers; `warm` may be null, not `&sol`.
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
-    if (requested_ == SolverBackend::Ipopt && !ipopt_available()) {
-      begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);  // reports InvalidOptions
-      return;
-    }
     if (warm == nullptr) return solve_cold(problem, options().cold_start, sol);
+    if (refuse_missing_backend(problem, sol)) return;
     solve_once(problem, warm, sol);
   }
   /// A solve without a warm start, from one start or the cascade (cold_start.hpp) whatever
   /// the options say; the controller's retry inside a step uses the single start.
   void solve_cold(const Problem<Plant>& problem, ColdStart how, Solution<Plant>& sol) {
-    if (requested_ == SolverBackend::Ipopt && !ipopt_available()) {
-      begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);
-      return;
-    }
+    if (refuse_missing_backend(problem, sol)) return;
     if (how == ColdStart::Cascade) return solve_cascade(problem, sol);
     solve_once(problem, nullptr, sol);
   }
 
  private:
+  /// Ipopt asked for in a build without it: InvalidOptions, reported as every solve reports it.
+  bool refuse_missing_backend(const Problem<Plant>& problem, Solution<Plant>& sol) {
+    if (requested_ != SolverBackend::Ipopt || ipopt_available()) return false;
+    begin_solve(problem, SolverOptions(SolverBackend::Ipopt), sol);
+    return true;
+  }
+
   void solve_once(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     std::visit([&](auto& s) { s.solve_into(problem, warm, sol); }, backend_);
   }
@@ -90,7 +91,7 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     if (!worth_another_start(sol.status)) return;
     const double budget = max_wall_seconds();
     const int iteration_cap = max_iterations();
-    kept_ = false;
+    bool kept = false;  // fallback_ holds a failed start worth reporting
     int iterations = sol.iterations;
     std::string tried = std::string(to_string(StartKind::PaperGuess)) + ": " + to_string(sol.status);
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
@@ -113,20 +114,18 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       // "infeasible": one start that did not end at a point of local infeasibility means
       // infeasibility was not established.
       const bool better = attempt_.status == Status::SolvedInaccurate ||
-                          (!kept_ && sol.status == Status::Infeasible && attempt_.status != Status::Infeasible);
-      if (better && !(kept_ && kept_status_ == Status::SolvedInaccurate)) {
+                          (!kept && sol.status == Status::Infeasible && attempt_.status != Status::Infeasible);
+      if (better && !(kept && fallback_.status == Status::SolvedInaccurate)) {
         fallback_ = attempt_;
-        kept_ = true;
-        kept_status_ = attempt_.status;
+        kept = true;
       }
       if (attempt_.status == Status::TimeLimit) break;
     }
     set_budget(budget, iteration_cap);
     if (!is_success(sol.status)) {
-      if (kept_) std::swap(sol, fallback_);
+      if (kept) std::swap(sol, fallback_);
       sol.message += std::string(" (cold start cascade, no start succeeded: ") + tried + ")";
     }
-    kept_ = false;
     sol.iterations = iterations;
     sol.solve_ms = 1e3 * elapsed();
   }
@@ -170,8 +169,6 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
 
   SolverBackend requested_ = default_backend();
   Solution<Plant> attempt_, guess_, fallback_;  // the cascade's buffers
-  bool kept_ = false;                            // fallback_ holds a failed start worth reporting
-  Status kept_status_ = Status::SolverError;
 #if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
   std::variant<NativeSolver<Plant>, IpoptSolver<Plant>> backend_;
 #else

@@ -9,11 +9,13 @@
 // Compile-time constants, so that the hot loops see literals. The options a user sets
 // (tolerances, iteration limit, print level) are in SolverOptions, not here.
 
+#include "../../problem.hpp"  // detail::kNoBound, shared with validate()
+
 namespace mintime::ipm {
 
 struct AlgorithmParameters {
   // --- Bounds and the starting point ---------------------------------------------------
-  static constexpr double infinite_bound = 1e19;       ///< |bound| >= this is no bound (Ipopt's nlp_upper_bound_inf)
+  static constexpr double infinite_bound = detail::kNoBound;  ///< |bound| >= this is no bound (Ipopt's nlp_upper_bound_inf; validate() agrees)
   static constexpr double fixed_variable_tol = 1e-12;  ///< x_U - x_L <= this·max(1, |x_L|): a fixed parameter, outside the barrier
   static constexpr double bound_frac_over_push = 0.5;  ///< κ₂ / κ₁: Ipopt's bound_frac as a fraction of the bound push
   static constexpr double multiplier_floor = 1e-8;     ///< smallest warm-start bound multiplier z (scaled)
