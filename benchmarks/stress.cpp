@@ -302,6 +302,9 @@ int main(int argc, char** argv) {
     s.problem.substeps = 50;
     s.problem.interval_max = 2.0;
     s.options.sample_time = 0.01;
+    s.options.regulation_weight.setConstant(z.regulation.weight);
+    s.options.regulation_radius = z.regulation.radius;
+    s.options.regulation_min_interval = z.regulation.min_interval;
     s.truth.lag *= uniform(g, 0.8, 1.5);
     s.sim.sample_time = 0.01;
     s.sim.duration = 8.0;

@@ -117,10 +117,15 @@ bench::Json closed_loop(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
   const double period = z.optimal_time / 200.0;
   options.sample_time = period;
   options.step_budget_seconds = std::min(0.8 * period, 5e-3);
+  if (z.regulation.radius > 0.0) {
+    options.regulation_weight.setConstant(z.regulation.weight);
+    options.regulation_radius = z.regulation.radius;
+    options.regulation_min_interval = z.regulation.min_interval;
+  }
   mintime::Controller<Plant> controller(p, options);
   mintime::ClosedLoopOptions<Plant> sim;
   sim.sample_time = period;
-  sim.duration = 2.5 * z.optimal_time + 1.0;
+  sim.duration = 4.0 * z.optimal_time + 1.0;
   sim.measurement_noise = mintime::StateOf<Plant>::Constant(1e-4);
   WeakerActuator<Plant> truth{p.plant, 0.95};
   const auto log = mintime::simulate_closed_loop(truth, controller, p.start, {{0.0, p.target}}, sim);

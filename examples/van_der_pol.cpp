@@ -52,13 +52,12 @@ int closed_loop(const examples::Flags& flags) {
   // 0.02 s from the second step on): with the floor on the very first, cold solve, Ipopt ends
   // from the paper's guess in a T = 6.34 s local minimum (u = -0.05 first) instead of 2.26 s.
   options.sample_time = 0.0;
-  // Resting at x = 1 takes u = x = 1, the upper control bound: the target is on the edge of
-  // what the plant can hold, and an overshoot to x > 1 cannot be stopped there (x'' < 0 for
-  // every admissible u), so it costs a long way round. Hence the regulation near the target
-  // settles at u = 1 instead of the default 0, and starts further out (0.3 instead of 0.05,
-  // scaled: ~0.24 in x', six samples of full braking) so that the last braking pulse,
-  // shorter than a sampling period, is not applied for a whole one.
-  options.target_control << 1.0;
+  // Resting at x = 1 takes u = x = 1, the upper control bound (the controller finds that
+  // holding control itself): the target is on the edge of what the plant can hold, and an
+  // overshoot to x > 1 cannot be stopped there (x'' < 0 for every admissible u), so it costs
+  // a long way round. Hence the regulation starts further out (0.3, scaled: ~0.24 in x', six
+  // samples of full braking) so that the last braking pulse, shorter than a sampling period,
+  // is not applied for a whole one.
   options.regulation_radius = 0.3;
 
   mintime::ClosedLoopOptions<VanDerPol> simulation;

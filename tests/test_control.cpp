@@ -7,6 +7,7 @@
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <mintime/plants/zoo_plants.hpp>
 
 using mintime::StepStatus;
 using mintime::plants::Rocket;
@@ -251,4 +252,103 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
     CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
     CHECK(std::abs(before.x(1)) < 0.01);
   }
+}
+
+TEST_CASE("holding_control finds the control that keeps the plant at rest, or says none does", "[control]") {
+  using namespace mintime::plants;
+  {  // x' = -x + u: held at x = 0.8 by u = 0.8; at x = 2 the bound u <= 1 cannot hold it
+    mintime::StateOf<FirstOrderLag> x;
+    mintime::ControlOf<FirstOrderLag> lo, hi;
+    x << 0.8;
+    lo << -1.0;
+    hi << 1.0;
+    auto held = mintime::holding_control(FirstOrderLag{}, x, lo, hi);
+    CHECK(held.u(0) == Approx(0.8).margin(1e-12));
+    CHECK(held.residual < 1e-12);
+    x << 2.0;
+    held = mintime::holding_control(FirstOrderLag{}, x, lo, hi);
+    CHECK(held.u(0) == 1.0);
+    CHECK(held.residual == Approx(1.0));
+  }
+  {  // the pendulum at 60 degrees: u = g·sin(θ), nonlinear in the state, linear in u
+    Pendulum pendulum{9.81};
+    mintime::StateOf<Pendulum> x;
+    mintime::ControlOf<Pendulum> lo, hi;
+    x << M_PI / 3.0, 0.0;
+    lo << -20.0;
+    hi << 20.0;
+    const auto held = mintime::holding_control(pendulum, x, lo, hi);
+    CHECK(held.u(0) == Approx(9.81 * std::sin(M_PI / 3.0)).margin(1e-10));
+    CHECK(held.residual < 1e-10);
+  }
+  {  // Van der Pol at (1, 0): u = 1, on the upper bound
+    mintime::StateOf<mintime::plants::VanDerPol> x;
+    x << 1.0, 0.0;
+    mintime::ControlOf<mintime::plants::VanDerPol> lo, hi;
+    lo << -1.0;
+    hi << 1.0;
+    const auto held = mintime::holding_control(mintime::plants::VanDerPol{}, x, lo, hi);
+    CHECK(held.u(0) == Approx(1.0).margin(1e-12));
+    CHECK(held.residual < 1e-12);
+  }
+  {  // the servo's friction is nonlinear in the state only; at rest anywhere u = 0
+    mintime::StateOf<Servo> x;
+    x << 1.3, 0.0;
+    const auto p = mintime::plants::servo_problem(0.0, 1.3, 3);
+    const auto held = mintime::holding_control(p.plant, x, p.control_lower, p.control_upper);
+    CHECK(std::abs(held.u(0)) < 1e-12);
+    CHECK(held.residual < 1e-12);
+  }
+  {  // a car cannot stop: the residual says so (|f| = 1 whatever the turn rate)
+    mintime::StateOf<DubinsCar> x;
+    x << 0.0, 0.0, 0.3;
+    mintime::ControlOf<DubinsCar> lo, hi;
+    lo << -1.0;
+    hi << 1.0;
+    const auto held = mintime::holding_control(DubinsCar{}, x, lo, hi);
+    CHECK(std::abs(held.u(0)) < 1e-12);
+    CHECK(held.residual == Approx(std::max(std::cos(0.3), std::sin(0.3))));
+  }
+  {  // a non-finite state gives the admissible control nearest zero and an infinite residual
+    mintime::StateOf<FirstOrderLag> x;
+    mintime::ControlOf<FirstOrderLag> lo, hi;
+    x << std::numeric_limits<double>::quiet_NaN();
+    lo << 0.5;
+    hi << 1.0;
+    const auto held = mintime::holding_control(FirstOrderLag{}, x, lo, hi);
+    CHECK(held.u(0) == 0.5);
+    CHECK(std::isinf(held.residual));
+  }
+}
+
+TEST_CASE("near a target held by a non-zero control the loop settles at the target, not short of it",
+          "[native][control]") {
+  // x' = -x + u to x = 0.8: resting there takes u = 0.8. Regulating towards u = 0 (the former
+  // default) left the lag where the control cost and the time cost balance, 0.007 short.
+  using mintime::plants::FirstOrderLag;
+  mintime::Problem<FirstOrderLag> p;
+  p.start << 0.0;
+  p.target << 0.8;
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.intervals = 1;
+  p.time_guess = 2.0;
+  mintime::ControllerOptions<FirstOrderLag> options(mintime::SolverBackend::Native);
+  options.step_budget_seconds = 10.0;
+  options.solver.max_iterations = 30;
+  options.sample_time = 0.02;
+  mintime::ClosedLoopOptions<FirstOrderLag> sim;
+  sim.sample_time = 0.02;
+  sim.duration = 4.0;
+  auto final_state = [&](const mintime::ControllerOptions<FirstOrderLag>& o) {
+    mintime::Controller<FirstOrderLag> controller(p, o);
+    const auto log = mintime::simulate_closed_loop(p.plant, controller, p.start, {{0.0, p.target}}, sim);
+    return log.back();
+  };
+  const auto held = final_state(options);
+  CHECK(std::abs(held.x(0) - 0.8) < 1e-4);
+  CHECK(held.step.u(0) == Approx(0.8).margin(1e-3));
+  options.target_control << 0.0;  // an explicit reference overrides the holding control
+  const auto pulled = final_state(options);
+  CHECK(pulled.x(0) < 0.8 - 1e-3);
 }

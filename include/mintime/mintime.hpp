@@ -35,5 +35,6 @@
 #include "grids/resize.hpp"
 #include "multistage/multi_stage.hpp"
 #include "control/plan_shift.hpp"
+#include "control/holding_control.hpp"
 #include "control/controller.hpp"
 #include "simulation/closed_loop.hpp"

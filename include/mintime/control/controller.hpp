@@ -48,6 +48,7 @@
 #include "../solvers/solver.hpp"
 #include "control_step.hpp"
 #include "controller_options.hpp"
+#include "holding_control.hpp"
 #include "plan_shift.hpp"
 
 namespace mintime {
@@ -64,6 +65,7 @@ class Controller {
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
         base_interval_min_(problem_.interval_min) {
+    if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
     log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
     for (auto* buffer : {&plan_, &warm_, &shifted_, &result_}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
@@ -155,6 +157,7 @@ class Controller {
     // The floor applies to warm steps only: a cold solve from the paper's guess with a long
     // first interval lands in poor local minima (Van der Pol: T = 6.3 s instead of 1.8 s).
     problem_.first_interval_min = !has_plan_ ? 0.0 : options_.sample_time > 0.0 ? options_.sample_time : elapsed;
+    update_target_control(target);
     update_regulation(measured, target);
   }
 
@@ -298,7 +301,23 @@ class Controller {
   }
 
   Control safe_target_control() const {
-    return options_.target_control.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+    return target_control_.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
+  }
+
+  /// The regulation's reference: the user's target_control, or the control holding the plant
+  /// at this target (recomputed only when the target changes; no allocation).
+  void update_target_control(const State& target) {
+    if (!options_.target_control.hasNaN()) {
+      target_control_ = options_.target_control;
+      return;
+    }
+    State fixed = target;  // a free component may be anything (even NaN); 0 keeps the cache valid
+    for (int i = 0; i < Plant::nx; ++i)
+      if (problem_.target_free[static_cast<std::size_t>(i)]) fixed[i] = 0.0;
+    if (held_known_ && fixed == held_target_) return;
+    target_control_ = holding_control(problem_.plant, fixed, problem_.control_lower, problem_.control_upper).u;
+    held_target_ = fixed;
+    held_known_ = true;
   }
 
   void update_regulation(const State& x, const State& target) {
@@ -309,7 +328,7 @@ class Controller {
     const double s = std::clamp(1.0 - d / options_.regulation_radius, 0.0, 1.0);
     const double beta = s * s * (3.0 - 2.0 * s);  // smoothstep: the switch is C1 in the state
     problem_.control_weight = beta * options_.regulation_weight;
-    problem_.control_reference = options_.target_control;
+    problem_.control_reference = target_control_;
     problem_.interval_min = std::min(std::max(base_interval_min_, beta * options_.regulation_min_interval), problem_.interval_max);
   }
 
@@ -328,6 +347,9 @@ class Controller {
   bool started_ = false;
   double last_time_ = 0.0;
   Control last_u_ = Control::Zero();
+  Control target_control_ = Control::Zero();  ///< the regulation's reference (see update_target_control)
+  State held_target_ = State::Zero();          ///< the target target_control_ was computed for
+  bool held_known_ = false;
   int failures_ = 0;
   int early_ = 0;
   long steps_ = 0;

@@ -7,6 +7,7 @@
 //   mintime::Controller<Servo> controller(problem, options);
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 
 #include "../model.hpp"
@@ -61,11 +62,16 @@ struct ControllerOptions {
   /// over the fixed target components.
   /// Small on purpose: it only has to pick u among plans of (almost) equal T. A large weight
   /// makes a slow creep with tiny u cheaper than finishing, and the receding horizon then
-  /// creeps forever (servo: 0.03 rad short with weight 1). Too small a weight or radius lets
-  /// chains of integrators (x''' = u) chatter around the target on measurement noise; the
-  /// defaults settle every resting plant of the zoo but the two-mass spring (docs/zoo.md).
+  /// creeps forever (servo: 0.03 rad short with weight 1). Too small a weight, radius or
+  /// interval floor lets plants of high relative degree chatter around the target on
+  /// measurement noise. The defaults settle the paper's plants and all resting plants of the
+  /// zoo but the undamped two-mass spring, which needs 0.3 within 0.3 and a 0.1 s floor
+  /// (ZooProblem::regulation); larger values slow the servo's final approach by ~0.3 s.
   Control regulation_weight = Control::Constant(0.1);
-  Control target_control = Control::Zero();
+  /// The control the regulation pulls towards, also what a step without any plan applies.
+  /// NaN (the default): the control that holds the plant at rest at the current target
+  /// (holding_control.hpp; the least-squares one where none does, as for a car).
+  Control target_control = Control::Constant(std::numeric_limits<double>::quiet_NaN());
   State state_scale = State::Constant(1.0);
   double regulation_radius = 0.2;
   /// Near the target the interval lengths get a floor of β · regulation_min_interval, so

@@ -34,6 +34,12 @@ struct ZooProblem {
   double tolerance = 1e-4;    ///< relative tolerance on T the solvers must meet
   bool settles = true;        ///< the target is an equilibrium: a closed loop can rest there
   std::string features;       ///< what makes it hard, for reports
+  /// The controller's regulation near the target where its defaults do not settle the plant
+  /// under noise (ControllerOptions::regulation_weight, regulation_radius,
+  /// regulation_min_interval); all three zero: the defaults.
+  struct Regulation {
+    double weight = 0.0, radius = 0.0, min_interval = 0.0;
+  } regulation;
 };
 
 namespace zoo_detail {
@@ -148,7 +154,11 @@ inline ZooProblem<LaggedDoubleIntegrator> zoo_stiff_lag() {
   p.control_upper << 1.0;
   p.substeps = 100;  // h stays below the lag, where RK4 resolves the fast mode
   p.time_guess = 2.0;
-  return zoo_detail::entry("stiff_lag", p, 2.02791805919545, 3, "stiff (actuator lag 0.02 s), a 14 ms arc");
+  auto z = zoo_detail::entry("stiff_lag", p, 2.02791805919545, 3, "stiff (actuator lag 0.02 s), a 14 ms arc");
+  // With the default 0.05 s floor the last pulses are shorter than the lag lets the
+  // acceleration follow; the loop then settles in some runs only.
+  z.regulation = {0.1, 0.2, 0.1};
+  return z;
 }
 
 /// Swing-up of the pendulum with |u| <= 0.5 from hanging at rest to upright at rest (θ = π).
@@ -184,7 +194,11 @@ inline ZooProblem<TwoMassSpring> zoo_two_mass_spring() {
   p.control_upper << 1.0;
   p.substeps = 20;
   p.time_guess = 5.0;
-  return zoo_detail::entry("two_mass_spring", p, 4.21786651045102, 4, "three switches, flexible mode, nx = 4");
+  auto z = zoo_detail::entry("two_mass_spring", p, 4.21786651045102, 4, "three switches, flexible mode, nx = 4");
+  // The undamped flexible mode turns measurement noise into bang-bang corrections that the
+  // weaker real actuator overshoots; a stronger, wider regulation damps it (docs/zoo.md).
+  z.regulation = {0.3, 0.3, 0.1};
+  return z;
 }
 
 /// The unit-speed car from the origin heading +x to (-3, 2) heading -x: a half turn left,
