@@ -1,8 +1,10 @@
 // Grid resizing and the multi-stage search for the minimal number of control interventions.
+#include "backends.hpp"
 #include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/multistage/multi_stage.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <mintime/plants/zoo.hpp>
 
 using mintime::Grid;
 using mintime::Status;
@@ -210,4 +212,108 @@ TEST_CASE("parallel multi-stage steps on the native solver match the sequential 
   CHECK(a.solution.nodes() == b.solution.nodes());
   CHECK(a.solution.T == b.solution.T);  // bit-identical
   CHECK(a.solution.u == b.solution.u);
+}
+
+namespace {
+
+/// A plan of `u` held for `dt` each (states on a line; only controls and lengths matter).
+mintime::Solution<mintime::plants::DoubleIntegrator> pieces(std::vector<double> u, std::vector<double> dt) {
+  mintime::Solution<mintime::plants::DoubleIntegrator> plan;
+  plan.grid = Grid::Uniform;
+  double t = 0.0;
+  plan.s.push_back(Eigen::Vector2d(0.0, 0.0));
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    plan.u.push_back(Eigen::Matrix<double, 1, 1>(u[k]));
+    plan.dt.push_back(dt[k]);
+    t += dt[k];
+    plan.s.push_back(Eigen::Vector2d(t, 0.0));
+  }
+  plan.T = t;
+  return plan;
+}
+
+}  // namespace
+
+TEST_CASE("detect_arcs: bang arcs, a switch inside an interval, a singular arc, vanishing intervals",
+          "[multistage][arcs]") {
+  const Eigen::Matrix<double, 1, 1> lo(-1.0), hi(1.0);
+  {  // u = 0.4 on the third interval is a switch at 30 % of it: 2.7 s at +1, 2.3 s at -1
+    const auto arcs = mintime::detect_arcs(pieces({1, 1, 0.4, -1, -1}, {1, 1, 1, 1, 1}), lo, hi);
+    REQUIRE(arcs.count() == 2);
+    CHECK(arcs.arcs[0].length == Approx(2.7));
+    CHECK(arcs.arcs[1].start == Approx(2.7));
+    CHECK(arcs.arcs[1].length == Approx(2.3));
+    CHECK(arcs.arcs[0].u(0) == 1.0);
+    CHECK(arcs.arcs[1].u(0) == -1.0);
+    REQUIRE(arcs.plan.intervals() == 2);
+    CHECK(arcs.plan.grid == Grid::Dynamic);
+    CHECK(arcs.plan.s[1](0) == Approx(2.7));  // the state interpolated at the switch
+    CHECK(arcs.plan.s.back() == Eigen::Vector2d(5.0, 0.0));
+  }
+  {  // bang then singular (u = 0): the mixed interval splits half and half
+    const auto arcs = mintime::detect_arcs(pieces({1, 0.5, 0, 0.01, -0.01}, {1, 1, 1, 1, 1}), lo, hi);
+    REQUIRE(arcs.count() == 2);
+    CHECK(arcs.arcs[0].length == Approx(1.5));
+    CHECK(std::abs(arcs.arcs[1].u(0)) < 1e-3);
+  }
+  {  // an interval of (almost) zero length carries no arc; a blip that mixes nothing is kept
+    CHECK(mintime::detect_arcs(pieces({1, -0.3, 1, -1}, {1, 1e-9, 1, 1}), lo, hi).count() == 2);
+    CHECK(mintime::detect_arcs(pieces({1, -1, 1}, {1, 1, 1}), lo, hi).count() == 3);
+  }
+  {  // a control that drifts (a boundary arc) is cut where it has moved by control_tolerance
+    // (0.2 of the range 2 here): 0.9 0.75 | 0.6 0.45 | 0.3 0.15 | 0
+    const auto arcs = mintime::detect_arcs(pieces({0.9, 0.75, 0.6, 0.45, 0.3, 0.15, 0.0}, {1, 1, 1, 1, 1, 1, 1}), lo, hi);
+    REQUIRE(arcs.count() == 4);
+    CHECK(arcs.arcs[1].u(0) == Approx(0.525));
+    CHECK(arcs.arcs[1].length == Approx(2.0));
+  }
+  CHECK(mintime::detect_arcs(mintime::Solution<mintime::plants::DoubleIntegrator>{}, lo, hi).count() == 0);
+}
+
+namespace {
+
+template <class Plant>
+void check_reaches_minimal_grid(const std::string& name, mintime::Problem<Plant> p, int minimal_nodes, double optimal_time,
+                                mintime::SolverBackend backend, double value_tolerance = 1e-4) {
+  mintime::MultiStageOptions options;
+  options.value_tolerance = value_tolerance;
+  p.intervals = 19;
+  const auto r = mintime::MultiStageSolver<Plant>(mintime::SolverOptions(backend), options).solve(p);
+  INFO(name << " on " << mintime::to_string(backend) << ": " << mintime::to_string(r.solution.status) << ", "
+            << r.solution.nodes() << " nodes, T = " << r.solution.T << " (T* = " << optimal_time << "), "
+            << r.nlp_solves() << " solves; " << r.message);
+  REQUIRE(mintime::is_success(r.solution.status));
+  CHECK(r.converged);
+  CHECK(r.solution.nodes() == minimal_nodes);
+  CHECK(std::abs(r.solution.T - optimal_time) <= 1e-4 * optimal_time);
+  CHECK(r.nlp_solves() <= 8);
+  CHECK(r.solution.verification.passed);
+}
+
+}  // namespace
+
+TEST_CASE("arc detection reaches n* and T* from 20 nodes in a handful of solves, on every backend",
+          "[multistage][arcs][zoo]") {
+  for (mintime::SolverBackend backend : tests::backends()) {
+    // The paper's plants; the servo's optimum from 0 to 1 is bang-bang (2 arcs, 3 nodes, the
+    // same T as the paper's 4), Van der Pol's boundary arc needs the paper's 0.5 % tolerance.
+    auto rocket = mintime::plants::rocket_problem(19);
+    rocket.substeps = 20;
+    rocket.interval_max = 20.0;
+    check_reaches_minimal_grid("rocket", rocket, 4, 7.5541095765, backend);
+    auto vdp = mintime::plants::van_der_pol_problem(19);
+    vdp.interior_checks = 9;
+    vdp.substeps = 10;
+    check_reaches_minimal_grid("van_der_pol", vdp, 5, 1.79585, backend, 5e-3);
+    auto servo_minimal = mintime::plants::servo_problem(0.0, 1.0, 2);
+    const auto servo_optimum = mintime::Solver<mintime::plants::Servo>(mintime::SolverOptions(backend)).solve(servo_minimal);
+    REQUIRE(mintime::is_success(servo_optimum.status));
+    check_reaches_minimal_grid("servo", servo_minimal, 3, servo_optimum.T, backend);
+    // The zoo, whose optima come from outside the library (the oscillator's search takes
+    // 0.4-0.7 s and is left to benchmarks/multi_stage).
+    mintime::plants::for_each_zoo_problem([&](const auto& z) {
+      if (z.name == "harmonic_oscillator") return;
+      check_reaches_minimal_grid(z.name, z.problem, z.arcs + 1, z.optimal_time, backend);
+    });
+  }
 }

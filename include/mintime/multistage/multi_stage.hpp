@@ -7,6 +7,18 @@
 //   mintime::MultiStageResult<Rocket> r = solver.solve(problem);
 //   // r.solution: the plan on the final grid (4 nodes for the rocket), r.stages: n per stage
 //
+// solve() by default (MultiStageMethod::ArcDetection) first finds the arcs: one solve on the
+// starting grid (uniform, when starting from the paper's guess), the arcs read off it
+// (arc_structure.hpp), one solve on the grid with one interval per arc, and then the paper's
+// criterion as the certificate: a MULTISTAGESTEP from there, which keeps n when n-1 is worse
+// and n+1 buys less than value_tolerance. When the arcs were read right that is 4 solves (the
+// last two side by side); when not, the steps walk on from the detected grid as below. With
+// MultiStageMethod::PaperWalk, solve() walks from the starting grid itself.
+//
+// What n* means on an arc whose control varies (a boundary arc of a nonlinear plant, a
+// voltage limit): no finite grid is exact there, and n* is the smallest n from which one more
+// intervention buys less than value_tolerance of T, the same certificate.
+//
 // step() is the paper's MULTISTAGESTEP: solve n; if feasible, solve n-1 (grid shrunk by
 // merging the least different pair of intervals, see resize.hpp) and return it if
 // V(n-1) <= V(n); otherwise solve n+1 (longest interval split) and return it if
@@ -36,10 +48,32 @@
 
 #include "../grids/resize.hpp"
 #include "../solvers/solver.hpp"
+#include "arc_structure.hpp"
 
 namespace mintime {
 
+/// How MultiStageSolver::solve() finds n* (see the header comment).
+enum class MultiStageMethod {
+  ArcDetection,  ///< read the arcs off one solve, solve one interval per arc, certify
+  PaperWalk,     ///< the paper's MULTISTAGESTEP from the starting grid, one node per stage
+};
+
+inline const char* to_string(MultiStageMethod m) {
+  return m == MultiStageMethod::ArcDetection ? "arc_detection" : "paper_walk";
+}
+
 struct MultiStageOptions {
+  MultiStageMethod method = MultiStageMethod::ArcDetection;
+  ArcDetectionOptions arc_detection{};  ///< used by MultiStageMethod::ArcDetection
+  /// Iteration cap of the n-1 and n+1 solves under ArcDetection (0: the solver's own). They
+  /// start from a plan that is already optimal or nearly so; one that has not converged by
+  /// then counts as no better (proving n-1 infeasible can otherwise take thousands).
+  int certificate_max_iterations = 200;
+  /// Integration sub-steps per interval of the solve the arcs are read from (0: the
+  /// problem's). That solve only has to show the structure, not meet the accuracy.
+  int detection_substeps = 0;
+  /// Starts of that solve (1 or 2, see detection_solve); two run side by side with `parallel`.
+  int detection_starts = 2;
   bool parallel = true;            ///< solve n-1 and n+1 of a step on two threads (each with threads = 1)
   int max_stages = 40;             ///< cap on MULTISTAGESTEP calls in solve()
   double max_wall_seconds = 60.0;  ///< cap on the whole solve(); checked between stages
@@ -67,7 +101,7 @@ struct StageSolve {
   Status status = Status::SolverError;
   int iterations = 0;
   double solve_ms = 0.0;
-  const char* role = "";  ///< "uniform", "n", "n-1", "n+1", "grow", "reduced"
+  const char* role = "";  ///< "uniform", "n", "arcs", "n-1", "n+1", "grow", "reduced"
 };
 
 template <class Plant>
@@ -206,9 +240,15 @@ class MultiStageSolver {
     if (initial && initial->intervals() > 0) {
       plan = *initial;
       p.intervals = initial->intervals();
-    } else {
+    } else if (options_.method == MultiStageMethod::PaperWalk || p.grid != Grid::Dynamic) {
       plan = uniform_start(p, r.solves);
     }
+    const bool detect = options_.method == MultiStageMethod::ArcDetection && p.grid == Grid::Dynamic;
+    if (detect) {
+      jump_to_arcs(p, plan, r.solves);
+      if (is_success(plan.status)) r.nodes_per_stage.push_back(plan.nodes());
+    }
+    const CertificateBudget capped(*this, detect ? options_.certificate_max_iterations : 0);
     double best = std::numeric_limits<double>::infinity();
     for (int stage = 0; stage < options_.max_stages; ++stage) {
       if (elapsed() > options_.max_wall_seconds) {
@@ -243,6 +283,94 @@ class MultiStageSolver {
     if (!r.converged && r.message.empty()) r.message = "stopped: max_stages reached";
     r.wall_ms = elapsed() * 1e3;
     return r;
+  }
+
+  /// Caps the n-1 and n+1 solvers' iterations for its lifetime (0: no cap).
+  class CertificateBudget {
+   public:
+    CertificateBudget(MultiStageSolver& m, int max_iterations) : m_(m), active_(max_iterations > 0) {
+      if (!active_) return;
+      for (Solver<Plant>* s : {&m_.fewer_, &m_.more_})
+        s->set_budget(s->max_wall_seconds(), std::min(max_iterations, s->options().max_iterations));
+    }
+    ~CertificateBudget() {
+      if (!active_) return;
+      for (Solver<Plant>* s : {&m_.fewer_, &m_.more_}) s->set_budget(s->max_wall_seconds(), m_.center_.options().max_iterations);
+    }
+    CertificateBudget(const CertificateBudget&) = delete;
+    CertificateBudget& operator=(const CertificateBudget&) = delete;
+
+   private:
+    MultiStageSolver& m_;
+    bool active_;
+  };
+
+  /// The arc detection's first two solves: a solved plan to read the arcs from (`plan` if it
+  /// is one, else a solve from it, or of the uniform grid when there is no plan and
+  /// uniform_initialization is on), then the grid with one interval per arc. On return `plan`
+  /// and p.intervals are where the paper's steps continue: the solved arc grid, or, if a
+  /// solve failed, the best start there is (the steps' own failure handling takes over).
+  void jump_to_arcs(Problem<Plant>& p, Solution<Plant>& plan, std::vector<StageSolve>& log) {
+    Solution<Plant> source;
+    const bool solved = is_success(plan.status) && !plan.primal.empty() && plan.intervals() == p.intervals;
+    if (solved) {
+      source = plan;
+    } else if (plan.intervals() == 0 && options_.uniform_initialization) {
+      source = detection_solve(p, log);
+    } else {
+      source = record(&log, "n", center_.solve(p, plan));
+    }
+    if (!is_success(source.status)) {
+      // No solved grid to read arcs from: the paper's steps from the same size (which grow
+      // the grid if it is infeasible).
+      plan = source.grid == Grid::Dynamic ? source : Solution<Plant>{};
+      return;
+    }
+    const ArcStructure<Plant> arcs = detect_arcs(source, p.control_lower, p.control_upper, options_.arc_detection);
+    Problem<Plant> q = p;
+    q.intervals = arcs.count();
+    Solution<Plant> fallback = detail::trajectory_only(source);
+    fallback.grid = Grid::Dynamic;
+    if (source.grid != Grid::Dynamic) fallback.status = Status::SolverError;  // not yet a dynamic-grid solution
+    else fallback = source;
+    if (arcs.count() < 1 || arcs.count() > options_.max_intervals ||
+        (source.grid == Grid::Dynamic && arcs.count() == source.intervals())) {
+      plan = fallback;
+      return;
+    }
+    Solution<Plant> at_arcs = record(&log, "arcs", center_.solve(q, arcs.plan));
+    if (is_success(at_arcs.status)) {
+      plan = std::move(at_arcs);
+      p.intervals = q.intervals;
+    } else {
+      plan = fallback;
+    }
+  }
+
+  /// The uniform grid of p.intervals solved from two starts, side by side with `parallel`:
+  /// the paper's guess and a forward simulation of the mid-range control (cold_start.hpp).
+  /// The arcs are read off the better success: the first solve of the search is the one
+  /// that decides which local optimum the search ends in (from the paper's guess alone the
+  /// native solver's pendulum swing-up ends at T = 28 instead of 7.6).
+  Solution<Plant> detection_solve(const Problem<Plant>& p, std::vector<StageSolve>& log) {
+    Problem<Plant> uniform = p;
+    uniform.grid = Grid::Uniform;
+    if (options_.detection_substeps > 0) uniform.substeps = options_.detection_substeps;
+    Solution<Plant> guess, from_guess, simulated;
+    const bool second = options_.detection_starts >= 2 && forward_simulation_guess(uniform, uniform.time_guess, guess);
+    if (second && options_.parallel && center_.concurrent_solves_safe()) {
+      std::thread worker([&] { simulated = more_.solve(uniform, guess); });
+      from_guess = uniform_.solve(uniform);
+      worker.join();
+    } else {
+      from_guess = uniform_.solve(uniform);
+      if (second) simulated = more_.solve(uniform, guess);
+    }
+    record(&log, "uniform", from_guess);
+    if (!second) return from_guess;
+    record(&log, "uniform", simulated);
+    const bool take_simulated = is_success(simulated.status) && (!is_success(from_guess.status) || simulated.T < from_guess.T);
+    return take_simulated ? simulated : from_guess;
   }
 
   /// The starting plan for a grid of p.intervals: the uniform-grid solution if enabled and
