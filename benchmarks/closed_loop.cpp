@@ -111,7 +111,9 @@ using mintime::SolverBackend;
 using mintime::plants::Rocket;
 using mintime::plants::Servo;
 
-bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs) {
+bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs,
+                       int multi_stage_every = 0) {
+  int adopted = 0, fewest_nodes = 1 << 20, most_nodes = 0;
   std::vector<mintime::ClosedLoopLog<Servo>> logs;
   std::vector<bool> reached;
   const auto targets = mintime::plants::servo_set_points();
@@ -122,6 +124,7 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
     options.state_scale << 1.0, 5.0;
     options.sample_time = period;
     options.step_budget_seconds = budget;
+    options.multi_stage_every = multi_stage_every;  // in the background (the default)
     mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
     Servo truth;
     truth.J *= 1.15;
@@ -139,10 +142,25 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
       all = all && std::abs(s.x(0) - targets[i]) < 0.01 && std::abs(s.x(1)) < 0.01;
     }
     reached.push_back(all);
+    for (const auto& sample : logs.back()) {
+      adopted += sample.step.adopted_search;
+      if (sample.step.nodes > 0) {
+        fewest_nodes = std::min(fewest_nodes, sample.step.nodes);
+        most_nodes = std::max(most_nodes, sample.step.nodes);
+      }
+    }
   }
   bench::Json o = summarize(name, logs, reached);
   o["solver"] = mintime::to_string(solver);
   o["rate_hz"] = rate_hz;
+  if (multi_stage_every > 0) {
+    o["multi_stage_every"] = multi_stage_every;
+    o["adopted_grids"] = adopted;
+    o["nodes_min"] = fewest_nodes;
+    o["nodes_max"] = most_nodes;
+    std::fprintf(stderr, "  multi-stage every %d steps beside the loop: %d grids adopted, nodes %d to %d\n", multi_stage_every,
+                 adopted, fewest_nodes, most_nodes);
+  }
   o["step_budget_ms"] = budget * 1e3;
   return o;
 }
@@ -197,6 +215,12 @@ int main(int argc, char** argv) {
   root["servo_200hz_4_nodes"] = servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs);
   root["servo_200hz_4_nodes_native"] = servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs);
   root["servo_1khz_4_nodes_native"] = servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs);
+  // The same loops with a multi-stage step every 0.2 s run beside them (its own time is not
+  // the step's): the step times must stay within the same budgets.
+  root["servo_200hz_multi_stage"] =
+      servo_case("servo, 200 Hz, ipopt, multi-stage every 40 steps", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs, 40);
+  root["servo_1khz_multi_stage_native"] =
+      servo_case("servo, 1 kHz, native, multi-stage every 200 steps", SolverBackend::Native, 1000.0, 0.8e-3, runs, 200);
   root["rocket_10hz_4_nodes"] = rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs);
   root["rocket_10hz_4_nodes_native"] = rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs);
   bench::emit(root, out);

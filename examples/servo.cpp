@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   double rate_hz = 200.0;
   double mismatch = 1.15;
   bool noise = false;
+  int multi_stage_every = 0;
   examples::Flags flags;  // --solver, --threads, --json, --plot, --csv
   // Fewer than ~4 samples per 2.5 s set point leave nothing to control.
   app.add_option("--rate", rate_hz,
@@ -55,6 +56,11 @@ int main(int argc, char** argv) {
                  "(default 1.15; 1: exact model)")
       ->type_name("F");
   app.add_flag("--noise", noise, "measurement noise, standard deviation 1e-4 rad and 1e-3 rad/s");
+  app.add_option("--multi-stage-every", multi_stage_every,
+                 "a multi-stage step every K samples, run beside the loop; its grid (the minimal number of "
+                 "interventions for the move at hand) is adopted at a later step (default 0: the fixed 4-node grid)")
+      ->type_name("K")
+      ->check(CLI::Range(0, 1000000));
   examples::add_solver_and_output_flags(app, flags);
   app.callback([&mismatch] {
     if (!(mismatch > 0.0 && mismatch < 2.0)) throw CLI::ValidationError("--mismatch", "must lie in (0, 2)");
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
   options.solver.threads = flags.solver.threads;
   options.state_scale << 1.0, 5.0;    // 1 rad, the velocity bound
   options.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
+  options.multi_stage_every = multi_stage_every;
   // 60% of the sampling period: the library's default 3 ms at 200 Hz (one Ipopt iteration
   // of ~1 ms may run past the budget, and the max step must stay under the period). The
   // native solver's iterations take ~30 us here: 80% of the period.
@@ -101,5 +108,7 @@ int main(int argc, char** argv) {
                                   (noise ? ", measurement noise" : "");
   return examples::report_closed_loop(info, flags, description, controller, options, simulation, log,
                                       {{"mismatch", "mismatch", mismatch, "(J x F, Fc x (2 - F))"},
-                                       {"noise", "noise", noise ? 1.0 : 0.0, "(1: on)"}});
+                                       {"noise", "noise", noise ? 1.0 : 0.0, "(1: on)"},
+                                       {"multi_stage_every", "multi-stage every", static_cast<double>(multi_stage_every),
+                                        "samples (0: fixed grid)"}});
 }

@@ -352,3 +352,41 @@ TEST_CASE("near a target held by a non-zero control the loop settles at the targ
   const auto pulled = final_state(options);
   CHECK(pulled.x(0) < 0.8 - 1e-3);
 }
+
+TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are still reached", "[native][control][multistage]") {
+  // The servo starts on 8 nodes; bang-bang moves need 3. Every 20th step hands a multi-stage
+  // step to the background worker, whose grid a later step adopts.
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 15;
+  options.multi_stage_every = 20;
+  auto problem = mintime::plants::servo_controller_problem();
+  problem.intervals = 7;
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;
+  mintime::Controller<Servo> controller(problem, options);
+  Servo truth;
+  truth.J *= 1.15;
+  truth.Fc *= 0.85;
+  mintime::ClosedLoopOptions<Servo> sim;
+  sim.sample_time = 0.005;
+  sim.duration = 5.0;
+  sim.substeps = 5;
+  const auto targets = mintime::plants::servo_set_points();
+  const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0),
+                                                 {{0.0, Eigen::Vector2d(targets[0], 0.0)}, {2.5, Eigen::Vector2d(targets[1], 0.0)}}, sim);
+  int adopted = 0, fewest_nodes = 100;
+  for (const auto& s : log) {
+    REQUIRE(s.u.allFinite());
+    adopted += s.step.adopted_search;
+    if (s.step.nodes > 0) fewest_nodes = std::min(fewest_nodes, s.step.nodes);
+    CHECK(s.step.status != StepStatus::NoPlan);
+  }
+  INFO(adopted << " grids adopted, fewest nodes " << fewest_nodes);
+  CHECK(adopted >= 1);
+  CHECK(fewest_nodes < 8);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& before = log[(i + 1) * 500 - 1];
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+}

@@ -89,6 +89,14 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
                                   StepStatus::InvalidInput})
     status_counts[mintime::to_string(status)] =
         std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.status == status; });
+  // The grid over the run (it changes with multi-stage steps): fewest and most nodes, grids adopted.
+  int nodes_min = 0, nodes_max = 0, grids_adopted = 0;
+  for (const auto& s : log) {
+    grids_adopted += s.step.adopted_search;
+    if (s.step.nodes <= 0) continue;
+    nodes_min = nodes_min == 0 ? s.step.nodes : std::min(nodes_min, s.step.nodes);
+    nodes_max = std::max(nodes_max, s.step.nodes);
+  }
   mintime::StateOf<Plant> state_min = log.front().x, state_max = state_min;
   double bound_violation = 0.0;  // of the problem's state bounds by the true state
   for (const auto& s : log) {
@@ -122,7 +130,8 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               {"step_budget_ms", options.step_budget_seconds * 1e3}, {"step_ms_median", all.median_ms},
               {"step_ms_p99", all.p99_ms}, {"step_ms_max", all.max_ms}, {"step_ms_max_after_first", warm_max_ms},
               {"first_step_ms", log.front().step.step_ms}, {"steps_over_sample_time", over_sample_time},
-              {"status_counts", status_counts}, {"final_state", to_vector(log.back().x)},
+              {"status_counts", status_counts}, {"nodes_min", nodes_min}, {"nodes_max", nodes_max},
+              {"grids_adopted", grids_adopted}, {"final_state", to_vector(log.back().x)},
               {"state_min", to_vector(state_min)}, {"state_max", to_vector(state_max)},
               {"max_bound_violation", bound_violation}, {"measurement_noise", to_vector(simulation.measurement_noise)},
               {"controller", controller_setup}, {"solver", mintime::to_string(options.solver.backend)},
@@ -146,7 +155,9 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               << "step status        ";
     for (auto it = status_counts.begin(); it != status_counts.end(); ++it)
       std::cout << (it == status_counts.begin() ? " " : ", ") << it.key() << " " << it.value();
-    std::cout << "\nfinal state         " << describe(to_vector(log.back().x)) << "\n"
+    std::cout << format("\nnodes               %d to %d", nodes_min, nodes_max)
+              << (options.multi_stage_every > 0 ? format(" (%d grids adopted from multi-stage steps)", grids_adopted) : "")
+              << "\nfinal state         " << describe(to_vector(log.back().x)) << "\n"
               << format("bound violation     %.3g (true state vs the state bounds)\n", bound_violation);
     for (const Extra& e : extras) std::cout << format("%-20s%.7g ", e.label.c_str(), e.value) << e.unit << "\n";
   }

@@ -37,6 +37,7 @@ struct ControlStep {
   Status solver_status = Status::SolverError;  ///< status of this step's NLP solve (of the cold retry, if one ran)
   int iterations = 0;               ///< NLP iterations of the step, the cold retry's included
   bool cold_retry = false;          ///< the warm solve failed and a cold solve was tried within the step
+  bool adopted_search = false;      ///< this step started from the grid of a finished background multi-stage step
   int nodes = 0;                    ///< nodes of the plan after this step
   double T = 0.0;                   ///< remaining time of the plan after this step
   double step_ms = 0.0;             ///< wall time of the whole step

@@ -12,8 +12,12 @@
 // (expired intervals dropped, the first one shortened); in fixed-grid mode the grid is
 // grown back to its size by splitting the longest interval. (2) s_0 and s_n are replaced by
 // the measured state and the current target. (3) the NLP is solved warm-started, within the
-// step's wall-clock budget (optionally a multi-stage step every k-th sample). (4) u_0 of the
-// new plan is returned.
+// step's wall-clock budget. (4) u_0 of the new plan is returned.
+//
+// Multi-stage steps (multi_stage_every = k): every k-th step hands the paper's MULTISTAGESTEP
+// to a worker thread (background_search.hpp) and solves as usual; the first step after the
+// search finishes starts from its grid, shifted to now. The grid returns to the configured
+// size at every new target and never drops below nx intervals.
 //
 // Near the target the time-optimal problem degenerates (T -> 0 leaves the controls free).
 // The controller therefore fades in a quadratic control cost (the paper's Section II-C) as
@@ -32,8 +36,8 @@
 //
 // Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
 // library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
-// Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. A
-// multi-stage step changes the grid size and allocates.
+// Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. Adopting a
+// multi-stage grid of a new size allocates; the search allocates on its own thread.
 //
 // Common mistake: calling step() with `now` going backwards; the step is then refused
 // (StepStatus::InvalidInput) and the previous control is returned.
@@ -41,11 +45,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "../grids/resize.hpp"
 #include "../multistage/multi_stage.hpp"
 #include "../solvers/solver.hpp"
+#include "background_search.hpp"
 #include "control_step.hpp"
 #include "controller_options.hpp"
 #include "holding_control.hpp"
@@ -66,6 +72,8 @@ class Controller {
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
         base_interval_min_(problem_.interval_min) {
     if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
+    if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
+      background_ = std::make_unique<BackgroundSearch<Plant>>(with_budget_for_search(options_), options_.multi_stage);
     log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
     for (auto* buffer : {&plan_, &warm_, &shifted_, &result_}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
@@ -103,6 +111,7 @@ class Controller {
     has_plan_ = false;
     restarting_ = false;
     failures_ = early_ = 0;
+    ++search_generation_;  // a background search posed before the reset is dropped
   }
 
   ControlStep<Plant> step(const State& measured, const State& target, double now) {
@@ -117,6 +126,7 @@ class Controller {
     started_ = true;
     last_time_ = now;
     shift_plans(measured, target, elapsed);
+    out.adopted_search = adopt_search(measured, target, now);
     pose_problem(measured, target, elapsed);
     Solution<Plant>& sol = result_;
     solve_step(t0, out, sol);
@@ -135,17 +145,46 @@ class Controller {
   /// at the measured state and the current target.
   void shift_plans(const State& measured, const State& target, double elapsed) {
     if (!has_plan_) return;
+    // A new target is a new manoeuvre: with multi-stage steps the grid returns to the
+    // configured size (the last one may have shrunk to a single interval at rest), and a
+    // search posed for the old target is dropped.
+    bool new_target = false;
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != problem_.target[i]) new_target = true;
+    if (new_target) ++search_generation_;
     auto shift = [&](Solution<Plant>& plan) {
       shift_plan(plan, elapsed);
       plan.s.front() = measured;
       for (int i = 0; i < Plant::nx; ++i)
         if (!problem_.target_free[static_cast<std::size_t>(i)]) plan.s.back()[i] = target[i];
-      if (options_.multi_stage_every == 0)
+      if (options_.multi_stage_every == 0 || new_target)
         while (plan.intervals() < intervals_) grow_in_place(plan);
     };
     shifted_ = plan_;  // copy-assignment reuses shifted_'s buffers: no allocation once they held a plan
     shift(shifted_);
     shift(warm_);
+  }
+
+  /// (1b) A finished background multi-stage step that changed the grid becomes this step's
+  /// warm start: its plan, posed at an earlier time, is shifted to now and re-anchored like
+  /// the others. The applied plan stays the old one until this step's solve succeeds.
+  bool adopt_search(const State& measured, const State& target, double now) {
+    double posed_at = 0.0;
+    if (!background_ || !background_->collect(searched_, posed_at)) return false;
+    // Grids below nx intervals are not adopted: near the target the search shrinks the grid
+    // to what the remaining manoeuvre needs (down to one interval at rest), but settling
+    // from the next disturbance takes up to nx arcs (Feldbaum's n-interval theorem for
+    // linear plants; with Ipopt the servo then missed its targets).
+    const int fewest = std::min(Plant::nx, intervals_);
+    if (search_posed_generation_ != search_generation_ || !has_plan_ || !is_success(searched_.status) ||
+        searched_.intervals() == warm_.intervals() || searched_.intervals() < fewest)
+      return false;
+    shift_plan(searched_, std::max(0.0, now - posed_at));
+    searched_.s.front() = measured;
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)]) searched_.s.back()[i] = target[i];
+    std::swap(warm_, searched_);
+    return true;
   }
 
   /// (2) This step's problem: new start and target, grid size, first-interval floor and
@@ -166,9 +205,10 @@ class Controller {
   void solve_step(std::chrono::steady_clock::time_point t0, ControlStep<Plant>& out, Solution<Plant>& sol) {
     ++steps_;
     const bool multi = options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
-    if (multi) {
+    if (multi && !background_) {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
+      if (multi && background_->start(problem_, warm_, last_time_)) search_posed_generation_ = search_generation_;
       solver_.solve_into(problem_, &warm_, sol);
       // A failed warm start sits in the basin of a plan that no longer fits (see
       // cold_retry_on_failure). The retry needs room for a few iterations at the warm
@@ -284,6 +324,11 @@ class Controller {
     return s == Status::Infeasible || s == Status::NumericalFailure || s == Status::EvaluationError || s == Status::SolverError;
   }
 
+  /// The background search is not bound by the step budget, only by the solver's own.
+  static SolverOptions with_budget_for_search(const ControllerOptions<Plant>& o) {
+    return o.solver;
+  }
+
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
     SolverOptions s = o.solver;
     s.max_wall_seconds = std::min(s.max_wall_seconds, o.step_budget_seconds);
@@ -336,6 +381,9 @@ class Controller {
   ControllerOptions<Plant> options_;
   Solver<Plant> solver_;
   MultiStageSolver<Plant> multi_stage_;
+  std::unique_ptr<BackgroundSearch<Plant>> background_;  ///< multi-stage steps beside the loop (or null)
+  Solution<Plant> searched_;                             ///< a collected background result
+  long search_generation_ = 0, search_posed_generation_ = -1;
   int intervals_;
   double base_interval_min_;
   Solution<Plant> plan_;  ///< the plan whose first control is applied (shifted every step)

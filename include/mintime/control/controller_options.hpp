@@ -40,6 +40,12 @@ struct ControllerOptions {
   std::optional<double> restart_budget_seconds;
   int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
   MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
+  /// The multi-stage step runs on a worker thread of its own (background_search.hpp) and its
+  /// grid is adopted at the first step after it finishes; the step that starts it solves on
+  /// the current grid as usual, so the step budget holds. false: the k-th step itself runs
+  /// the multi-stage step (two or three solves in one step). Falls back to false where two
+  /// solves may not run at once (Ipopt whose MUMPS calls are not serialised).
+  bool multi_stage_in_background = true;
   /// Sampling period. u_0 is held for one period whatever the plan says, so the first
   /// interval is bounded below by it (Problem::first_interval_min): without that, a switch
   /// inside the period overshoots state bounds (rocket: v = 1.78 instead of 1.7). 0: use the
