@@ -24,7 +24,7 @@ function(mintime_add_example name)
 endfunction()
 
 mintime_add_example(quickstart)
-foreach(example rocket van_der_pol servo)
+foreach(example rocket van_der_pol servo dc_motor)
   mintime_add_example(${example} CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
 

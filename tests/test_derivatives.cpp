@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <mintime/grids/shooting_nlp.hpp>
+#include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <mintime/plants/zoo_plants.hpp>
 #include <random>
 #include <set>
 #include <vector>
@@ -174,6 +176,56 @@ mintime::Problem<Plant> configured(mintime::Problem<Plant> p, mintime::Grid grid
 
 using mintime::Grid;
 using mintime::Integrator;
+
+namespace {
+
+/// Van der Pol with two nonlinear path constraints in x and u (z = [s, u, ΔT] has 4
+/// components: the Hessians come from jets).
+struct VanDerPolWithPath : mintime::plants::VanDerPol {
+  static constexpr int nh = 2;
+  template <class T>
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+    using std::sin;
+    h(0) = x(0) * x(0) * u(0) + x(1);
+    h(1) = sin(x(1) * u(0)) + 0.3 * x(0);
+  }
+};
+
+/// The two-mass spring with a path constraint coupling all states and the control (z has 6
+/// components: the Hessians come from the second-order adjoint with the path weights).
+struct TwoMassWithPath : mintime::plants::TwoMassSpring {
+  static constexpr int nh = 1;
+  template <class T>
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+    using std::exp;
+    h(0) = x(0) * x(3) + exp(0.2 * x(1)) * u(0) * u(0) - x(2) * u(0);
+  }
+};
+
+template <class Plant>
+mintime::Problem<Plant> path_problem() {
+  mintime::Problem<Plant> p;
+  p.target.setConstant(1.0);
+  p.control_lower.setConstant(-1.0);
+  p.control_upper.setConstant(1.0);
+  p.path_lower.setConstant(-2.0);
+  p.path_upper.setConstant(2.0);
+  p.time_guess = 3.0;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("path constraints: exact derivatives match finite differences (jets and adjoint)", "[derivatives][path]") {
+  const auto vdp = path_problem<VanDerPolWithPath>();
+  check_against_finite_differences(configured(vdp, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 11u);
+  check_against_finite_differences(configured(vdp, Grid::Uniform, 3, Integrator::RK5, 2, 1), 12u);
+  const auto masses = path_problem<TwoMassWithPath>();
+  check_against_finite_differences(configured(masses, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 13u);
+  check_against_finite_differences(configured(masses, Grid::Dynamic, 2, Integrator::RK4, 3, 0), 14u);
+  const auto motor = mintime::plants::dc_motor_problem(3);
+  check_against_finite_differences(configured(motor, Grid::Dynamic, 3, Integrator::RK4, 4, 1), 15u);
+}
 
 TEST_CASE("rocket: exact derivatives match finite differences on both grids", "[derivatives]") {
   const auto base = mintime::plants::rocket_problem();

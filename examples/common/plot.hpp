@@ -33,6 +33,8 @@ struct ExampleInfo {
   std::vector<Channel> states, controls;
   /// >= 0: the closed-loop JSON lists only this component of each target (the servo's angles).
   int target_component = -1;
+  /// The plant's path constraints h(x, u), one panel each in the open-loop figure.
+  std::vector<Channel> paths = {};
 };
 
 /// t_k: the sums of the preceding interval lengths, one per node.
@@ -107,6 +109,7 @@ inline bool render(const ExampleInfo& info, const std::string& png, const std::s
                    const std::string& data, const std::vector<std::string>& series, const std::string& legend) {
   std::vector<Channel> channels = info.states;
   channels.insert(channels.end(), info.controls.begin(), info.controls.end());
+  channels.insert(channels.end(), info.paths.begin(), info.paths.end());
   std::ostringstream gp;
   gp.precision(17);
   gp << data << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\nset output " << quote(png) << "\n"
@@ -178,11 +181,26 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
                      bounds(problem.state_lower[i], problem.state_upper[i], span(i, fine_x, solution.s)));
   }
   add_control_panels(series, problem, u);
+  std::string data = datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u);
+  if constexpr (mintime::path_count<Plant> > 0) {
+    // h(x(t), u(t)) along the fine re-simulation; at a node the interval that ends there.
+    std::vector<Eigen::Matrix<double, mintime::path_count<Plant>, 1>> h;
+    mintime::PathPoint<Plant> at;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < fine_t.size(); ++i) {
+      while (k + 1 < solution.u.size() && fine_t[i] > t[k + 1]) ++k;
+      mintime::evaluate_path(problem.plant, fine_x[i], solution.u[k], false, at);
+      h.push_back(at.h);
+    }
+    for (int r = 0; r < mintime::path_count<Plant> && r < static_cast<int>(info.paths.size()); ++r)
+      series.push_back("$h using 1:" + std::to_string(r + 2) + " with lines " + kState + " notitle" +
+                       bounds(problem.path_lower[r], problem.path_upper[r], span(r, h)));
+    data += datablock("$h", fine_t, h);
+  }
   const std::string legend = ", NaN with lines " + kState + " title 'state (fine RK4 re-simulation)', NaN with points " +
                              kNode + " title 'shooting nodes', NaN with steps " + kControl +
                              " title 'control', NaN with lines " + kBound + " title 'bound'";
-  return render(info, png, title, t.back(),
-                datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u), series, legend);
+  return render(info, png, title, t.back(), data, series, legend);
 }
 
 /// Writes `png` for a closed-loop log over [0, last sample + sample_time]; `problem` is the

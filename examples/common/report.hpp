@@ -59,7 +59,7 @@ Json solution_json(const ExampleInfo& info, const mintime::Problem<Plant>& probl
           {"t", node_times(solution)}, {"dT", solution.dt}, {"u", rows(solution.u)}, {"s", rows(solution.s)},
           {"resimulation",
            {{"target_error", check.target_error}, {"bound_violation", check.bound_violation},
-            {"node_error", check.node_error}, {"finite", check.finite}}}};
+            {"path_violation", check.path_violation}, {"node_error", check.node_error}, {"finite", check.finite}}}};
 }
 
 template <class Plant>
@@ -86,17 +86,19 @@ void print_solution(const ExampleInfo& info, const mintime::Problem<Plant>& prob
   std::cout << format("\n\nindependent re-simulation (RK4, >= 1000 steps per interval):\n"
                       "  target error     %.3g\n  bound violation  %.3g\n  node error       %.3g\n",
                       check.target_error, check.bound_violation, check.node_error);
+  if (mintime::path_count<Plant> > 0) std::cout << format("  path violation   %.3g\n", check.path_violation);
 }
 
 }  // namespace detail
 
 /// Shows a solve of `requested`, or with `reduction` (whose solution `solution` is) the grid
-/// reduction from it: the stages and every NLP solve, then the final grid's solution. Prints
+/// reduction from it (`extra`: more keys for the JSON object): the stages and every NLP solve, then the final grid's solution. Prints
 /// the summary or the JSON object, draws --plot and returns the exit status: 0 solved (and
 /// the reduction converged) with the figure written, 1 otherwise.
 template <class Plant>
 int report(const ExampleInfo& info, const Flags& flags, const mintime::Problem<Plant>& requested,
-           const mintime::Solution<Plant>& solution, const mintime::MultiStageResult<Plant>* reduction = nullptr) {
+           const mintime::Solution<Plant>& solution, const mintime::MultiStageResult<Plant>* reduction = nullptr,
+           const Json& extra = Json::object()) {
   using namespace detail;
   mintime::Problem<Plant> problem = requested;
   if (solution.intervals() > 0) problem.intervals = solution.intervals();  // the final grid of a reduction
@@ -113,6 +115,7 @@ int report(const ExampleInfo& info, const Flags& flags, const mintime::Problem<P
                        {"solves", solves}, {"nlp_solves", reduction->nlp_solves()}, {"multi_stage_ms", reduction->wall_ms},
                        {"converged", reduction->converged}, {"reduction_message", reduction->message}});
     }
+    json.update(extra);
     std::cout << json.dump(2) << "\n";
   } else if (reduction) {
     std::string path = std::to_string(requested.nodes());

@@ -42,6 +42,30 @@ struct callable_with<Plant, T,
                          std::declval<Eigen::Matrix<T, Plant::nx, 1>&>()))>> : std::true_type {};
 }  // namespace detail
 
+/// Path constraints (optional): a plant that declares `static constexpr int nh` and
+///   template <class T> void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+///                                Eigen::Matrix<T, nh, 1>& h) const;
+/// has h(x, u) bounded by Problem::path_lower <= h <= Problem::path_upper on every interval,
+/// with that interval's control, at both of its ends and at its interior check points (a node
+/// between two intervals is checked with both controls). path_count<Plant> is nh, or 0.
+template <class Plant, class = void>
+struct path_count_of : std::integral_constant<int, 0> {};
+template <class Plant>
+struct path_count_of<Plant, std::void_t<decltype(Plant::nh)>> : std::integral_constant<int, Plant::nh> {};
+template <class Plant>
+inline constexpr int path_count = path_count_of<Plant>::value;
+
+namespace detail {
+template <class Plant, class T, class = void>
+struct path_callable_with : std::false_type {};
+template <class Plant, class T>
+struct path_callable_with<Plant, T,
+                          std::void_t<decltype(std::declval<const Plant&>().path(
+                              std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
+                              std::declval<const Eigen::Matrix<T, Plant::nu, 1>&>(),
+                              std::declval<Eigen::Matrix<T, path_count<Plant>, 1>&>()))>> : std::true_type {};
+}  // namespace detail
+
 /// Compile-time check that `Plant` satisfies the plant concept; used by every entry point.
 template <class Plant>
 constexpr bool check_plant() {
@@ -50,6 +74,10 @@ constexpr bool check_plant() {
   static_assert(detail::callable_with<Plant, double>::value,
                 "Plant must provide: template <class T> void operator()(const Eigen::Matrix<T,nx,1>& x, "
                 "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nx,1>& dx) const");
+  static_assert(path_count<Plant> >= 0, "Plant::nh (number of path constraints) must be a constexpr int >= 0");
+  static_assert(path_count<Plant> == 0 || detail::path_callable_with<Plant, double>::value,
+                "a Plant with nh > 0 must provide: template <class T> void path(const Eigen::Matrix<T,nx,1>& x, "
+                "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nh,1>& h) const");
   return true;
 }
 

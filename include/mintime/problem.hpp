@@ -70,6 +70,11 @@ struct Problem {
   Control control_weight = Control::Zero();
   Control control_reference = Control::Zero();
 
+  /// Bounds of the plant's path constraints h(x, u) (model.hpp; none: zero-size vectors).
+  using PathBound = Eigen::Matrix<double, path_count<Plant>, 1>;
+  PathBound path_lower = PathBound::Constant(-infinity);
+  PathBound path_upper = PathBound::Constant(infinity);
+
   int nodes() const { return intervals + 1; }
 };
 
@@ -130,6 +135,12 @@ std::string validate(const Problem<Plant>& p) {
       return fail("control bound ", i, ": lower (", p.control_lower[i], ") > upper (", p.control_upper[i], ") or NaN");
     if (huge(p.control_lower[i]) || huge(p.control_upper[i]))
       return fail("control bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+  }
+  for (int r = 0; r < path_count<Plant>; ++r) {
+    if (std::isnan(p.path_lower[r]) || std::isnan(p.path_upper[r]) || p.path_lower[r] > p.path_upper[r])
+      return fail("path constraint ", r, ": lower (", p.path_lower[r], ") > upper (", p.path_upper[r], ") or NaN");
+    if (huge(p.path_lower[r]) || huge(p.path_upper[r]))
+      return fail("path constraint bound ", r, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   }
   for (int i = 0; i < Plant::nx; ++i) {
     if (!std::isfinite(p.start[i])) return fail("start[", i, "] is not finite (", p.start[i], ")");

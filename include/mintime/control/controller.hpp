@@ -241,7 +241,8 @@ class Controller {
   StepStatus adopt(Solution<Plant>& sol, ControlStep<Plant>& out) {
     const bool close_enough = sol.status == Status::SolvedInaccurate && sol.verification.performed &&
                               sol.verification.target_error <= options_.inaccurate_plan_tolerance &&
-                              sol.verification.bound_violation <= options_.inaccurate_plan_tolerance;
+                              sol.verification.bound_violation <= options_.inaccurate_plan_tolerance &&
+                              sol.verification.path_violation <= options_.inaccurate_plan_tolerance;
     if ((is_success(sol.status) || close_enough) && !sol.u.empty() && sol.u.front().allFinite()) {
       std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;

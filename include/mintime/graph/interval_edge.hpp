@@ -9,12 +9,20 @@
 //
 // Rows, in order: continuity s_{k+1} - Φ(s_k, u_k, ΔT_k) = 0 (nx rows), then for every
 // interior check point the bounded state components x_i(t_k + l·ΔT_k/(checks+1)) within
-// their bounds (the paper's Remark 1). The Jacobian block w.r.t. z = [s_k, u_k, ΔT_k] and the
-// Hessian block over z are fixed-size; fixed components of a vertex are simply skipped.
+// their bounds (the paper's Remark 1), then the plant's path constraints h(x, u_k) (nh rows
+// per point, model.hpp) at s_k, at every interior check point and at the end state: u_k acts
+// on the whole interval, so a node between two intervals is checked with both controls. The Jacobian block w.r.t. z = [s_k, u_k, ΔT_k] and the Hessian block over z
+// are fixed-size; fixed components of a vertex are simply skipped.
+//
+// A path row at a point whose state is x_p(z) has ∇_z h = ∂h/∂x ∂x_p/∂z + ∂h/∂u ∂u/∂z and
+// ∇²_z h = Mᵀ ∇²h M + Σ_i ∂h/∂x_i ∇²x_{p,i}, with M = ∂(x_p, u)/∂z: the second term is a
+// multiplier-weighted state Hessian, which the second-order adjoint takes as extra weights on
+// the point, so path constraints cost one more backward sweep term, not another integration.
 
 #include <vector>
 
 #include "../derivatives/interval_derivatives.hpp"
+#include "../derivatives/path_derivatives.hpp"
 #include "../derivatives/second_order_adjoint.hpp"
 #include "../integrators/lockstep.hpp"
 #include "sparsity.hpp"
@@ -28,6 +36,8 @@ class IntervalEdge {
   static constexpr int nx = Plant::nx;
   static constexpr int nu = Plant::nu;
   static constexpr int nz = nx + nu + 1;
+  static constexpr int nh = path_count<Plant>;
+  static constexpr int L = nx + nu;
   using Eval = IntervalEvaluation<Plant>;
   using Z = typename Eval::Z;
 
@@ -35,14 +45,15 @@ class IntervalEdge {
                int first_row, int interior_checks, const std::vector<int>& checked_components)
       : from_(from), control_(control), length_(length), to_(to), first_row_(first_row),
         checked_(&checked_components), eval_(interior_checks),
-        check_weights_(static_cast<std::size_t>(interior_checks), StateOf<Plant>::Zero()) {
+        check_weights_(static_cast<std::size_t>(interior_checks), StateOf<Plant>::Zero()),
+        path_(nh == 0 ? 0 : static_cast<std::size_t>(interior_checks + 2)) {
     // A start node without free components (the first interval's s_0) needs no derivative
     // columns: the jets then carry [u, ΔT] only.
     for (int i = 0; i < nx; ++i) fixed_start_ = fixed_start_ && !from_->is_free(i);
   }
 
   /// Number of constraint rows this edge owns.
-  int rows() const { return nx + eval_.interior_checks() * static_cast<int>(checked_->size()); }
+  int rows() const { return check_rows_end() + static_cast<int>(path_.size()) * nh; }
   int first_row() const { return first_row_; }
   const Eval& evaluation() const { return eval_; }
 
@@ -89,8 +100,9 @@ class IntervalEdge {
   bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
     hessian_by_adjoint_ =
         kAdjointHessians && order == DerivativeOrder::Second && mode == Derivatives::Exact && !fixed_start_;
-    if (hessian_by_adjoint_) return adjoint_.forward(plant, method, substeps, z(), eval_);
-    return evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
+    const bool ok = hessian_by_adjoint_ ? adjoint_.forward(plant, method, substeps, z(), eval_)
+                                        : evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
+    return evaluate_path_points(plant, order != DerivativeOrder::Values) && ok;
   }
 
   /// Values only of `count` (1 .. kLockstepLanes) consecutive edges, integrated in lockstep
@@ -115,6 +127,7 @@ class IntervalEdge {
       e.end.x = x[l];
       ok = ok && x[l].allFinite();
       for (const auto& c : e.checks) ok = ok && c.x.allFinite();
+      ok = edges[l].evaluate_path_points(plant, false) && ok;
     }
     return ok;
   }
@@ -125,17 +138,27 @@ class IntervalEdge {
     int r = first_row_ + nx;
     for (const auto& point : eval_.checks)
       for (int c : *checked_) g[r++] = point.x[c];
+    for (const auto& at : path_)
+      for (int q = 0; q < nh; ++q) g[r++] = at.h[q];
   }
 
-  /// Bounds of this edge's rows: continuity rows are equalities, check rows the state bounds.
-  template <class State>
-  void constraint_bounds(const State& state_lower, const State& state_upper, double* lo, double* hi) const {
+  /// Bounds of this edge's rows: continuity rows are equalities, check rows the state bounds,
+  /// path rows the path bounds.
+  template <class State, class PathBound>
+  void constraint_bounds(const State& state_lower, const State& state_upper, const PathBound& path_lower,
+                         const PathBound& path_upper, double* lo, double* hi) const {
     for (int i = 0; i < nx; ++i) lo[first_row_ + i] = hi[first_row_ + i] = 0.0;
     int r = first_row_ + nx;
     for (int p = 0; p < eval_.interior_checks(); ++p)
       for (int c : *checked_) {
         lo[r] = state_lower[c];
         hi[r] = state_upper[c];
+        ++r;
+      }
+    for (std::size_t p = 0; p < path_.size(); ++p)
+      for (int q = 0; q < nh; ++q) {
+        lo[r] = path_lower[q];
+        hi[r] = path_upper[q];
         ++r;
       }
   }
@@ -158,6 +181,19 @@ class IntervalEdge {
         }
         ++r;
       }
+    if constexpr (nh > 0) {
+      for (std::size_t p = 0; p < path_.size(); ++p) {
+        const auto M = path_map(static_cast<int>(p));
+        for (int q = 0; q < nh; ++q) {
+          const Eigen::Matrix<double, 1, nz> row = path_[p].grad.row(q) * M;
+          for (int j = 0; j < nz; ++j) {
+            const int slot = jac_z_[static_cast<std::size_t>(r)][static_cast<std::size_t>(j)];
+            if (slot >= 0) values[slot] = row(j);
+          }
+          ++r;
+        }
+      }
+    }
   }
 
   /// Σ_r lambda_r ∇²g_r over this edge's rows, kept in the edge for add_hessian(values);
@@ -165,18 +201,41 @@ class IntervalEdge {
   /// a ParallelFor.
   bool compute_hessian(const double* lambda) {
     if (hessian_by_adjoint_) {
-      const StateOf<Plant> w_end = -Eigen::Map<const StateOf<Plant>>(lambda + first_row_);
+      StateOf<Plant> w_end = -Eigen::Map<const StateOf<Plant>>(lambda + first_row_);
       int r = first_row_ + nx;
       for (auto& w : check_weights_) {
+        if (nh > 0) w.setZero();
         for (int c : *checked_) w[c] = lambda[r++];
       }
-      return adjoint_.hessian(w_end, check_weights_.data(), hessian_);
+      if constexpr (nh > 0) {
+        // The path rows' state-curvature terms as extra weights on their points.
+        for (std::size_t p = 1; p < path_.size(); ++p) {
+          const StateOf<Plant> w = path_weights(static_cast<int>(p), lambda);
+          if (static_cast<int>(p) <= eval_.interior_checks()) check_weights_[p - 1] += w;
+          else w_end += w;
+        }
+      }
+      if (!adjoint_.hessian(w_end, check_weights_.data(), hessian_)) return false;
+      if constexpr (nh > 0) {
+        add_path_curvature(lambda);
+        return hessian_.allFinite();
+      }
+      return true;
     }
     hessian_.setZero();
     for (int i = 0; i < nx; ++i) hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
     int r = first_row_ + nx;
     for (const auto& point : eval_.checks)
       for (int c : *checked_) hessian_.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
+    if constexpr (nh > 0) {
+      for (std::size_t p = 1; p < path_.size(); ++p) {
+        const StateOf<Plant> w = path_weights(static_cast<int>(p), lambda);
+        const auto& point = static_cast<int>(p) <= eval_.interior_checks() ? eval_.checks[p - 1] : eval_.end;
+        for (int i = 0; i < nx; ++i)
+          if (w[i] != 0.0) hessian_.noalias() += w[i] * point.hess[static_cast<std::size_t>(i)];
+      }
+      add_path_curvature(lambda);
+    }
     return true;  // evaluate() already tested every stored Hessian entry
   }
 
@@ -191,6 +250,53 @@ class IntervalEdge {
   }
 
  private:
+  /// Rows before the path rows.
+  int check_rows_end() const { return nx + eval_.interior_checks() * static_cast<int>(checked_->size()); }
+
+  /// The state at path point p: s_k, the interior check points, the end state.
+  const StateOf<Plant>& path_state(int p) const {
+    if (p == 0) return from_->value;
+    if (p <= eval_.interior_checks()) return eval_.checks[static_cast<std::size_t>(p - 1)].x;
+    return eval_.end.x;
+  }
+
+  /// M = ∂(x_p, u_k)/∂z at path point p (L x nz).
+  Eigen::Matrix<double, L, nz> path_map(int p) const {
+    Eigen::Matrix<double, L, nz> M = Eigen::Matrix<double, L, nz>::Zero();
+    if (p == 0) M.template leftCols<nx>().template topRows<nx>().setIdentity();
+    else M.template topRows<nx>() = p <= eval_.interior_checks() ? eval_.checks[static_cast<std::size_t>(p - 1)].jac : eval_.end.jac;
+    M.template block<nu, nu>(nx, nx).setIdentity();
+    return M;
+  }
+
+  /// Σ_q λ_q ∂h_q/∂x at path point p.
+  StateOf<Plant> path_weights(int p, const double* lambda) const {
+    StateOf<Plant> w = StateOf<Plant>::Zero();
+    const int row = first_row_ + check_rows_end() + p * nh;
+    for (int q = 0; q < nh; ++q) w += lambda[row + q] * path_[static_cast<std::size_t>(p)].grad.row(q).template head<nx>().transpose();
+    return w;
+  }
+
+  /// hessian_ += Σ_p Σ_q λ_q Mᵀ ∇²h_q M, the path rows' own curvature.
+  void add_path_curvature(const double* lambda) {
+    for (std::size_t p = 0; p < path_.size(); ++p) {
+      Eigen::Matrix<double, L, L> H = Eigen::Matrix<double, L, L>::Zero();
+      const int row = first_row_ + check_rows_end() + static_cast<int>(p) * nh;
+      for (int q = 0; q < nh; ++q) H.noalias() += lambda[row + q] * path_[p].hess[static_cast<std::size_t>(q)];
+      if (H.isZero(0.0)) continue;
+      const auto M = path_map(static_cast<int>(p));
+      hessian_.noalias() += M.transpose() * H * M;
+    }
+  }
+
+  /// h at every path point from the states just integrated; false if not finite.
+  bool evaluate_path_points(const Plant& plant, bool derivatives) {
+    bool ok = true;
+    for (std::size_t p = 0; p < path_.size(); ++p)
+      ok = evaluate_path(plant, path_state(static_cast<int>(p)), control_->value, derivatives, path_[p]) && ok;
+    return ok;
+  }
+
   const Vertex<nx>* from_;
   const Vertex<nu>* control_;
   const Vertex<1>* length_;
@@ -206,6 +312,7 @@ class IntervalEdge {
   std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
   std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
   std::array<std::array<int, nz>, nz> hess_{};  ///< lower-triangle slots over z (-1: fixed)
+  std::vector<PathPoint<Plant>> path_;          ///< h and its derivatives per path point (none if nh = 0)
 };
 
 }  // namespace mintime

@@ -69,7 +69,8 @@ class ShootingNlp {
   }
 
   void constraint_bounds(double* lo, double* hi) const {
-    for (const auto& e : edges_) e.constraint_bounds(problem_.state_lower, problem_.state_upper, lo, hi);
+    for (const auto& e : edges_)
+      e.constraint_bounds(problem_.state_lower, problem_.state_upper, problem_.path_lower, problem_.path_upper, lo, hi);
   }
 
   /// The paper's initial guess: nodes linearly interpolated from start to target (free target

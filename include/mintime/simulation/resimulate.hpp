@@ -7,14 +7,15 @@
 // The controls u_k are applied for dt_k from the start state with an integrator finer than
 // the NLP's, independent of the shooting nodes the solver returned. The states are checked
 // against the state bounds at every node and at the problem's interior check points, the
-// controls and interval lengths against theirs, and the final state against the fixed
-// target components.
+// controls and interval lengths against theirs, the plant's path constraints h(x, u) at the
+// same points, and the final state against the fixed target components.
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "../integrators/integrator.hpp"
+#include "../derivatives/path_derivatives.hpp"
 #include "../problem.hpp"
 #include "../solution.hpp"
 
@@ -24,6 +25,10 @@ struct ResimulationReport {
   double target_error = std::numeric_limits<double>::infinity();     ///< max |x_i(T) - target_i|, fixed i
   double bound_violation = std::numeric_limits<double>::infinity();  ///< worst state/control/dt bound excess
   double node_error = std::numeric_limits<double>::infinity();       ///< max |x(t_k) - s_k| over nodes
+  /// Worst excess of the path constraints h(x, u) over their bounds (0 without any), at both
+  /// ends and the interior check points of every interval with its control, as the NLP
+  /// imposes them.
+  double path_violation = std::numeric_limits<double>::infinity();
   bool finite = false;                                               ///< everything finite
 };
 
@@ -36,10 +41,19 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   if (K < 1 || static_cast<int>(sol.dt.size()) != K || sol.nodes() != K + 1) return rep;
   const int segments = problem.interior_checks + 1;
   const int substeps = segments * ((min_substeps_per_interval + segments - 1) / segments);
-  double violation = 0.0, node_error = 0.0;
+  double violation = 0.0, node_error = 0.0, path_violation = 0.0;
+  bool path_finite = true;
+  const ControlOf<Plant>* held = nullptr;  // the control applied where the state is checked
+  PathPoint<Plant> at;
   auto check_state = [&](const State& x) {
     for (int i = 0; i < Plant::nx; ++i)
       violation = std::max({violation, problem.state_lower[i] - x[i], x[i] - problem.state_upper[i]});
+    if constexpr (path_count<Plant> > 0) {
+      if (!held) return;
+      path_finite = evaluate_path(problem.plant, x, *held, false, at) && path_finite;
+      for (int r = 0; r < path_count<Plant>; ++r)
+        path_violation = std::max({path_violation, problem.path_lower[r] - at.h[r], at.h[r] - problem.path_upper[r]});
+    }
   };
   bool finite = true;
   State x = problem.start;
@@ -50,22 +64,25 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
     for (int i = 0; i < Plant::nu; ++i)
       violation = std::max({violation, problem.control_lower[i] - u[i], u[i] - problem.control_upper[i]});
     violation = std::max({violation, problem.interval_min - dt, dt - problem.interval_max});
+    held = &u;
     check_state(x);
     node_error = std::max(node_error, (x - sol.s[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff());
     x = integrate_interval(problem.plant, method, x, u, dt, substeps, problem.interior_checks,
                            [&](int, const State& xi) { check_state(xi); });
     finite = finite && x.allFinite();
+    if (path_count<Plant> > 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
   }
   check_state(x);
   node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
   double target_error = 0.0;
   for (int i = 0; i < Plant::nx; ++i)
     if (!problem.target_free[static_cast<std::size_t>(i)]) target_error = std::max(target_error, std::abs(x[i] - problem.target[i]));
-  rep.finite = finite;
-  if (finite) {
+  rep.finite = finite && path_finite;
+  if (rep.finite) {
     rep.target_error = target_error;
     rep.bound_violation = violation;
     rep.node_error = node_error;
+    rep.path_violation = path_violation;
   }
   return rep;
 }

@@ -26,7 +26,7 @@ struct VerificationOptions {
   int substeps_factor = 4;   ///< verification sub-steps = max(min_substeps, factor · problem.substeps)
   int min_substeps = 40;
   double target_tolerance = 1e-3;  ///< max |x_i(T) - target_i| over fixed components, problem units
-  double bound_tolerance = 1e-4;   ///< max bound excess (states, controls, ΔT), problem units
+  double bound_tolerance = 1e-4;   ///< max bound excess (states, controls, ΔT, path constraints), problem units
 };
 
 template <class Plant>
@@ -39,7 +39,9 @@ Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol, c
   v.target_error = r.target_error;
   v.bound_violation = r.bound_violation;
   v.node_error = r.node_error;
-  v.passed = r.finite && r.target_error <= options.target_tolerance && r.bound_violation <= options.bound_tolerance;
+  v.path_violation = r.path_violation;
+  v.passed = r.finite && r.target_error <= options.target_tolerance && r.bound_violation <= options.bound_tolerance &&
+             r.path_violation <= options.bound_tolerance;
   v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return v;
 }

@@ -14,12 +14,14 @@ struct Verification {
   double target_error = 0.0;     ///< max |x_i(T) - target_i| over the fixed components
   double bound_violation = 0.0;  ///< worst excess over a state, control or ΔT bound
   double node_error = 0.0;       ///< max |x(t_k) - s_k|: the NLP's nodes against the re-simulation
+  double path_violation = 0.0;   ///< worst excess of the path constraints h(x, u) (0 without any)
   double ms = 0.0;               ///< cost of the check
 
   std::string describe() const {
-    char text[200];
-    std::snprintf(text, sizeof text, "re-simulation: target error %.3g, bound violation %.3g, node error %.3g",
-                  target_error, bound_violation, node_error);
+    char text[240];
+    std::snprintf(text, sizeof text,
+                  "re-simulation: target error %.3g, bound violation %.3g, path constraint violation %.3g, node error %.3g",
+                  target_error, bound_violation, path_violation, node_error);
     return text;
   }
 };
