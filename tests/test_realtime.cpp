@@ -276,3 +276,33 @@ TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][nativ
   CHECK(calls == 0);
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
+
+TEST_CASE("plant parameters changed between native steps take effect and allocate nothing", "[realtime][native][servo]") {
+  // The servo's inertia is 15 % higher than the model's; at 0.3 s the controller learns it.
+  // (With 8 iterations per step a warm solve near the target fails once and the step after
+  // that Fallback allocates inside the native solver: a known gap, see docs/reliability.md.)
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;
+  options.solver.max_iterations = 15;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Servo truth;
+  truth.J *= 1.15;
+  Eigen::Vector2d x(0.0, 0.0);
+  const Eigen::Vector2d target(1.0, 0.0);
+  long calls = 0;
+  for (int k = 0; k < 1500; ++k) {
+    mintime::ControlStep<Servo> step;
+    {
+      AllocationWindow window;
+      if (k == 300) controller.set_plant(truth);
+      step = controller.step(x, target, k * 1e-3);
+      if (k >= 2) calls += malloc_calls;
+    }
+    REQUIRE(step.u.allFinite());
+    x = mintime::integrate_interval(truth, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
+  }
+  CHECK(controller.problem().plant.J == truth.J);
+  CHECK(calls == 0);
+  CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
+}

@@ -80,6 +80,14 @@ class Controller {
 
   const Solution<Plant>& plan() const { return plan_; }
   const Problem<Plant>& problem() const { return problem_; }
+
+  /// Run-time parameters: the model of the next steps (a payload mass, a friction estimate),
+  /// without rebuilding the NLP or allocating; the plan is kept as the warm start. A
+  /// multi-stage search already running finishes on the model it was given.
+  void set_plant(const Plant& plant) {
+    problem_.plant = plant;
+    held_known_ = false;  // the holding control depends on the model
+  }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const {
     std::vector<ControlStep<Plant>> out(log_.begin() + static_cast<std::ptrdiff_t>(log_next_), log_.end());
