@@ -202,6 +202,16 @@ struct TwoMassWithPath : mintime::plants::TwoMassSpring {
   }
 };
 
+/// Van der Pol with the path constraints above and a nonlinear terminal constraint.
+struct VanDerPolWithTerminal : VanDerPolWithPath {
+  static constexpr int nr = 1;
+  template <class T>
+  void terminal(const Eigen::Matrix<T, nx, 1>& x, Eigen::Matrix<T, nr, 1>& r) const {
+    using std::sin;
+    r(0) = x(0) * x(0) * x(1) + sin(x(0));
+  }
+};
+
 template <class Plant>
 mintime::Problem<Plant> path_problem() {
   mintime::Problem<Plant> p;
@@ -223,6 +233,14 @@ TEST_CASE("path constraints: exact derivatives match finite differences (jets an
   const auto masses = path_problem<TwoMassWithPath>();
   check_against_finite_differences(configured(masses, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 13u);
   check_against_finite_differences(configured(masses, Grid::Dynamic, 2, Integrator::RK4, 3, 0), 14u);
+  auto terminal = path_problem<VanDerPolWithTerminal>();
+  terminal.target_free = {true, true};
+  terminal.terminal_lower << -1.0;
+  terminal.terminal_upper << 1.0;
+  check_against_finite_differences(configured(terminal, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 16u);
+  terminal.target_free = {false, true};
+  terminal.target_tolerance << 0.2, 0.0;
+  check_against_finite_differences(configured(terminal, Grid::Uniform, 3, Integrator::RK4, 2, 0), 17u);
   const auto motor = mintime::plants::dc_motor_problem(3);
   check_against_finite_differences(configured(motor, Grid::Dynamic, 3, Integrator::RK4, 4, 1), 15u);
 }

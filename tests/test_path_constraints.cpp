@@ -1,12 +1,14 @@
 // Path constraints h(x, u) on the plant: the same problem written with a box and with a path
 // constraint gives the same optimum on every backend; the verification catches a violated
-// one; malformed bounds and a NaN constraint give documented statuses.
+// one; malformed bounds and a NaN constraint give documented statuses. Terminal conditions:
+// target tolerances and terminal constraints r(x(T)) against closed-form optima.
 #include "backends.hpp"
 #include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/constrained_plants.hpp>
+#include <mintime/plants/zoo.hpp>
 
 using mintime::Status;
 using mintime::plants::RocketWithSpeedPath;
@@ -26,6 +28,24 @@ struct NanPath : mintime::plants::DcMotor {
   void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
     using std::sqrt;
     h(0) = u(0) + sqrt(x(1) - 100.0);  // NaN everywhere the motor can be
+  }
+};
+
+/// The double integrator whose terminal condition is its position alone, r = x1.
+struct ReachPosition : mintime::plants::DoubleIntegrator {
+  static constexpr int nr = 1;
+  template <class T>
+  void terminal(const Eigen::Matrix<T, nx, 1>& x, Eigen::Matrix<T, nr, 1>& r) const {
+    r(0) = x(0);
+  }
+};
+
+/// The undamped oscillator that must reach the energy level (x1² + x2²)/2 = 2.
+struct ReachEnergy : mintime::plants::HarmonicOscillator {
+  static constexpr int nr = 1;
+  template <class T>
+  void terminal(const Eigen::Matrix<T, nx, 1>& x, Eigen::Matrix<T, nr, 1>& r) const {
+    r(0) = 0.5 * (x(0) * x(0) + x(1) * x(1));
   }
 };
 
@@ -109,4 +129,70 @@ TEST_CASE("malformed path bounds are refused, a NaN path constraint is an evalua
     CHECK((sol.status == Status::EvaluationError || sol.status == Status::NumericalFailure));
     for (const auto& u : sol.u) CHECK(u.allFinite());
   }
+}
+
+TEST_CASE("a target tolerance: rest to rest over 4 within 0.5 takes 2*sqrt(3.5)", "[terminal]") {
+  auto p = mintime::plants::double_integrator_problem(4.0, mintime::infinity);
+  p.intervals = 2;
+  p.time_guess = 3.0;
+  p.target_tolerance << 0.5, 0.0;  // the position within 0.5, the speed exactly 0
+  for (mintime::SolverBackend backend : tests::backends()) {
+    INFO(mintime::to_string(backend));
+    const auto sol = mintime::Solver<mintime::plants::DoubleIntegrator>(mintime::SolverOptions(backend)).solve(p);
+    REQUIRE(mintime::is_success(sol.status));
+    CHECK(std::abs(sol.T - 2.0 * std::sqrt(3.5)) < 1e-6);
+    CHECK(std::abs(sol.s.back()(0) - 3.5) < 1e-6);
+    CHECK(sol.verification.target_error < 1e-6);
+  }
+  p.target_tolerance << -0.1, 0.0;
+  CHECK(mintime::validate(p).find("target_tolerance") != std::string::npos);
+}
+
+TEST_CASE("terminal constraints: a position alone, an energy level", "[terminal]") {
+  for (mintime::SolverBackend backend : tests::backends()) {
+    INFO(mintime::to_string(backend));
+    {  // r = x1 = 4 with the speed free: full thrust, T = sqrt(8)
+      mintime::Problem<ReachPosition> p;
+      p.target_free = {true, true};
+      p.control_lower << -1.0;
+      p.control_upper << 1.0;
+      p.terminal_lower << 4.0;
+      p.terminal_upper << 4.0;
+      p.intervals = 1;
+      p.time_guess = 3.0;
+      const auto sol = mintime::Solver<ReachPosition>(mintime::SolverOptions(backend)).solve(p);
+      REQUIRE(mintime::is_success(sol.status));
+      CHECK(std::abs(sol.T - std::sqrt(8.0)) < 1e-6);
+      CHECK(std::abs(sol.s.back()(0) - 4.0) < 1e-6);
+    }
+    {  // from rest at (-1, 0) to energy 2 (radius 2): u = +1 maximises dE/dt = x2·u while x2 > 0,
+      // along the circle about (1, 0) of radius 2, r² = 5 - 4 cos t = 4 at T = acos(1/4)
+      mintime::Problem<ReachEnergy> p;
+      p.start << -1.0, 0.0;
+      p.target_free = {true, true};
+      p.control_lower << -1.0;
+      p.control_upper << 1.0;
+      p.terminal_lower << 2.0;
+      p.terminal_upper << 2.0;
+      p.intervals = 1;
+      p.substeps = 50;
+      p.time_guess = 2.0;
+      const auto sol = mintime::Solver<ReachEnergy>(mintime::SolverOptions(backend)).solve(p);
+      INFO(mintime::to_string(sol.status) << " T = " << sol.T);
+      REQUIRE(mintime::is_success(sol.status));
+      CHECK(std::abs(sol.T - std::acos(0.25)) < 1e-6);
+      CHECK(std::abs(0.5 * sol.s.back().squaredNorm() - 2.0) < 1e-6);
+      // Checked against a demand the plan does not meet, the verification says so.
+      auto harder = p;
+      harder.terminal_lower << 3.0;
+      harder.terminal_upper << 3.0;
+      const auto v = mintime::verify(harder, sol, mintime::VerificationOptions{});
+      CHECK_FALSE(v.passed);
+      CHECK(v.target_error > 0.9);
+    }
+  }
+  auto bad = mintime::Problem<ReachEnergy>{};
+  bad.terminal_lower << 3.0;
+  bad.terminal_upper << 2.0;
+  CHECK(mintime::validate(bad).find("terminal constraint 0") != std::string::npos);
 }

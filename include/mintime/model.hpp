@@ -55,7 +55,26 @@ struct path_count_of<Plant, std::void_t<decltype(Plant::nh)>> : std::integral_co
 template <class Plant>
 inline constexpr int path_count = path_count_of<Plant>::value;
 
+/// Terminal constraints (optional): a plant that declares `static constexpr int nr` and
+///   template <class T> void terminal(const Eigen::Matrix<T, nx, 1>& x, Eigen::Matrix<T, nr, 1>& r) const;
+/// has r(x(T)) bounded by Problem::terminal_lower <= r <= Problem::terminal_upper (equal bounds:
+/// r = value; reach a line, a circle, an energy level). Leave the components r decides free
+/// (Problem::target_free). terminal_count<Plant> is nr, or 0 for a plant without.
+template <class Plant, class = void>
+struct terminal_count_of : std::integral_constant<int, 0> {};
+template <class Plant>
+struct terminal_count_of<Plant, std::void_t<decltype(Plant::nr)>> : std::integral_constant<int, Plant::nr> {};
+template <class Plant>
+inline constexpr int terminal_count = terminal_count_of<Plant>::value;
+
 namespace detail {
+template <class Plant, class T, class = void>
+struct terminal_callable_with : std::false_type {};
+template <class Plant, class T>
+struct terminal_callable_with<Plant, T,
+                              std::void_t<decltype(std::declval<const Plant&>().terminal(
+                                  std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
+                                  std::declval<Eigen::Matrix<T, terminal_count<Plant>, 1>&>()))>> : std::true_type {};
 template <class Plant, class T, class = void>
 struct path_callable_with : std::false_type {};
 template <class Plant, class T>
@@ -78,6 +97,10 @@ constexpr bool check_plant() {
   static_assert(path_count<Plant> == 0 || detail::path_callable_with<Plant, double>::value,
                 "a Plant with nh > 0 must provide: template <class T> void path(const Eigen::Matrix<T,nx,1>& x, "
                 "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nh,1>& h) const");
+  static_assert(terminal_count<Plant> >= 0, "Plant::nr (number of terminal constraints) must be a constexpr int >= 0");
+  static_assert(terminal_count<Plant> == 0 || detail::terminal_callable_with<Plant, double>::value,
+                "a Plant with nr > 0 must provide: template <class T> void terminal(const Eigen::Matrix<T,nx,1>& x, "
+                "Eigen::Matrix<T,nr,1>& r) const");
   return true;
 }
 

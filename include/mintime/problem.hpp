@@ -43,6 +43,8 @@ struct Problem {
   State target = State::Zero();
   /// Per state component: true leaves the final value free (not constrained to `target`).
   std::array<bool, Plant::nx> target_free{};
+  /// Per fixed component: |x_i(T) - target_i| <= target_tolerance_i (0: exactly the target).
+  State target_tolerance = State::Zero();
 
   State state_lower = State::Constant(-infinity);
   State state_upper = State::Constant(infinity);
@@ -74,6 +76,10 @@ struct Problem {
   using PathBound = Eigen::Matrix<double, path_count<Plant>, 1>;
   PathBound path_lower = PathBound::Constant(-infinity);
   PathBound path_upper = PathBound::Constant(infinity);
+  /// Bounds of the plant's terminal constraints r(x(T)) (model.hpp; none: zero-size vectors).
+  using TerminalBound = Eigen::Matrix<double, terminal_count<Plant>, 1>;
+  TerminalBound terminal_lower = TerminalBound::Zero();
+  TerminalBound terminal_upper = TerminalBound::Zero();
 
   int nodes() const { return intervals + 1; }
 };
@@ -142,6 +148,15 @@ std::string validate(const Problem<Plant>& p) {
     if (huge(p.path_lower[r]) || huge(p.path_upper[r]))
       return fail("path constraint bound ", r, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   }
+  for (int r = 0; r < terminal_count<Plant>; ++r) {
+    if (std::isnan(p.terminal_lower[r]) || std::isnan(p.terminal_upper[r]) || p.terminal_lower[r] > p.terminal_upper[r])
+      return fail("terminal constraint ", r, ": lower (", p.terminal_lower[r], ") > upper (", p.terminal_upper[r], ") or NaN");
+    if (huge(p.terminal_lower[r]) || huge(p.terminal_upper[r]))
+      return fail("terminal constraint bound ", r, " is beyond 1e19 in magnitude (write infinity)");
+  }
+  for (int i = 0; i < Plant::nx; ++i)
+    if (!(p.target_tolerance[i] >= 0.0) || !std::isfinite(p.target_tolerance[i]))
+      return fail("target_tolerance[", i, "] must be finite and >= 0 (got ", p.target_tolerance[i], ")");
   for (int i = 0; i < Plant::nx; ++i) {
     if (!std::isfinite(p.start[i])) return fail("start[", i, "] is not finite (", p.start[i], ")");
     if (p.start[i] < p.state_lower[i] || p.start[i] > p.state_upper[i])

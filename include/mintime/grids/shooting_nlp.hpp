@@ -30,6 +30,7 @@
 
 #include "../graph/control_cost_edge.hpp"
 #include "../graph/interval_edge.hpp"
+#include "../graph/terminal_edge.hpp"
 #include "../graph/time_cost_edge.hpp"
 #include "../problem.hpp"
 #include "../support/parallel_for.hpp"
@@ -60,6 +61,13 @@ class ShootingNlp {
 
   void variable_bounds(double* lo, double* hi) const {
     for (int k = 1; k <= problem_.intervals; ++k) write_bounds(states_[idx(k)], problem_.state_lower, problem_.state_upper, lo, hi);
+    const auto& last = states_[idx(problem_.intervals)];
+    for (int i = 0; i < nx; ++i)
+      if (!problem_.target_free[idx(i)] && last.is_free(i)) {  // a target with a tolerance
+        const int j = last.index[idx(i)];
+        lo[j] = std::max(lo[j], problem_.target[i] - problem_.target_tolerance[i]);
+        hi[j] = std::min(hi[j], problem_.target[i] + problem_.target_tolerance[i]);
+      }
     for (const auto& u : controls_) write_bounds(u, problem_.control_lower, problem_.control_upper, lo, hi);
     const Eigen::Matrix<double, 1, 1> dlo(problem_.interval_min), dhi(problem_.interval_max);
     for (const auto& d : lengths_) write_bounds(d, dlo, dhi, lo, hi);
@@ -71,6 +79,7 @@ class ShootingNlp {
   void constraint_bounds(double* lo, double* hi) const {
     for (const auto& e : edges_)
       e.constraint_bounds(problem_.state_lower, problem_.state_upper, problem_.path_lower, problem_.path_upper, lo, hi);
+    for (const auto& t : terminals_) t.constraint_bounds(problem_.terminal_lower, problem_.terminal_upper, lo, hi);
   }
 
   /// The paper's initial guess: nodes linearly interpolated from start to target (free target
@@ -148,6 +157,10 @@ class ShootingNlp {
   bool constraints(double* g) {
     if (!ensure(DerivativeOrder::Values)) return false;
     for (const auto& e : edges_) e.constraints(g);
+    for (auto& t : terminals_) {
+      if (!t.evaluate(problem_.plant)) return false;
+      t.constraints(g);
+    }
     return true;
   }
 
@@ -155,6 +168,10 @@ class ShootingNlp {
   bool jacobian(double* values) {
     if (!ensure(DerivativeOrder::First)) return false;
     for (const auto& e : edges_) e.jacobian(values);
+    for (auto& t : terminals_) {
+      if (!t.evaluate(problem_.plant)) return false;
+      t.jacobian(values);
+    }
     return true;
   }
 
@@ -172,6 +189,10 @@ class ShootingNlp {
     });
     for (const auto& e : edges_) e.add_hessian(values);
     for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);
+    for (auto& t : terminals_) {
+      if (!t.evaluate(problem_.plant)) return false;
+      t.add_hessian(lambda, values);
+    }
     return finite.load();
   }
 
@@ -191,6 +212,8 @@ class ShootingNlp {
     if (p.intervals != problem_.intervals || p.grid != problem_.grid || p.interior_checks != problem_.interior_checks ||
         p.target_free != problem_.target_free)
       return false;
+    for (int i = 0; i < nx; ++i)
+      if ((p.target_tolerance[i] > 0.0) != (problem_.target_tolerance[i] > 0.0)) return false;
     for (int i = 0; i < nx; ++i) {
       const bool bounded = std::isfinite(p.state_lower[i]) || std::isfinite(p.state_upper[i]);
       if (bounded != (std::find(checked_.begin(), checked_.end(), i) != checked_.end())) return false;
@@ -270,7 +293,7 @@ class ShootingNlp {
       if (problem_.grid == Grid::Dynamic) lengths_[idx(k)].index[0] = next++;
       auto& s = states_[idx(k + 1)];
       for (int i = 0; i < nx; ++i) {
-        const bool fixed = (k + 1 == K) && !problem_.target_free[idx(i)];
+        const bool fixed = (k + 1 == K) && !problem_.target_free[idx(i)] && !(problem_.target_tolerance[i] > 0.0);
         if (fixed) s.value[i] = problem_.target[i];
         else s.index[idx(i)] = next++;
       }
@@ -290,6 +313,11 @@ class ShootingNlp {
                           problem_.interior_checks, checked_);
       row += edges_.back().rows();
     }
+    terminals_.clear();
+    if (terminal_count<Plant> > 0) {
+      terminals_.emplace_back(&states_[idx(K)], row);
+      row += terminals_.back().rows();
+    }
     constraints_ = row;
 
     costs_.clear();
@@ -303,6 +331,7 @@ class ShootingNlp {
       control_costs_.emplace_back(&controls_[idx(k)], &problem_.control_weight, &problem_.control_reference);
 
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
+    for (auto& t : terminals_) t.declare(jacobian_, hessian_);
     for (auto& c : control_costs_) c.declare(hessian_);
 
     for (auto* v : {&scratch_g_, &scratch_glo_, &scratch_ghi_}) v->assign(idx(constraints_), 0.0);
@@ -375,6 +404,7 @@ class ShootingNlp {
   std::vector<Block<1>> lengths_;
   std::vector<int> checked_;
   std::vector<IntervalEdge<Plant>> edges_;
+  std::vector<TerminalEdge<Plant>> terminals_;  ///< one edge if the plant has terminal constraints
   std::vector<TimeCostEdge> costs_;
   std::vector<ControlCostEdge<nu>> control_costs_;
   SparsityBuilder jacobian_, hessian_;

@@ -22,7 +22,9 @@
 namespace mintime {
 
 struct ResimulationReport {
-  double target_error = std::numeric_limits<double>::infinity();     ///< max |x_i(T) - target_i|, fixed i
+  /// How far x(T) misses its terminal conditions: max over fixed i of |x_i(T) - target_i| beyond
+  /// target_tolerance_i, and the excess of the terminal constraints r(x(T)) over their bounds.
+  double target_error = std::numeric_limits<double>::infinity();
   double bound_violation = std::numeric_limits<double>::infinity();  ///< worst state/control/dt bound excess
   double node_error = std::numeric_limits<double>::infinity();       ///< max |x(t_k) - s_k| over nodes
   /// Worst excess of the path constraints h(x, u) over their bounds (0 without any), at both
@@ -76,7 +78,15 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
   double target_error = 0.0;
   for (int i = 0; i < Plant::nx; ++i)
-    if (!problem.target_free[static_cast<std::size_t>(i)]) target_error = std::max(target_error, std::abs(x[i] - problem.target[i]));
+    if (!problem.target_free[static_cast<std::size_t>(i)])
+      target_error = std::max(target_error, std::abs(x[i] - problem.target[i]) - problem.target_tolerance[i]);
+  if constexpr (terminal_count<Plant> > 0) {
+    Eigen::Matrix<double, terminal_count<Plant>, 1> r;
+    problem.plant.terminal(x, r);
+    finite = finite && r.allFinite();
+    for (int q = 0; q < terminal_count<Plant>; ++q)
+      target_error = std::max({target_error, problem.terminal_lower[q] - r[q], r[q] - problem.terminal_upper[q]});
+  }
   rep.finite = finite && path_finite;
   if (rep.finite) {
     rep.target_error = target_error;

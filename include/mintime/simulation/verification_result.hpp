@@ -11,7 +11,7 @@ namespace mintime {
 struct Verification {
   bool performed = false;   ///< false when switched off or when the solve did not converge
   bool passed = false;
-  double target_error = 0.0;     ///< max |x_i(T) - target_i| over the fixed components
+  double target_error = 0.0;     ///< how far x(T) misses the target (beyond its tolerance) and the terminal constraints
   double bound_violation = 0.0;  ///< worst excess over a state, control or ΔT bound
   double node_error = 0.0;       ///< max |x(t_k) - s_k|: the NLP's nodes against the re-simulation
   double path_violation = 0.0;   ///< worst excess of the path constraints h(x, u) (0 without any)
