@@ -1,7 +1,7 @@
 # quickstart: the README's snippet. rocket, van_der_pol, servo: Sections III-A, III-B and III-C of
-# the paper, each a single .cpp on top of the presentation helpers in common/ (flags, summaries,
-# JSON, gnuplot figures). Only these three use CLI11 and nlohmann-json (Debian: libcli11-dev,
-# nlohmann-json3-dev); the library itself does not.
+# the paper; dc_motor, obstacle: path constraints. Each is a single .cpp on top of the
+# presentation helpers in common/ (flags, summaries, JSON, gnuplot figures). Only these use CLI11
+# and nlohmann-json (Debian: libcli11-dev, nlohmann-json3-dev); the library itself does not.
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
@@ -24,7 +24,7 @@ function(mintime_add_example name)
 endfunction()
 
 mintime_add_example(quickstart)
-foreach(example rocket van_der_pol servo dc_motor)
+foreach(example rocket van_der_pol servo dc_motor obstacle)
   mintime_add_example(${example} CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
 

@@ -12,15 +12,18 @@
 //   build/examples/dc_motor                       # 13 nodes, and the convergence 4 .. 21 nodes
 //   build/examples/dc_motor --nodes 6 --json      # one JSON object
 //   build/examples/dc_motor --plot /tmp/dc_motor.png
+//   build/examples/dc_motor --closed-loop         # feedback at 50 Hz, the motor 10 % heavier
 
 #include <mintime/mintime.hpp>
 #include <mintime/plants/constrained_plants.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "common/closed_loop_report.hpp"
 #include "common/flags.hpp"
 #include "common/report.hpp"
 
@@ -47,6 +50,32 @@ double optimal_time() {
   return 1.0 + tau + 3.0 - 2.0 * std::exp(-tau / 2.0);
 }
 
+/// --closed-loop: the controller on 7 nodes steers a motor with 10 % more inertia than its
+/// model from 0 to 10 and back to 4, at 50 Hz; the voltage limit is a path constraint of every
+/// step's plan. Reported: the largest voltage the real motor saw.
+int closed_loop(const examples::Flags& flags) {
+  mintime::Problem<DcMotor> problem = mintime::plants::dc_motor_problem(6);  // 7 nodes: the voltage arc needs several
+  mintime::ControllerOptions<DcMotor> options(flags.solver.backend);
+  options.solver.threads = flags.solver.threads;
+  options.state_scale << 10.0, 3.0;
+  options.sample_time = 0.02;
+  options.step_budget_seconds = 0.01;
+  mintime::ClosedLoopOptions<DcMotor> simulation;
+  simulation.sample_time = 0.02;
+  simulation.substeps = 20;
+  simulation.duration = 20.0;
+  DcMotor motor;
+  motor.inertia = 1.1;
+  mintime::Controller<DcMotor> controller(problem, options);
+  const mintime::ClosedLoopLog<DcMotor> log = mintime::simulate_closed_loop(
+      motor, controller, problem.start, {{0.0, mintime::StateOf<DcMotor>(10.0, 0.0)}, {10.0, mintime::StateOf<DcMotor>(4.0, 0.0)}},
+      simulation);
+  double voltage = 0.0;
+  for (const auto& s : log) voltage = std::max(voltage, std::abs(s.step.u[0] + motor.back_emf * s.x[1]));
+  return examples::report_closed_loop(info, flags, "0 to 10 and back to 4 rad, 50 Hz, motor inertia x1.1", controller,
+                                      options, simulation, log, {{"max_voltage", "max voltage", voltage, "(limit 1.5)"}});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,9 +84,12 @@ int main(int argc, char** argv) {
   examples::add_solver_and_output_flags(app, flags);
   int nodes = 13;
   app.add_option("--nodes", nodes, "shooting nodes of the reported plan (default 13)")->check(CLI::Range(2, 200));
+  bool feedback = false;
+  app.add_flag("--closed-loop", feedback, "time-optimal feedback at 50 Hz on a motor 10 % heavier than the model");
   app.footer("exit status: 0 solved, 1 not solved or a file could not be written, 2 bad arguments");
   examples::parse(app, argc, argv);
   mintime::tune_allocator_for_solver();
+  if (feedback) return closed_loop(flags);
 
   const double t_star = optimal_time();
   mintime::Solver<DcMotor> solver(flags.solver);

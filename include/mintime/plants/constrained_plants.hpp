@@ -21,10 +21,11 @@ struct DcMotor {
   static constexpr int nu = 1;
   static constexpr int nh = 1;
   double back_emf = 0.5;
+  double inertia = 1.0;
   template <class T>
   void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
-    dx(1) = u(0);
+    dx(1) = u(0) / inertia;
   }
   template <class T>
   void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
@@ -45,6 +46,43 @@ inline Problem<DcMotor> dc_motor_problem(int intervals = 3, double distance = 10
   p.substeps = 20;
   p.interior_checks = 4;
   p.time_guess = 8.0;
+  return p;
+}
+
+/// A planar vehicle that sets its velocity directly (x' = u), at most unit speed in any
+/// direction (|u| <= 1, a path constraint in u), keeping clear of a disc (a path constraint
+/// in x): the time-optimal path is the Euclidean shortest path around the disc, tangent, arc,
+/// tangent, travelled at full speed.
+struct PlanarVehicle {
+  static constexpr int nx = 2;
+  static constexpr int nu = 2;
+  static constexpr int nh = 2;
+  double obstacle_x = 0.0, obstacle_y = -0.2;  ///< centre of the disc
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>&, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+    dx = u;
+  }
+  template <class T>
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+    h(0) = u(0) * u(0) + u(1) * u(1);  // squared speed, <= 1
+    const T dx = x(0) - obstacle_x, dy = x(1) - obstacle_y;
+    h(1) = dx * dx + dy * dy;  // squared distance to the centre, >= radius²
+  }
+};
+
+/// From (-3, 0) to (3, 0) past the unit disc centred at (0, -0.2): the path goes over the top.
+inline Problem<PlanarVehicle> obstacle_problem(int intervals = 8) {
+  Problem<PlanarVehicle> p;
+  p.start << -3.0, 0.0;
+  p.target << 3.0, 0.0;
+  p.control_lower << -1.0, -1.0;
+  p.control_upper << 1.0, 1.0;
+  p.path_lower << -infinity, 1.0;
+  p.path_upper << 1.0, infinity;
+  p.intervals = intervals;
+  p.substeps = 10;
+  p.interior_checks = 9;
+  p.time_guess = 7.0;
   return p;
 }
 
