@@ -20,29 +20,6 @@ namespace {
 
 using mintime::SolverBackend;
 
-struct VanDerPolSpeedPath : mintime::plants::VanDerPol {
-  static constexpr int nh = 1;
-  template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>&, Eigen::Matrix<T, nh, 1>& h) const {
-    h(0) = x(1);
-  }
-};
-
-mintime::Problem<VanDerPolSpeedPath> van_der_pol_path(const mintime::Problem<mintime::plants::VanDerPol>& box) {
-  mintime::Problem<VanDerPolSpeedPath> p;
-  p.start = box.start;
-  p.target = box.target;
-  p.control_lower = box.control_lower;
-  p.control_upper = box.control_upper;
-  p.path_lower << box.state_lower[1];
-  p.path_upper << box.state_upper[1];
-  p.intervals = box.intervals;
-  p.substeps = box.substeps;
-  p.interior_checks = box.interior_checks;
-  p.time_guess = box.time_guess;
-  return p;
-}
-
 template <class Box, class Path>
 bench::Json compare(const char* name, const mintime::Problem<Box>& box, const mintime::Problem<Path>& path,
                     SolverBackend backend, int repeats) {
@@ -91,7 +68,7 @@ int main(int argc, char** argv) {
   const auto rocket_path = mintime::plants::rocket_speed_path_problem(3);
   auto vdp_box = mintime::plants::van_der_pol_problem(4);
   vdp_box.interior_checks = 9;
-  const auto vdp_path = van_der_pol_path(vdp_box);
+  const auto vdp_path = mintime::plants::state_bound_as_path<1>(vdp_box);
   bench::Json cases = bench::Json::array();
   for (SolverBackend b : {SolverBackend::Native, SolverBackend::Ipopt}) {
     cases.push_back({{"case", "rocket, 4 nodes"}, {"result", compare("rocket, 4 nodes", rocket_box, rocket_path, b, repeats)}});

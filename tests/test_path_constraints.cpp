@@ -15,13 +15,6 @@ using mintime::plants::RocketWithSpeedPath;
 
 namespace {
 
-struct VanDerPolSpeedPath : mintime::plants::VanDerPol {
-  static constexpr int nh = 1;
-  template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>&, Eigen::Matrix<T, nh, 1>& h) const {
-    h(0) = x(1);
-  }
-};
 
 struct NanPath : mintime::plants::DcMotor {
   template <class T>
@@ -67,21 +60,11 @@ TEST_CASE("the rocket's speed bound as a path constraint reproduces T = 7.554109
 TEST_CASE("Van der Pol's speed bound as a path constraint with 9 interior checks matches the box", "[path]") {
   auto box = mintime::plants::van_der_pol_problem(4);
   box.interior_checks = 9;
-  mintime::Problem<VanDerPolSpeedPath> path;
-  path.start = box.start;
-  path.target = box.target;
-  path.control_lower = box.control_lower;
-  path.control_upper = box.control_upper;
-  path.path_lower << box.state_lower[1];
-  path.path_upper << box.state_upper[1];
-  path.intervals = box.intervals;
-  path.substeps = box.substeps;
-  path.interior_checks = box.interior_checks;
-  path.time_guess = box.time_guess;
+  const auto path = mintime::plants::state_bound_as_path<1>(box);
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     const auto a = mintime::Solver<mintime::plants::VanDerPol>(mintime::SolverOptions(backend)).solve(box);
-    const auto b = mintime::Solver<VanDerPolSpeedPath>(mintime::SolverOptions(backend)).solve(path);
+    const auto b = mintime::Solver<mintime::plants::StateBoundAsPath<mintime::plants::VanDerPol, 1>>(mintime::SolverOptions(backend)).solve(path);
     REQUIRE(a.status == Status::Solved);
     REQUIRE(b.status == Status::Solved);
     CHECK(std::abs(a.T - b.T) < 1e-6);

@@ -86,34 +86,53 @@ inline Problem<PlanarVehicle> obstacle_problem(int intervals = 8) {
   return p;
 }
 
-/// The rocket of Section III-A with its velocity bound written as a path constraint
-/// h = v in [-0.5, 1.7] instead of a state bound: the same problem, so the same T.
-struct RocketWithSpeedPath : Rocket {
+/// `Base` with the bound of its state component `Component` moved into a path constraint
+/// h = x_Component: the same feasible set, written the other way (tests and benchmarks compare
+/// the two).
+template <class Base, int Component>
+struct StateBoundAsPath : Base {
   static constexpr int nh = 1;
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>&, Eigen::Matrix<T, nh, 1>& h) const {
-    h(0) = x(1);
+  void path(const Eigen::Matrix<T, Base::nx, 1>& x, const Eigen::Matrix<T, Base::nu, 1>&, Eigen::Matrix<T, nh, 1>& h) const {
+    h(0) = x(Component);
   }
 };
 
-inline Problem<RocketWithSpeedPath> rocket_speed_path_problem(int intervals = 3) {
-  const Problem<Rocket> box = rocket_problem(intervals);
-  Problem<RocketWithSpeedPath> p;
+/// `box` with its bound on state `Component` as that path constraint; all else unchanged.
+template <int Component, class Base>
+Problem<StateBoundAsPath<Base, Component>> state_bound_as_path(const Problem<Base>& box) {
+  Problem<StateBoundAsPath<Base, Component>> p;
+  static_cast<Base&>(p.plant) = box.plant;
   p.start = box.start;
   p.target = box.target;
   p.target_free = box.target_free;
+  p.target_tolerance = box.target_tolerance;
+  p.state_lower = box.state_lower;
+  p.state_upper = box.state_upper;
+  p.state_lower[Component] = -infinity;
+  p.state_upper[Component] = infinity;
+  p.path_lower << box.state_lower[Component];
+  p.path_upper << box.state_upper[Component];
   p.control_lower = box.control_lower;
   p.control_upper = box.control_upper;
-  p.state_lower << -infinity, -infinity, 0.0;  // the mass stays a box
-  p.state_upper << infinity, infinity, infinity;
-  p.path_lower << box.state_lower[1];
-  p.path_upper << box.state_upper[1];
+  p.interval_min = box.interval_min;
+  p.interval_max = box.interval_max;
+  p.first_interval_min = box.first_interval_min;
   p.intervals = box.intervals;
   p.grid = box.grid;
   p.integrator = box.integrator;
   p.substeps = box.substeps;
+  p.interior_checks = box.interior_checks;
   p.time_guess = box.time_guess;
+  p.control_weight = box.control_weight;
+  p.control_reference = box.control_reference;
   return p;
+}
+
+/// The rocket of Section III-A with its velocity bound -0.5 <= v <= 1.7 as a path constraint.
+using RocketWithSpeedPath = StateBoundAsPath<Rocket, 1>;
+inline Problem<RocketWithSpeedPath> rocket_speed_path_problem(int intervals = 3) {
+  return state_bound_as_path<1>(rocket_problem(intervals));
 }
 
 }  // namespace mintime::plants
