@@ -329,10 +329,7 @@ class MultiStageSolver {
     const ArcStructure<Plant> arcs = detect_arcs(source, p.control_lower, p.control_upper, options_.arc_detection);
     Problem<Plant> q = p;
     q.intervals = arcs.count();
-    Solution<Plant> fallback = detail::trajectory_only(source);
-    fallback.grid = Grid::Dynamic;
-    if (source.grid != Grid::Dynamic) fallback.status = Status::SolverError;  // not yet a dynamic-grid solution
-    else fallback = source;
+    const Solution<Plant> fallback = source.grid == Grid::Dynamic ? source : as_dynamic_start(source);
     if (arcs.count() < 1 || arcs.count() > options_.max_intervals ||
         (source.grid == Grid::Dynamic && arcs.count() == source.intervals())) {
       plan = fallback;
@@ -381,7 +378,12 @@ class MultiStageSolver {
     uniform.grid = Grid::Uniform;
     Solution<Plant> u = record(&log, "uniform", uniform_.solve(uniform));
     if (!is_success(u.status)) return {};
-    Solution<Plant> start = detail::trajectory_only(u);
+    return as_dynamic_start(u);
+  }
+
+  /// A uniform-grid solution as the trajectories that start a dynamic grid of the same size.
+  static Solution<Plant> as_dynamic_start(const Solution<Plant>& uniform) {
+    Solution<Plant> start = detail::trajectory_only(uniform);
     start.grid = Grid::Dynamic;
     start.status = Status::SolverError;  // not yet a solution of the dynamic grid
     return start;
