@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mintime/grids/shooting_nlp.hpp>
+#include <mintime/objective/running_cost.hpp>
 #include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo_plants.hpp>
@@ -243,6 +244,55 @@ TEST_CASE("path constraints: exact derivatives match finite differences (jets an
   check_against_finite_differences(configured(terminal, Grid::Uniform, 3, Integrator::RK4, 2, 0), 17u);
   const auto motor = mintime::plants::dc_motor_problem(3);
   check_against_finite_differences(configured(motor, Grid::Dynamic, 3, Integrator::RK4, 4, 1), 15u);
+}
+
+namespace {
+/// A running cost coupling states and control nonlinearly.
+struct NonlinearRunningCost {
+  template <class T, int nx, int nu>
+  T operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u) const {
+    using std::cos;
+    return x(0) * x(0) * u(0) * u(0) + cos(x(nx - 1) * u(0)) + 0.3 * x(0) * u(0);
+  }
+};
+}  // namespace
+
+TEST_CASE("hybrid objective: a running cost's exact derivatives match finite differences", "[derivatives][objective]") {
+  // Van der Pol with path and terminal constraints: z = [s, q, u, ΔT] has 5 components, so the
+  // Hessians come from the second-order adjoint; the lag's z has 4, so from jets.
+  auto terminal = path_problem<VanDerPolWithTerminal>();
+  terminal.target_free = {true, true};
+  terminal.terminal_lower << -1.0;
+  terminal.terminal_upper << 1.0;
+  const auto vdp = mintime::with_running_cost(terminal, NonlinearRunningCost{}, 0.8);
+  check_against_finite_differences(configured(vdp, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 21u);
+  check_against_finite_differences(configured(vdp, Grid::Uniform, 3, Integrator::RK4, 2, 0), 22u);
+  mintime::Problem<mintime::plants::FirstOrderLag> lag;
+  lag.target << 0.8;
+  lag.control_lower << -1.0;
+  lag.control_upper << 1.0;
+  lag.time_guess = 2.0;
+  const auto hybrid_lag = mintime::with_running_cost(lag, NonlinearRunningCost{}, 1.5);
+  check_against_finite_differences(configured(hybrid_lag, Grid::Dynamic, 3, Integrator::RK4, 4, 0), 23u);
+
+  // The objective's gradient, T + w·q(T), against central differences of objective().
+  Checker<std::decay_t<decltype(vdp.plant)>> c(configured(vdp, Grid::Dynamic, 3, Integrator::RK4, 6, 2),
+                                               mintime::Derivatives::Exact);
+  std::mt19937 rng(24u);
+  const std::vector<double> x = c.random_point(rng);
+  std::vector<double> grad(static_cast<std::size_t>(c.n));
+  c.nlp.set_point(x.data());
+  c.nlp.objective_gradient(grad.data());
+  for (int j = 0; j < c.n; ++j) {
+    std::vector<double> xp = x, xm = x;
+    xp[static_cast<std::size_t>(j)] += 1e-6;
+    xm[static_cast<std::size_t>(j)] -= 1e-6;
+    c.nlp.set_point(xp.data());
+    const double fp = c.nlp.objective();
+    c.nlp.set_point(xm.data());
+    const double fm = c.nlp.objective();
+    CHECK(std::abs((fp - fm) / 2e-6 - grad[static_cast<std::size_t>(j)]) < 1e-8);
+  }
 }
 
 TEST_CASE("rocket: exact derivatives match finite differences on both grids", "[derivatives]") {

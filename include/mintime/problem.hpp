@@ -72,6 +72,11 @@ struct Problem {
   Control control_weight = Control::Zero();
   Control control_reference = Control::Zero();
 
+  /// Optional objective term Σ_i final_state_weight_i · x_i(T), added to the time cost (a
+  /// linear Mayer term). Zero by default. with_running_cost() (objective/running_cost.hpp)
+  /// puts the hybrid objective T + w·∫L(x, u) dt in this form, with L's integral as a state.
+  State final_state_weight = State::Zero();
+
   /// Bounds of the plant's path constraints h(x, u) (model.hpp; none: zero-size vectors).
   using PathBound = Eigen::Matrix<double, path_count<Plant>, 1>;
   PathBound path_lower = PathBound::Constant(-infinity);
@@ -83,6 +88,21 @@ struct Problem {
 
   int nodes() const { return intervals + 1; }
 };
+
+/// Copies the fields that do not depend on the plant's dimensions (grid, integrator, interval
+/// bounds, time guess) from one problem to another, e.g. when wrapping its plant.
+template <class To, class From>
+void copy_grid_settings(const Problem<From>& from, Problem<To>& to) {
+  to.interval_min = from.interval_min;
+  to.interval_max = from.interval_max;
+  to.first_interval_min = from.first_interval_min;
+  to.intervals = from.intervals;
+  to.grid = from.grid;
+  to.integrator = from.integrator;
+  to.substeps = from.substeps;
+  to.interior_checks = from.interior_checks;
+  to.time_guess = from.time_guess;
+}
 
 namespace detail {
 /// |bound| >= this is no bound, for both solvers (Ipopt's nlp_upper_bound_inf).
@@ -129,6 +149,7 @@ std::string validate(const Problem<Plant>& p) {
   if (!detail::all_finite(p.control_weight) || (p.control_weight.array() < 0.0).any() ||
       !detail::all_finite(p.control_reference))
     return fail("control_weight must be finite and >= 0, control_reference finite");
+  if (!detail::all_finite(p.final_state_weight)) return fail("final_state_weight must be finite");
 
   for (int i = 0; i < Plant::nx; ++i) {
     if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i])

@@ -31,6 +31,10 @@ struct Solution {
   std::string message;  ///< human-readable detail, always set for failures
 
   double T = std::numeric_limits<double>::quiet_NaN();  ///< total time Σ dt
+  /// The value the problem minimises: T + Σ_i final_state_weight_i · x_i(T) (the hybrid
+  /// objective's T + w·∫L dt); T itself for a time-optimal problem. The controller's control
+  /// regularisation is not included.
+  double cost = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> dt;      ///< interval lengths (uniform grid: all equal)
   std::vector<Control> u;      ///< piecewise-constant controls, one per interval
   std::vector<State> s;        ///< shooting nodes, one per node
@@ -60,6 +64,7 @@ void clear_keeping_capacity(Solution<Plant>& sol) {
   if (sol.message.capacity() < 160) sol.message.reserve(160);  // the fixed messages fit
   sol.message.clear();
   sol.T = std::numeric_limits<double>::quiet_NaN();
+  sol.cost = sol.T;
   sol.dt.clear();
   sol.u.clear();
   sol.s.clear();

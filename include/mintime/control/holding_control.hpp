@@ -24,6 +24,7 @@
 #include <limits>
 
 #include "../model.hpp"
+#include "../objective/running_cost.hpp"
 
 namespace mintime {
 
@@ -92,6 +93,21 @@ HoldingControl<Plant> holding_control(const Plant& plant, const StateOf<Plant>& 
   }
   best.residual = r.template lpNorm<Eigen::Infinity>();
   return best;
+}
+
+/// A running-cost plant is held where its plant is: the accrued cost q grows at rest by
+/// L(x, u) and says nothing about which control holds the plant.
+template <class Plant, class Cost>
+HoldingControl<WithRunningCost<Plant, Cost>> holding_control(const WithRunningCost<Plant, Cost>& plant,
+                                                             const StateOf<WithRunningCost<Plant, Cost>>& x,
+                                                             const ControlOf<Plant>& lower, const ControlOf<Plant>& upper,
+                                                             int max_iterations = 50) {
+  const StateOf<Plant> xp = x.template head<Plant::nx>();
+  const HoldingControl<Plant> held = holding_control(plant.plant, xp, lower, upper, max_iterations);
+  HoldingControl<WithRunningCost<Plant, Cost>> out;
+  out.u = held.u;
+  out.residual = held.residual;
+  return out;
 }
 
 }  // namespace mintime

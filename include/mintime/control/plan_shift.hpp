@@ -26,8 +26,10 @@ int shift_plan(Solution<Plant>& plan, double elapsed) {
     ++dropped;
   }
   if (!plan.dt.empty()) plan.dt.front() = std::max(0.0, plan.dt.front() - std::max(0.0, elapsed));
+  const double final_state_cost = plan.cost - plan.T;  // the final node stays
   plan.T = 0.0;
   for (double d : plan.dt) plan.T += d;
+  plan.cost = plan.T + final_state_cost;
   return dropped;
 }
 

@@ -10,7 +10,8 @@
 //
 // Vertices: shooting nodes s_0..s_K, controls u_0..u_{K-1}, interval lengths (one per
 // interval on the dynamic grid, one shared on the uniform grid). Edges: one IntervalEdge per
-// interval (continuity + interior state checks) and TimeCostEdges for the objective. Bounds
+// interval (continuity + interior state checks); TimeCostEdges, ControlCostEdges and a
+// FinalStateCostEdge for the objective. Bounds
 // on nodes, controls and lengths are variable bounds. The sparsity patterns of the
 // constraint Jacobian and of the lower triangle of the Lagrangian Hessian are built once in
 // the constructor.
@@ -29,6 +30,7 @@
 #include <vector>
 
 #include "../graph/control_cost_edge.hpp"
+#include "../graph/final_state_cost_edge.hpp"
 #include "../graph/interval_edge.hpp"
 #include "../graph/terminal_edge.hpp"
 #include "../graph/time_cost_edge.hpp"
@@ -144,6 +146,7 @@ class ShootingNlp {
     double f = 0.0;
     for (const auto& c : costs_) f += c.value();
     if (regularized()) for (const auto& c : control_costs_) f += c.value();
+    if (final_state_weighted()) f += final_state_cost_.value();
     return f;
   }
 
@@ -151,6 +154,7 @@ class ShootingNlp {
     std::fill(grad, grad + variables_, 0.0);
     for (const auto& c : costs_) c.add_gradient(grad);
     if (regularized()) for (const auto& c : control_costs_) c.add_gradient(grad);
+    if (final_state_weighted()) final_state_cost_.add_gradient(grad);
   }
 
   /// Constraint values at the current point; false if the plant produced NaN/Inf.
@@ -176,7 +180,8 @@ class ShootingNlp {
   }
 
   /// Lower-triangle Lagrangian Hessian σ∇²f + Σ λ_r ∇²g_r in hessian_pattern() order (the
-  /// time cost is linear; only the control regularisation contributes to ∇²f). False on NaN/Inf.
+  /// time and final-state costs are linear; only the control regularisation contributes to
+  /// ∇²f). False on NaN/Inf.
   bool hessian(double objective_factor, const double* lambda, double* values) {
     if (!ensure(DerivativeOrder::Second)) return false;
     std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
@@ -330,6 +335,8 @@ class ShootingNlp {
     for (int k = 0; k < K; ++k)
       control_costs_.emplace_back(&controls_[idx(k)], &problem_.control_weight, &problem_.control_reference);
 
+    final_state_cost_ = FinalStateCostEdge<nx>(&states_[idx(K)], &problem_.final_state_weight);
+
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
     for (auto& t : terminals_) t.declare(jacobian_, hessian_);
     for (auto& c : control_costs_) c.declare(hessian_);
@@ -339,6 +346,7 @@ class ShootingNlp {
   }
 
   bool regularized() const { return (problem_.control_weight.array() > 0.0).any(); }
+  bool final_state_weighted() const { return (problem_.final_state_weight.array() != 0.0).any(); }
 
   bool ensure(DerivativeOrder order) {
     // With second derivatives in use, a Jacobian request is followed by a Hessian request at
@@ -407,6 +415,8 @@ class ShootingNlp {
   std::vector<TerminalEdge<Plant>> terminals_;  ///< one edge if the plant has terminal constraints
   std::vector<TimeCostEdge> costs_;
   std::vector<ControlCostEdge<nu>> control_costs_;
+  /// Over the last node; points into states_ and problem_, so it is set again in build().
+  FinalStateCostEdge<nx> final_state_cost_{nullptr, nullptr};
   SparsityBuilder jacobian_, hessian_;
   std::vector<double> scratch_g_, scratch_glo_, scratch_ghi_, scratch_xlo_, scratch_xhi_;
   int variables_ = 0, constraints_ = 0;

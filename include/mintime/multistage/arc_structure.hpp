@@ -178,6 +178,7 @@ ArcStructure<Plant> detect_arcs(const Solution<Plant>& plan, const ControlOf<Pla
     p.s.push_back(i + 1 == runs.size() ? plan.s.back() : detail::state_at(plan, arc.start + arc.length));
   }
   p.T = T;
+  p.cost = T + (plan.cost - plan.T);  // the final node is the plan's
   return out;
 }
 

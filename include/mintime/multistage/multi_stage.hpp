@@ -78,9 +78,9 @@ struct MultiStageOptions {
   int max_stages = 40;             ///< cap on MULTISTAGESTEP calls in solve()
   double max_wall_seconds = 60.0;  ///< cap on the whole solve(); checked between stages
   int max_intervals = 128;         ///< growth cap when n is infeasible
-  /// Relative T an intervention must buy to be kept: n-1 is accepted if
+  /// Relative value an intervention must buy to be kept: n-1 is accepted if
   /// V(n-1) <= V_best·(1 + value_tolerance), n+1 only if V(n+1) < V(n)·(1 - value_tolerance),
-  /// where V_best is the smallest V seen so far (so accepted losses cannot add up). Needed
+  /// with V = Solution::cost (T for a time-optimal problem, |V| if it is negative) and V_best is the smallest V seen so far (so accepted losses cannot add up). Needed
   /// because extra intervals can buy tiny gains (the rocket's concave fuel term rewards
   /// chattering by ~3e-5·T) that are not worth a control intervention.
   double value_tolerance = 1e-4;
@@ -161,15 +161,15 @@ class MultiStageSolver {
     } else if (try_fewer) {
       fewer = record(log, "n-1", fewer_.solve(p_fewer, shrink(current, range)));
     }
-    const double reference = std::min(best_value, current.T);
-    if (try_fewer && is_success(fewer.status) && fewer.T <= reference * (1.0 + options_.value_tolerance)) {
+    const double reference = std::min(best_value, current.cost);
+    if (try_fewer && is_success(fewer.status) && within_tolerance(fewer.cost, reference)) {
       if (more_done) record(log, "n+1", more);
       return fewer;
     }
     if (try_more) {
       if (!more_done) more = more_.solve(p_more, grow(current));
       record(log, "n+1", more);
-      if (is_success(more.status) && more.T < current.T * (1.0 - options_.value_tolerance)) return more;
+      if (is_success(more.status) && more.cost < current.cost - options_.value_tolerance * std::abs(current.cost)) return more;
     }
     return current;
   }
@@ -200,7 +200,7 @@ class MultiStageSolver {
         Problem<Plant> p = problem;
         p.intervals = reduced.intervals();
         Solution<Plant> verified = record(&r.solves, "reduced", fewer_.solve(p, reduced));
-        if (is_success(verified.status) && verified.T <= first.T * (1.0 + options_.value_tolerance)) {
+        if (is_success(verified.status) && within_tolerance(verified.cost, first.cost)) {
           r.solution = verified;
           r.nodes_per_stage.push_back(verified.nodes());
         }
@@ -219,6 +219,12 @@ class MultiStageSolver {
   static SolverOptions side_by_side(SolverOptions solver, const MultiStageOptions& options) {
     if (options.parallel) solver.threads = 1;
     return solver;
+  }
+
+  /// value is no worse than reference by more than value_tolerance, relative (the cost is
+  /// T, or the hybrid objective's value, which a negative final-state weight can make < 0).
+  bool within_tolerance(double value, double reference) const {
+    return value <= reference + options_.value_tolerance * std::abs(reference);
   }
 
   static Solution<Plant> record(std::vector<StageSolve>* log, const char* role, Solution<Plant> s) {
@@ -271,7 +277,7 @@ class MultiStageSolver {
       }
       const bool unchanged = next.intervals() == plan.intervals() && is_success(plan.status) && !plan.primal.empty();
       plan = next;
-      best = std::min(best, plan.T);
+      best = std::min(best, plan.cost);
       p.intervals = plan.intervals();
       r.nodes_per_stage.push_back(plan.nodes());
       r.solution = plan;
@@ -366,7 +372,7 @@ class MultiStageSolver {
     record(&log, "uniform", from_guess);
     if (!second) return from_guess;
     record(&log, "uniform", simulated);
-    const bool take_simulated = is_success(simulated.status) && (!is_success(from_guess.status) || simulated.T < from_guess.T);
+    const bool take_simulated = is_success(simulated.status) && (!is_success(from_guess.status) || simulated.cost < from_guess.cost);
     return take_simulated ? simulated : from_guess;
   }
 

@@ -115,15 +115,8 @@ Problem<StateBoundAsPath<Base, Component>> state_bound_as_path(const Problem<Bas
   p.path_upper << box.state_upper[Component];
   p.control_lower = box.control_lower;
   p.control_upper = box.control_upper;
-  p.interval_min = box.interval_min;
-  p.interval_max = box.interval_max;
-  p.first_interval_min = box.first_interval_min;
-  p.intervals = box.intervals;
-  p.grid = box.grid;
-  p.integrator = box.integrator;
-  p.substeps = box.substeps;
-  p.interior_checks = box.interior_checks;
-  p.time_guess = box.time_guess;
+  copy_grid_settings(box, p);
+  p.final_state_weight = box.final_state_weight;
   p.control_weight = box.control_weight;
   p.control_reference = box.control_reference;
   return p;

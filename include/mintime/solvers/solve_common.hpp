@@ -117,6 +117,8 @@ void finish_solution(ShootingNlp<Plant>& nlp, const double* x, const Problem<Pla
   nlp.to_trajectory(x, sol.s, sol.u, sol.dt);
   sol.T = 0.0;
   for (double d : sol.dt) sol.T += d;
+  sol.cost = sol.T;
+  if ((problem.final_state_weight.array() != 0.0).any()) sol.cost += problem.final_state_weight.dot(sol.s.back());
   sol.max_violation = nlp.max_violation(x);
   if (is_success(sol.status) && verification.enabled) {
     sol.verification = verify(problem, sol, verification);
