@@ -1,5 +1,5 @@
 # quickstart: the README's snippet. rocket, van_der_pol, servo: Sections III-A, III-B and III-C of
-# the paper; dc_motor, obstacle: path constraints. Each is a single .cpp on top of the
+# the paper; dc_motor, obstacle: path constraints; time_energy: the hybrid objective. Each is a single .cpp on top of the
 # presentation helpers in common/ (flags, summaries, JSON, gnuplot figures). Only these use CLI11
 # and nlohmann-json (Debian: libcli11-dev, nlohmann-json3-dev); the library itself does not.
 find_package(CLI11 CONFIG REQUIRED)
@@ -24,7 +24,7 @@ function(mintime_add_example name)
 endfunction()
 
 mintime_add_example(quickstart)
-foreach(example rocket van_der_pol servo dc_motor obstacle)
+foreach(example rocket van_der_pol servo dc_motor obstacle time_energy)
   mintime_add_example(${example} CLI11::CLI11 nlohmann_json::nlohmann_json)
 endforeach()
 

@@ -102,6 +102,19 @@ inline std::string bounds(double lower, double upper, std::pair<double, double> 
   return out;
 }
 
+/// Runs a gnuplot script that writes `png`; on failure says why on stderr and returns false.
+inline bool run_gnuplot(const std::string& program, const std::string& png, const std::string& script) {
+  // gnuplot's stdout is dropped: --json keeps stdout to itself, and after a failed `set
+  // output` pngcairo would write the image there. SIGPIPE is ignored so that a missing
+  // gnuplot fails the write instead of ending this process.
+  std::signal(SIGPIPE, SIG_IGN);
+  FILE* pipe = popen("gnuplot >/dev/null", "w");
+  const bool written = pipe && std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
+  if (pipe && pclose(pipe) == 0 && written) return true;
+  std::cerr << program << ": error: cannot plot " << png << ": gnuplot failed or is missing (Debian: gnuplot-nox)\n";
+  return false;
+}
+
 /// `data` (datablocks), then one stacked panel per series over [0, t_end] with the legend
 /// (NaN curves, which draw nothing) once above them all: per-panel keys would hide curves.
 /// On failure says why on stderr and returns false.
@@ -123,16 +136,7 @@ inline bool render(const ExampleInfo& info, const std::string& png, const std::s
        << (p + 1 == series.size() ? "set xlabel 't [s]'\n" : "unset xlabel\n") << "plot " << series[p]
        << (p == 0 ? legend + "\nunset key" : "") << "\n";
   gp << "unset multiplot\n";
-  // gnuplot's stdout is dropped: --json keeps stdout to itself, and after a failed `set
-  // output` pngcairo would write the image there. SIGPIPE is ignored so that a missing
-  // gnuplot fails the write instead of ending this process.
-  std::signal(SIGPIPE, SIG_IGN);
-  FILE* pipe = popen("gnuplot >/dev/null", "w");
-  const std::string script = gp.str();
-  const bool written = pipe && std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
-  if (pipe && pclose(pipe) == 0 && written) return true;
-  std::cerr << info.program << ": error: cannot plot " << png << ": gnuplot failed or is missing (Debian: gnuplot-nox)\n";
-  return false;
+  return run_gnuplot(info.program, png, gp.str());
 }
 
 template <class Plant, class Controls>

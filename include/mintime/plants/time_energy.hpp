@@ -15,6 +15,7 @@
 // h = T/2, H = 0 at t = h gives h = τ(1 + w)/(2w), and x(h) = 1/2 gives τ. As w -> 0 this
 // tends to bang-bang (T = 2, ∫u² = 2).
 
+#include <algorithm>
 #include <cmath>
 
 #include "../objective/running_cost.hpp"
@@ -48,16 +49,23 @@ inline Problem<TimeEnergyPlant> time_energy_problem(double weight, int intervals
 struct TimeEnergyOptimum {
   double T = 0.0;       ///< the optimal final time
   double energy = 0.0;  ///< ∫u² dt along the optimum
+  /// The optimal control is (T/2 - t)/ramp clipped to [-1, 1] (0: bang-bang).
+  double ramp = 0.0;
   double cost(double weight) const { return T + weight * energy; }
+  double control(double t) const {
+    if (ramp == 0.0) return t < 0.5 * T ? 1.0 : -1.0;
+    return std::clamp((0.5 * T - t) / ramp, -1.0, 1.0);
+  }
 };
 
 /// The true optimum of time_energy_problem(weight), from the closed form above.
 inline TimeEnergyOptimum time_energy_optimum(double weight) {
   TimeEnergyOptimum out;
-  if (!(weight > 0.0)) return {2.0, 2.0};  // time-optimal: bang-bang
+  if (!(weight > 0.0)) return {2.0, 2.0, 0.0};  // time-optimal: bang-bang
   if (weight >= 1.0) {
     out.T = std::pow(36.0 * weight, 0.25);
     out.energy = 12.0 / (out.T * out.T * out.T);
+    out.ramp = out.T * out.T * out.T / 12.0;  // u(0) = (T/2)/ramp = 6/T²
     return out;
   }
   const double w = weight;
@@ -67,6 +75,7 @@ inline TimeEnergyOptimum time_energy_optimum(double weight) {
   const double h = tau * (1.0 + w) / (2.0 * w);
   out.T = 2.0 * h;
   out.energy = 2.0 * ((h - tau) + tau / 3.0);
+  out.ramp = tau;
   return out;
 }
 
