@@ -10,6 +10,7 @@
 //   build/examples/servo                        # 200 Hz, J x1.15, Fc x0.85
 //   build/examples/servo --plot /tmp/servo.png --csv /tmp/servo.csv
 //   build/examples/servo --rate 100 --mismatch 1.3 --noise
+//   build/examples/servo --solver native --rate 10000 --real-time-iteration
 //   build/examples/servo --json | python3 -m json.tool
 
 #include <mintime/mintime.hpp>
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
                  "sampling rate of the controller (default 200); the step budget is 60% of the period (80% with "
                  "--solver native, which runs 1 kHz: --solver native --rate 1000)")
       ->type_name("HZ")
-      ->check(CLI::Range(2.0, 1e4));
+      ->check(CLI::Range(2.0, 1e5));
   app.add_option("--mismatch", mismatch,
                  "model mismatch of the simulated plant, 0 < F < 2: inertia J x F, Coulomb friction Fc x (2 - F) "
                  "(default 1.15; 1: exact model)")
@@ -61,6 +62,15 @@ int main(int argc, char** argv) {
                  "interventions for the move at hand) is adopted at a later step (default 0: the fixed 4-node grid)")
       ->type_name("K")
       ->check(CLI::Range(0, 1000000));
+  bool real_time_iteration = false;
+  int preparation_iterations = 0;
+  app.add_flag("--real-time-iteration", real_time_iteration,
+               "real-time iteration (native solver): each sample applies one Newton step of a system prepared "
+               "after the previous sample");
+  app.add_option("--preparation-iterations", preparation_iterations,
+                 "with --real-time-iteration: warm iterations at the predicted state before the factorisation (default 0)")
+      ->type_name("K")
+      ->check(CLI::Range(0, 100));
   examples::add_solver_and_output_flags(app, flags);
   app.callback([&mismatch] {
     if (!(mismatch > 0.0 && mismatch < 2.0)) throw CLI::ValidationError("--mismatch", "must lie in (0, 2)");
@@ -80,6 +90,8 @@ int main(int argc, char** argv) {
   options.state_scale << 1.0, 5.0;    // 1 rad, the velocity bound
   options.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
   options.multi_stage_every = multi_stage_every;
+  options.real_time_iteration = real_time_iteration;
+  options.preparation_iterations = preparation_iterations;
   // 60% of the sampling period: the library's default 3 ms at 200 Hz (one Ipopt iteration
   // of ~1 ms may run past the budget, and the max step must stay under the period). The
   // native solver's iterations take ~30 us here: 80% of the period.

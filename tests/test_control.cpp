@@ -220,6 +220,47 @@ TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismat
   CHECK(count_steps(log, mintime::StepStatus::Optimal) > static_cast<int>(log.size()) * 9 / 10);
 }
 
+TEST_CASE("real-time iteration: the servo at 1 kHz on one Newton step per sample", "[native][control][rti]") {
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.solver.max_iterations = 8;
+  options.sample_time = 1e-3;
+  options.real_time_iteration = true;
+  const auto log = servo_with_mismatch(options, 1000.0, 2);
+  const auto targets = mintime::plants::servo_set_points();
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& before = log[(i + 1) * 2500 - 1];
+    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+  for (const auto& s : log) {
+    REQUIRE(s.u.allFinite());
+    REQUIRE(s.step.feedback_ms <= s.step.step_ms);
+  }
+  const int rti = count_steps(log, mintime::StepStatus::RealTimeIteration);
+  INFO(rti << " of " << log.size() << " steps were real-time iterations");
+  CHECK(rti > static_cast<int>(log.size()) * 8 / 10);
+  CHECK(count_steps(log, mintime::StepStatus::NoPlan) == 0);
+
+  // The split API: feedback() gives u, prepare() readies the next sample, and a target change
+  // is answered by a full solve, not by the system prepared for the old target.
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Eigen::Vector2d x(0.0, 0.0);
+  const Eigen::Vector2d first(1.0, 0.0), second(-1.0, 0.0);
+  for (int k = 0; k < 20; ++k) {
+    const auto step = controller.feedback(x, first, k * 1e-3);
+    CHECK(controller.prepare() >= 0.0);
+    if (k >= 2) CHECK(step.status == mintime::StepStatus::RealTimeIteration);
+    x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
+  }
+  const auto changed = controller.feedback(x, second, 20e-3);
+  CHECK(changed.status != mintime::StepStatus::RealTimeIteration);
+  CHECK(controller.prepare() >= 0.0);
+  CHECK(controller.prepare() == 0.0);  // already prepared
+  // A late sample (two periods on) is answered by a full solve too.
+  CHECK(controller.feedback(x, second, 22e-3).status != mintime::StepStatus::RealTimeIteration);
+}
+
 TEST_CASE("a warm start that ends infeasible is retried cold within the same step", "[native][control]") {
   // Model mismatch carries the servo past where its plan can stop; warm starts from that
   // plan then converge to infeasible points. Without the retry the controller follows the

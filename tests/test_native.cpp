@@ -493,3 +493,49 @@ TEST_CASE("evaluation threads change nothing but the time: bit-identical solves"
   }
 #endif
 }
+
+TEST_CASE("real-time iteration: the feedback is the exact solution's first-order update", "[native][rti]") {
+  // The rocket's optimum depends smoothly on its start: one Newton step from the plan at the
+  // predicted start, moved to the measured one, must match a full re-solve there up to
+  // O(δ²). A wrong start sensitivity would leave an O(δ) error.
+  const auto p = mintime::plants::rocket_problem(3);
+  mintime::NativeSolver<Rocket> solver;
+  const auto plan = solver.solve(p);
+  REQUIRE(plan.status == Status::Solved);
+  mintime::Solution<Rocket> prepared, fed;
+
+  REQUIRE(solver.prepare_into(p, &plan, 0, prepared));
+  CHECK(solver.prepared());
+  CHECK(solver.feedback_into(p.start, fed) == 1.0);
+  CHECK_FALSE(solver.prepared());
+  CHECK(fed.status == Status::MaxIterations);
+  CHECK(std::abs(fed.T - plan.T) < 1e-4);
+  CHECK(std::abs(fed.u[0](0) - plan.u[0](0)) < 1e-4);
+
+  double errors[2];
+  for (int i = 0; i < 2; ++i) {
+    const double delta = 0.01 * (i + 1);
+    Eigen::Vector3d measured = p.start;
+    measured(0) += delta;
+    measured(1) += delta;
+    auto moved = p;
+    moved.start = measured;
+    const auto exact = solver.solve(moved, plan);
+    REQUIRE(exact.status == Status::Solved);
+    REQUIRE(solver.prepare_into(p, &plan, 0, prepared));
+    const double alpha = solver.feedback_into(measured, fed);
+    CHECK(alpha == 1.0);
+    CHECK((fed.s.front() - measured).norm() == 0.0);
+    errors[i] = std::abs(fed.T - exact.T);
+    INFO("delta " << delta << ": feedback T " << fed.T << ", re-solved T " << exact.T);
+    CHECK(errors[i] < 0.5 * delta * delta);  // O(δ²); a wrong sensitivity leaves ~1.5·δ
+  }
+  // The plan it started from was itself converged only to the tolerance, so the error ratio
+  // is not exactly 4.
+  INFO("errors " << errors[0] << ", " << errors[1]);
+  CHECK(errors[1] > 2.0 * errors[0]);
+
+  // Without a preparation there is nothing to feed back.
+  CHECK(solver.feedback_into(p.start, fed) == 0.0);
+  CHECK(fed.status == Status::SolverError);
+}

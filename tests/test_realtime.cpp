@@ -277,6 +277,34 @@ TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][nativ
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
 
+TEST_CASE("real-time iteration steps at 1 kHz allocate nothing", "[realtime][native][servo][rti]") {
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.state_scale << 1.0, 5.0;
+  options.step_budget_seconds = 10.0;
+  options.solver.max_iterations = 8;
+  options.sample_time = 1e-3;
+  options.real_time_iteration = true;
+  mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+  Eigen::Vector2d x(0.0, 0.0);
+  const Eigen::Vector2d target(1.0, 0.0);
+  long calls = 0;
+  int rti = 0;
+  for (int k = 0; k < 1000; ++k) {
+    mintime::ControlStep<Servo> step;
+    {
+      AllocationWindow window;
+      step = controller.feedback(x, target, k * 1e-3);
+      controller.prepare();
+      if (k >= 3) calls += malloc_calls;
+    }
+    rti += step.status == mintime::StepStatus::RealTimeIteration;
+    x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
+  }
+  CHECK(rti > 900);
+  CHECK(calls == 0);
+  CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
+}
+
 TEST_CASE("plant parameters changed between native steps take effect and allocate nothing", "[realtime][native][servo]") {
   // The servo's inertia is 15 % higher than the model's; at 0.3 s the controller learns it.
   // (With 8 iterations per step a warm solve near the target fails once and the step after

@@ -81,12 +81,20 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   const mintime::StepTiming all = controller.timing(), warm = controller.timing(1);  // warm: after the cold first step
   const double warm_max_ms = warm.steps > 0 ? warm.max_ms : nan;
   const double sample_ms = simulation.sample_time * 1e3;
+  // The time until u was known (with real-time iteration the feedback alone), after the first step.
+  std::vector<double> latency;
+  for (std::size_t k = 1; k < log.size(); ++k) latency.push_back(log[k].step.feedback_ms);
+  std::sort(latency.begin(), latency.end());
+  const auto quantile = [&](double q) {
+    return latency.empty() ? nan : latency[static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1) + 0.5)];
+  };
+  const double latency_median = quantile(0.5), latency_p99 = quantile(0.99), latency_max = latency.empty() ? nan : latency.back();
   const auto over_sample_time =
       std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.step_ms > sample_ms; });
   Json status_counts = Json::object();
   using mintime::StepStatus;
   for (const StepStatus status : {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback, StepStatus::NoPlan,
-                                  StepStatus::InvalidInput})
+                                  StepStatus::InvalidInput, StepStatus::RealTimeIteration})
     status_counts[mintime::to_string(status)] =
         std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.status == status; });
   // The grid over the run (it changes with multi-stage steps): fewest and most nodes, grids adopted.
@@ -130,6 +138,8 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               {"step_budget_ms", options.step_budget_seconds * 1e3}, {"step_ms_median", all.median_ms},
               {"step_ms_p99", all.p99_ms}, {"step_ms_max", all.max_ms}, {"step_ms_max_after_first", warm_max_ms},
               {"first_step_ms", log.front().step.step_ms}, {"steps_over_sample_time", over_sample_time},
+              {"feedback_ms_median", latency_median}, {"feedback_ms_p99", latency_p99}, {"feedback_ms_max", latency_max},
+              {"real_time_iteration", options.real_time_iteration},
               {"status_counts", status_counts}, {"nodes_min", nodes_min}, {"nodes_max", nodes_max},
               {"grids_adopted", grids_adopted}, {"final_state", to_vector(log.back().x)},
               {"state_min", to_vector(state_min)}, {"state_max", to_vector(state_max)},
@@ -152,6 +162,8 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               << format("                    first (cold) step %.2f, max after it %.2f; steps longer than the %.4g ms "
                         "sample time: %d\n",
                         log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
+              << format("feedback latency    median %.4f, p99 %.4f, max %.4f ms (until u is known%s)\n", latency_median,
+                        latency_p99, latency_max, options.real_time_iteration ? "; real-time iteration" : "")
               << "step status        ";
     for (auto it = status_counts.begin(); it != status_counts.end(); ++it)
       std::cout << (it == status_counts.begin() ? " " : ", ") << it.key() << " " << it.value();

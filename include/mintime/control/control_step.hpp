@@ -17,6 +17,7 @@ enum class StepStatus {
   Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
+  RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system prepared at the previous step
 };
 
 inline const char* to_string(StepStatus s) {
@@ -26,6 +27,7 @@ inline const char* to_string(StepStatus s) {
     case StepStatus::Fallback: return "fallback";
     case StepStatus::NoPlan: return "no_plan";
     case StepStatus::InvalidInput: return "invalid_input";
+    case StepStatus::RealTimeIteration: return "real_time_iteration";
   }
   return "unknown";
 }
@@ -40,7 +42,8 @@ struct ControlStep {
   bool adopted_search = false;      ///< this step started from the grid of a finished background multi-stage step
   int nodes = 0;                    ///< nodes of the plan after this step
   double T = 0.0;                   ///< remaining time of the plan after this step
-  double step_ms = 0.0;             ///< wall time of the whole step
+  double step_ms = 0.0;             ///< wall time of the whole step (with real-time iteration: feedback and preparation)
+  double feedback_ms = 0.0;         ///< wall time until u was known (the feedback alone in real-time iteration)
 };
 
 /// Step-time statistics over a controller's log (milliseconds).

@@ -75,7 +75,7 @@ class Controller {
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
       background_ = std::make_unique<BackgroundSearch<Plant>>(with_budget_for_search(options_), options_.multi_stage);
     log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
-    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_}) clear_keeping_capacity(*buffer);  // sizes the messages
+    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &prepared_}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
   const Solution<Plant>& plan() const { return plan_; }
@@ -87,6 +87,7 @@ class Controller {
   void set_plant(const Plant& plant) {
     problem_.plant = plant;
     held_known_ = false;  // the holding control depends on the model
+    rti_ready_ = false;   // prepared on the old model
   }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const {
@@ -118,14 +119,27 @@ class Controller {
     clear_keeping_capacity(warm_);
     has_plan_ = false;
     restarting_ = false;
+    rti_ready_ = false;
     failures_ = early_ = 0;
     ++search_generation_;  // a background search posed before the reset is dropped
   }
 
+  /// One sampling period's work: feedback(), then prepare(); the returned step's step_ms
+  /// covers both and feedback_ms the time until u was known.
   ControlStep<Plant> step(const State& measured, const State& target, double now) {
+    ControlStep<Plant> out = feedback(measured, target, now);
+    out.step_ms += prepare();
+    return out;
+  }
+
+  /// The control for this sample, as soon as it is known: with real_time_iteration the
+  /// feedback of the prepared system when it may be used, else the full step (1)-(4) above.
+  /// Call prepare() after applying u and before the next sample.
+  ControlStep<Plant> feedback(const State& measured, const State& target, double now) {
     const auto t0 = std::chrono::steady_clock::now();
     ControlStep<Plant> out;
     out.u = last_u_;
+    prepare_pending_ = false;
     if (!input_valid(measured, target, now)) {
       if (!started_) out.u = safe_target_control();
       return finish(out, StepStatus::InvalidInput, t0);
@@ -133,15 +147,84 @@ class Controller {
     const double elapsed = started_ ? now - last_time_ : 0.0;
     started_ = true;
     last_time_ = now;
+    prepare_pending_ = true;
+    last_measured_ = measured;
+    last_target_ = target;
+    if (real_time_feedback_usable(target, now)) {
+      NativeSolver<Plant>& native = *solver_.native();
+      rti_alpha_ = native.feedback_into(measured, result_);
+      std::swap(plan_, result_);
+      warm_ = plan_;
+      has_plan_ = true;
+      failures_ = early_ = 0;
+      out.u = plan_.u.front();
+      out.solver_status = plan_.status;
+      out.iterations = 1;
+      ++steps_;
+      return finish(out, StepStatus::RealTimeIteration, t0);
+    }
     shift_plans(measured, target, elapsed);
     out.adopted_search = adopt_search(measured, target, now);
     pose_problem(measured, target, elapsed);
     Solution<Plant>& sol = result_;
     solve_step(t0, out, sol);
+    rti_alpha_ = 1.0;
     return finish(out, adopt(sol, out), t0);
   }
 
+  /// Real-time iteration's preparation for the next sample (see real_time_iteration): a
+  /// no-op without it, without a plan or when already done since the last feedback().
+  /// Returns its wall time in milliseconds, which it also adds to the last step in log().
+  double prepare() {
+    if (!prepare_pending_) return 0.0;
+    prepare_pending_ = false;
+    rti_ready_ = false;
+    NativeSolver<Plant>* native = solver_.native();
+    if (!options_.real_time_iteration || native == nullptr || !(options_.sample_time > 0.0) || !has_plan_ ||
+        !(rti_alpha_ >= options_.real_time_min_step))
+      return 0.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const double period = options_.sample_time;
+    // Where the plant will be at the next sample: u_0 is held for a period (the plan's first
+    // interval is at least one long), so the model integrated from the measurement.
+    const State start = last_measured_.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
+    const State predicted =
+        integrate_interval(problem_.plant, problem_.integrator, start, last_u_, period, std::max(1, problem_.substeps));
+    if (predicted.allFinite()) {
+      shifted_ = warm_;
+      shift_plan(shifted_, period);
+      shifted_.s.front() = predicted;
+      for (int i = 0; i < Plant::nx; ++i)
+        if (!problem_.target_free[static_cast<std::size_t>(i)]) shifted_.s.back()[i] = last_target_[i];
+      while (shifted_.intervals() < intervals_) grow_in_place(shifted_);
+      pose_problem(predicted, last_target_, period);
+      problem_.intervals = shifted_.intervals();
+      const bool verify = options_.real_time_verify_every > 0 && ++preparations_ % options_.real_time_verify_every == 0;
+      const bool ready = native->prepare_into(problem_, &shifted_, options_.preparation_iterations, prepared_, verify);
+      const auto& v = prepared_.verification;
+      const bool degraded = is_failure(prepared_.status) || !(prepared_.max_violation <= options_.early_termination_max_violation) ||
+                            (v.performed && !v.passed &&
+                             !(v.target_error <= options_.inaccurate_plan_tolerance &&
+                               v.bound_violation <= options_.inaccurate_plan_tolerance &&
+                               v.path_violation <= options_.inaccurate_plan_tolerance));
+      rti_ready_ = ready && !degraded;
+      rti_time_ = last_time_ + period;
+      rti_target_ = last_target_;
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!log_.empty()) log_[log_.size() < log_.capacity() ? log_.size() - 1 : (log_next_ + log_.size() - 1) % log_.size()].step_ms += ms;
+    return ms;
+  }
+
  private:
+  /// The prepared system may answer this sample: prepared, for this target, at this time.
+  bool real_time_feedback_usable(const State& target, double now) const {
+    if (!rti_ready_ || solver_.native() == nullptr) return false;
+    for (int i = 0; i < Plant::nx; ++i)
+      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != rti_target_[i]) return false;
+    return std::abs(now - rti_time_) <= 0.25 * options_.sample_time;
+  }
+
   /// (0) A finite measurement and target, and time that does not go backwards.
   bool input_valid(const State& measured, const State& target, double now) const {
     for (int i = 0; i < Plant::nx; ++i)
@@ -302,6 +385,7 @@ class Controller {
     out.nodes = has_plan_ ? plan_.nodes() : 0;
     out.T = has_plan_ ? plan_.T : 0.0;
     out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.feedback_ms = out.step_ms;
     record(out);
     return out;
   }
@@ -410,6 +494,14 @@ class Controller {
   int failures_ = 0;
   int early_ = 0;
   long steps_ = 0;
+  // Real-time iteration (prepare() and feedback()).
+  Solution<Plant> prepared_;       ///< the point the prepared system was linearised at
+  State last_measured_ = State::Zero(), last_target_ = State::Zero(), rti_target_ = State::Zero();
+  bool prepare_pending_ = false;   ///< a feedback() ran and prepare() has not
+  bool rti_ready_ = false;         ///< a prepared system waits for the sample at rti_time_
+  double rti_time_ = 0.0;
+  double rti_alpha_ = 1.0;         ///< the last feedback step's length (1: not cut)
+  long preparations_ = 0;
   std::vector<ControlStep<Plant>> log_;  ///< ring buffer of log_capacity steps
   std::size_t log_next_ = 0;             ///< oldest entry once the ring is full
 };

@@ -90,6 +90,21 @@ struct ControllerOptions {
   /// the plan as a failure would drop to the fallback and then to cold restarts (the servo's
   /// RK5 x 10 NLP misses the 1e-4 bound check by ~3e-4 rad/s on long moves).
   double inaccurate_plan_tolerance = 1e-2;
+  /// Real-time iteration (as acados' RTI), native solver and sample_time > 0 only (otherwise
+  /// every step is a full warm solve): after each step, prepare() poses the problem at the
+  /// state predicted one sample ahead, runs preparation_iterations warm iterations there and
+  /// factorises the Newton system; the next step's feedback moves it to the measured state
+  /// and takes that one step (no integration: a back-substitution). A full warm solve runs
+  /// instead at a new target, a late or early sample (by more than a quarter period), after a
+  /// multi-stage grid change, and whenever the last preparation degraded: its solve failed,
+  /// its point violates the constraints by more than early_termination_max_violation, its
+  /// feedback step was cut below real_time_min_step by a bound, or (every
+  /// real_time_verify_every preparations) its verification missed by more than
+  /// inaccurate_plan_tolerance.
+  bool real_time_iteration = false;
+  int preparation_iterations = 0;   ///< warm iterations before the factorisation (0: one Newton step per sample)
+  double real_time_min_step = 0.5;  ///< a shorter feedback step (cut at a bound) asks for a full solve next
+  int real_time_verify_every = 10;  ///< re-simulate every k-th prepared point (0: never)
   /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
   std::size_t log_capacity = std::size_t(1) << 15;
 

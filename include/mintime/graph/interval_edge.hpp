@@ -196,6 +196,28 @@ class IntervalEdge {
     }
   }
 
+  /// ∂g/∂s_k of this edge's rows (rows() x nx) into S, from `full`: this interval evaluated at
+  /// the current point with derivatives in every z column (evaluate_interval with
+  /// fixed_start = false). The path rows use the gradients of the last evaluate() with
+  /// derivatives. A fixed start (s_0) has no columns in the Jacobian, but a real-time
+  /// iteration needs how the rows move with it (solvers/native/native_solver.hpp).
+  template <class Out>
+  void start_jacobian(const Eval& full, Out& S) const {
+    S.setZero();
+    for (int i = 0; i < nx; ++i) S.row(i) = -full.end.jac.row(i).template head<nx>();
+    int r = nx;
+    for (const auto& point : full.checks)
+      for (int c : *checked_) S.row(r++) = point.jac.row(c).template head<nx>();
+    if constexpr (nh > 0) {
+      for (std::size_t p = 0; p < path_.size(); ++p) {
+        Eigen::Matrix<double, nx, nx> dx = Eigen::Matrix<double, nx, nx>::Identity();  // ∂x_p/∂s_k
+        if (p > 0)
+          dx = (static_cast<int>(p) <= eval_.interior_checks() ? full.checks[p - 1].jac : full.end.jac).template leftCols<nx>();
+        for (int q = 0; q < nh; ++q) S.row(r++) = path_[p].grad.row(q).template head<nx>() * dx;
+      }
+    }
+  }
+
   /// Σ_r lambda_r ∇²g_r over this edge's rows, kept in the edge for add_hessian(values);
   /// false on NaN/Inf. Touches only this edge, so the NLP runs it for all edges at once on
   /// a ParallelFor.

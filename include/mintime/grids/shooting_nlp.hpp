@@ -201,6 +201,22 @@ class ShootingNlp {
     return finite.load();
   }
 
+  /// Rows of the first interval, 0 .. start_rows() - 1: the only rows the start s_0 enters.
+  int start_rows() const { return edges_.front().rows(); }
+
+  /// ∂g/∂s_0 of those rows at the current point (start_rows() x nx), exact to first order;
+  /// call after jacobian() or hessian() at this point. False on NaN/Inf. The start is fixed,
+  /// so no solve needs this, but a real-time iteration moves it to the measured state.
+  template <class Out>
+  bool start_sensitivity(Out& S) {
+    if (!ensure(DerivativeOrder::First)) return false;
+    if (!evaluate_interval(problem_.plant, problem_.integrator, problem_.substeps, edges_.front().z(),
+                           DerivativeOrder::First, Derivatives::Exact, start_evaluation_, /*fixed_start=*/false))
+      return false;
+    edges_.front().start_jacobian(start_evaluation_, S);
+    return S.allFinite();
+  }
+
   /// Deferred Hessians: jacobian() integrates at first order only, and hessian() integrates
   /// again at second order. Pays when most points need no Hessian (the convergence test of
   /// an interior-point method): a first-order pass costs a fraction of a second-order one.
@@ -336,6 +352,7 @@ class ShootingNlp {
       control_costs_.emplace_back(&controls_[idx(k)], &problem_.control_weight, &problem_.control_reference);
 
     final_state_cost_ = FinalStateCostEdge<nx>(&states_[idx(K)], &problem_.final_state_weight);
+    start_evaluation_ = IntervalEvaluation<Plant>(problem_.interior_checks);
 
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
     for (auto& t : terminals_) t.declare(jacobian_, hessian_);
@@ -415,6 +432,7 @@ class ShootingNlp {
   std::vector<TerminalEdge<Plant>> terminals_;  ///< one edge if the plant has terminal constraints
   std::vector<TimeCostEdge> costs_;
   std::vector<ControlCostEdge<nu>> control_costs_;
+  IntervalEvaluation<Plant> start_evaluation_;  ///< scratch of start_sensitivity()
   /// Over the last node; points into states_ and problem_, so it is set again in build().
   FinalStateCostEdge<nx> final_state_cost_{nullptr, nullptr};
   SparsityBuilder jacobian_, hessian_;

@@ -44,6 +44,10 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     hold<NativeSolver<Plant>>(std::move(options));
   }
 
+  /// The native solver when that is the backend (its real-time iteration), else null.
+  NativeSolver<Plant>* native() { return std::get_if<NativeSolver<Plant>>(&backend_); }
+  const NativeSolver<Plant>* native() const { return std::get_if<NativeSolver<Plant>>(&backend_); }
+
   /// Per-solve wall-clock budget and iteration cap, the two settings the controller changes
   /// between steps (no copy of the other options).
   void set_budget(double max_wall_seconds, int max_iterations) {

@@ -71,6 +71,8 @@ class InteriorPoint {
     data_.setup(n, m, nlp.jacobian_pattern(), nlp.hessian_pattern().nonzeros());
     line_search_.setup(n, m);
     saved_.iterate.resize(n, m);
+    shifted_residual_.assign(static_cast<std::size_t>(m), 0.0);
+    prepared_ = false;
     if constexpr (!kNested) restoration_.setup(backend);
     return true;
   }
@@ -117,6 +119,53 @@ class InteriorPoint {
       if (flow == Flow::Proceed && diverging()) return IpmOutcome::NumericalFailure;
       report();
     }
+  }
+
+  /// Real-time iteration, first half (the preparation): solve() capped at
+  /// settings.max_iterations (0: the start is only evaluated), then the Newton system at the
+  /// point reached, assembled and factorised, so that feedback() is one back-substitution.
+  /// Converged, Acceptable and MaxIterations leave a prepared system; any other outcome none.
+  IpmOutcome prepare(Nlp& nlp, const IpmStart& start, const IpmSettings& settings, double objective_scale,
+                     Clock::time_point deadline) {
+    prepared_ = false;
+    IpmOutcome outcome = IpmOutcome::MaxIterations;
+    if (settings.max_iterations > 0) {
+      outcome = solve(nlp, start, settings, objective_scale, deadline);
+      if (outcome != IpmOutcome::Converged && outcome != IpmOutcome::Acceptable && outcome != IpmOutcome::MaxIterations)
+        return outcome;
+    } else {
+      begin(nlp, start, settings, objective_scale, deadline);
+      if (!ipm::initialize(nlp, data_, direction_.workspace(), start)) return IpmOutcome::EvaluationError;
+      set_filter_bounds();
+    }
+    // The iterate's derivatives are at hand (solve() evaluates every accepted point); the
+    // NLP's point may be a rejected trial point, so it is set again.
+    nlp.set_point(data_.it.x.data());
+    if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data())) return IpmOutcome::EvaluationError;
+    if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
+    prepared_ = true;
+    return outcome;
+  }
+
+  /// True between a successful prepare() and the feedback() that uses it.
+  bool prepared() const { return prepared_; }
+
+  /// Real-time iteration, second half (the feedback): the prepared Newton step with the
+  /// constraint values moved by `constraint_shift` (g + shift: what a measured start changes,
+  /// to first order), cut to the fraction to the boundary and taken without a line search,
+  /// as a real-time iteration does. Returns the primal step length α (0 if none prepared).
+  double feedback(const double* constraint_shift) {
+    if (!prepared_) return 0.0;
+    prepared_ = false;
+    for (int r = 0; r < data_.m(); ++r)
+      shifted_residual_[ipm::idx(r)] = data_.problem.residual(r, data_.g.data(), data_.it.s.data()) + constraint_shift[r];
+    direction_.resolve(data_, shifted_residual_.data());
+    const double tau = ipm::fraction_to_boundary_tau(data_.mu);
+    const double alpha = ipm::primal_step_max(data_.problem, data_.it, data_.d, tau);
+    const double alpha_dual = ipm::dual_step_max(data_.it, data_.d, tau);
+    data_.make_trial(alpha);
+    ipm::take_step(data_, alpha, alpha_dual);
+    return alpha;
   }
 
   /// Reports every iteration to `callback` (null: the default printer, if print_level > 0).
@@ -321,6 +370,8 @@ class InteriorPoint {
   bool escape_crawl_ = true;     ///< the crawl's restoration not yet failed in this solve
   bool elastic_allowed_ = true;  ///< not in a primal-dual warm start (see restoration_phase.hpp)
   bool reporting_ = false;       ///< a callback or the default printer wants the summaries
+  bool prepared_ = false;        ///< a factorised Newton system waits for feedback()
+  std::vector<double> shifted_residual_;  ///< feedback()'s constraint residual (preallocated)
 };
 
 }  // namespace mintime
