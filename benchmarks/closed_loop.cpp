@@ -3,7 +3,8 @@
 //   build/benchmarks/closed_loop [--runs N] [--servo-budget-ms MS] [--probe-seconds S] [--out FILE.json]
 //
 // The servo of Section III-C (4 nodes, model mismatch, four targets) at 200 Hz with each
-// solver and at 1 kHz with the native one, and the rocket with 0.1 s sampling (4 nodes) with
+// solver, at 1 kHz and 10 kHz with the native one (full warm solves, and the real-time
+// iteration with its feedback latency apart), and the rocket with 0.1 s sampling (4 nodes) with
 // each solver, all with the controller's real-time settings (wall-clock step budget: 3 ms
 // or --servo-budget-ms for Ipopt at 200 Hz, 80% of the period capped at 0.8 ms for the
 // native solver). Per step: median, p99 and max wall time of the whole step (shift, solve,
@@ -62,7 +63,7 @@ bench::Json machine_probe(double seconds) {
 template <class Plant>
 bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog<Plant>>& runs,
                       const std::vector<bool>& reached) {
-  bench::Samples step_ms, iterations, first_ms;
+  bench::Samples step_ms, feedback_ms, iterations, first_ms;
   std::map<std::string, long long> counts;
   mintime::ControlStep<Plant> slowest;
   slowest.step_ms = -1.0;
@@ -79,6 +80,7 @@ bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog
         over_1ms_without_iterations += log[i].step.iterations == 0;
       }
       step_ms.add(log[i].step.step_ms);
+      feedback_ms.add(log[i].step.feedback_ms);
       iterations.add(log[i].step.iterations);
       ++counts[mintime::to_string(log[i].step.status)];
     }
@@ -88,6 +90,7 @@ bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog
   o["runs"] = static_cast<long long>(runs.size());
   o["runs_reaching_all_targets"] = ok;
   o["step_ms"] = step_ms.json();
+  o["feedback_ms"] = feedback_ms.json();  // until u was known: the feedback alone in real-time iteration
   o["iterations_per_step"] = iterations.json();
   o["first_step_ms"] = first_ms.json();
   o["status_counts"] = counts;
@@ -101,8 +104,9 @@ bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog
   slow["solver_status"] = mintime::to_string(slowest.solver_status);
   slow["iterations"] = slowest.iterations;
   o["slowest_step"] = slow;
-  std::fprintf(stderr, "%-28s step ms: median %.3f, p99 %.2f, max %.2f (%s, %d it), %lld over 1 ms | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
-               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
+  std::fprintf(stderr, "%-28s step ms: median %.4f, p99 %.4f, max %.2f (%s, %d it), %lld over 1 ms | feedback ms: median %.4f, p99 %.4f | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
+               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), feedback_ms.median(), feedback_ms.quantile(0.99),
+               mintime::to_string(slowest.status),
                slowest.iterations, over_1ms, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
   return o;
 }
@@ -112,7 +116,7 @@ using mintime::plants::Rocket;
 using mintime::plants::Servo;
 
 bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs,
-                       int multi_stage_every = 0) {
+                       int multi_stage_every = 0, bool real_time_iteration = false) {
   int adopted = 0, fewest_nodes = 1 << 20, most_nodes = 0;
   std::vector<mintime::ClosedLoopLog<Servo>> logs;
   std::vector<bool> reached;
@@ -125,6 +129,7 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
     options.sample_time = period;
     options.step_budget_seconds = budget;
     options.multi_stage_every = multi_stage_every;  // in the background (the default)
+    options.real_time_iteration = real_time_iteration;
     mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
     Servo truth;
     truth.J *= 1.15;
@@ -162,6 +167,7 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
                  adopted, fewest_nodes, most_nodes);
   }
   o["step_budget_ms"] = budget * 1e3;
+  o["real_time_iteration"] = real_time_iteration;
   return o;
 }
 
@@ -221,6 +227,13 @@ int main(int argc, char** argv) {
       servo_case("servo, 200 Hz, ipopt, multi-stage every 40 steps", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs, 40);
   root["servo_1khz_multi_stage_native"] =
       servo_case("servo, 1 kHz, native, multi-stage every 200 steps", SolverBackend::Native, 1000.0, 0.8e-3, runs, 200);
+  // 10 kHz: a full warm solve per sample against the real-time iteration (one Newton step
+  // per sample, prepared after the previous one), both within 80 % of the 0.1 ms period.
+  root["servo_10khz_4_nodes_native"] = servo_case("servo, 10 kHz, native", SolverBackend::Native, 1e4, 0.8e-4, runs);
+  root["servo_10khz_real_time_iteration"] =
+      servo_case("servo, 10 kHz, native, real-time iteration", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true);
+  root["servo_1khz_real_time_iteration"] =
+      servo_case("servo, 1 kHz, native, real-time iteration", SolverBackend::Native, 1000.0, 0.8e-3, runs, 0, true);
   root["rocket_10hz_4_nodes"] = rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs);
   root["rocket_10hz_4_nodes_native"] = rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs);
   bench::emit(root, out);

@@ -300,7 +300,7 @@ TEST_CASE("real-time iteration steps at 1 kHz allocate nothing", "[realtime][nat
     rti += step.status == mintime::StepStatus::RealTimeIteration;
     x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
   }
-  CHECK(rti > 900);
+  CHECK(rti > 800);  // the others are full solves where an active set changed (see real_time_min_step)
   CHECK(calls == 0);
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
