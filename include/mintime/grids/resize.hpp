@@ -33,6 +33,7 @@ Solution<Plant> trajectory_only(const Solution<Plant>& plan) {
   out.u = plan.u;
   out.dt = plan.dt;
   out.T = plan.T;
+  out.cost = plan.cost;
   out.status = plan.status;
   return out;
 }
