@@ -22,3 +22,4 @@ add_test(NAME bench_stress_native COMMAND stress --native --out ${CMAKE_CURRENT_
 set_tests_properties(bench_stress_native PROPERTIES LABELS benchmark TIMEOUT 1800)
 mintime_add_benchmark(zoo)
 mintime_add_benchmark(path_constraints)
+mintime_add_benchmark(integrators)

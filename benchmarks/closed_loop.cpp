@@ -105,9 +105,9 @@ bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog
   slow["iterations"] = slowest.iterations;
   o["slowest_step"] = slow;
   std::fprintf(stderr, "%-28s step ms: median %.4f, p99 %.4f, max %.2f (%s, %d it), %lld over 1 ms | feedback ms: median %.4f, p99 %.4f | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
-               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), feedback_ms.median(), feedback_ms.quantile(0.99),
-               mintime::to_string(slowest.status),
-               slowest.iterations, over_1ms, iterations.median(), iterations.max(), first_ms.median(), ok, runs.size());
+               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
+               slowest.iterations, over_1ms, feedback_ms.median(), feedback_ms.quantile(0.99), iterations.median(),
+               iterations.max(), first_ms.median(), ok, runs.size());
   return o;
 }
 
@@ -116,7 +116,7 @@ using mintime::plants::Rocket;
 using mintime::plants::Servo;
 
 bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, double budget, int runs,
-                       int multi_stage_every = 0, bool real_time_iteration = false) {
+                       int multi_stage_every = 0, bool real_time_iteration = false, int substeps = 0) {
   int adopted = 0, fewest_nodes = 1 << 20, most_nodes = 0;
   std::vector<mintime::ClosedLoopLog<Servo>> logs;
   std::vector<bool> reached;
@@ -130,7 +130,9 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
     options.step_budget_seconds = budget;
     options.multi_stage_every = multi_stage_every;  // in the background (the default)
     options.real_time_iteration = real_time_iteration;
-    mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
+    mintime::Problem<Servo> model = mintime::plants::servo_controller_problem();
+    if (substeps > 0) model.substeps = substeps;
+    mintime::Controller<Servo> controller(model, options);
     Servo truth;
     truth.J *= 1.15;
     truth.Fc *= 0.85;
@@ -168,6 +170,7 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
   }
   o["step_budget_ms"] = budget * 1e3;
   o["real_time_iteration"] = real_time_iteration;
+  o["model_substeps"] = substeps > 0 ? substeps : mintime::plants::servo_controller_problem().substeps;
   return o;
 }
 
@@ -232,6 +235,9 @@ int main(int argc, char** argv) {
   root["servo_10khz_4_nodes_native"] = servo_case("servo, 10 kHz, native", SolverBackend::Native, 1e4, 0.8e-4, runs);
   root["servo_10khz_real_time_iteration"] =
       servo_case("servo, 10 kHz, native, real-time iteration", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true);
+  // RK5 x 5 instead of x 10 in the model: verified as accurately (benchmarks/integrators), half the cost.
+  root["servo_10khz_real_time_iteration_rk5x5"] = servo_case(
+      "servo, 10 kHz, native, real-time iteration, RK5 x 5", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true, 5);
   root["servo_1khz_real_time_iteration"] =
       servo_case("servo, 1 kHz, native, real-time iteration", SolverBackend::Native, 1000.0, 0.8e-3, runs, 0, true);
   root["rocket_10hz_4_nodes"] = rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs);

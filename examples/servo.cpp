@@ -10,7 +10,7 @@
 //   build/examples/servo                        # 200 Hz, J x1.15, Fc x0.85
 //   build/examples/servo --plot /tmp/servo.png --csv /tmp/servo.csv
 //   build/examples/servo --rate 100 --mismatch 1.3 --noise
-//   build/examples/servo --solver native --rate 10000 --real-time-iteration
+//   build/examples/servo --solver native --rate 10000 --real-time-iteration --substeps 5
 //   build/examples/servo --json | python3 -m json.tool
 
 #include <mintime/mintime.hpp>
@@ -62,6 +62,12 @@ int main(int argc, char** argv) {
                  "interventions for the move at hand) is adopted at a later step (default 0: the fixed 4-node grid)")
       ->type_name("K")
       ->check(CLI::Range(0, 1000000));
+  int substeps = 0;
+  app.add_option("--substeps", substeps,
+                 "integrator sub-steps per interval of the controller's model (default 10, RK5; 5 passes the "
+                 "verification too at half the cost: benchmarks/integrators)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000));
   bool real_time_iteration = false;
   int preparation_iterations = 0;
   app.add_flag("--real-time-iteration", real_time_iteration,
@@ -83,7 +89,8 @@ int main(int argc, char** argv) {
   mintime::tune_allocator_for_solver();  // keeps Ipopt's workspaces in the heap (faster steps)
 
   // The controller's model: 4 nodes (3 interventions: accelerate, cruise or not, brake).
-  const mintime::Problem<Servo> problem = mintime::plants::servo_controller_problem();
+  mintime::Problem<Servo> problem = mintime::plants::servo_controller_problem();
+  if (substeps > 0) problem.substeps = substeps;
   const double sample_time = 1.0 / rate_hz;
   mintime::ControllerOptions<Servo> options(flags.solver.backend);
   options.solver.threads = flags.solver.threads;

@@ -232,10 +232,10 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   /// multipliers where the layout matches.
   IpmStart make_start(const Problem<Plant>& problem, const Solution<Plant>* warm) {
     ShootingNlp<Plant>& nlp = *nlp_;
-    const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+    const WarmStart kind = warm == nullptr ? WarmStart::None : warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
     IpmStart start;
     start.x = x0_.data();
-    if (kind == WarmStart::None) {
+    if (kind == WarmStart::None || warm == nullptr) {  // the second test for GCC 12's -Warray-bounds
       nlp.initial_guess(x0_.data());
       start.mu = options_.mu_init;
       start.bound_push = options_.bound_push;
