@@ -202,19 +202,24 @@ int count_steps(const mintime::ClosedLoopLog<Servo>& log, mintime::StepStatus st
   return n;
 }
 
+/// The first `count` set points reached (within 0.01 rad, 0.01 rad/s) by the sample before the next one.
+void check_first_targets_reached(const mintime::ClosedLoopLog<Servo>& log, std::size_t count, std::size_t per_target) {
+  const auto targets = mintime::plants::servo_set_points();
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto& before = log[(i + 1) * per_target - 1];
+    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
+    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
+    CHECK(std::abs(before.x(1)) < 0.01);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the controller on the native solver: servo at 1 kHz with model mismatch", "[native][control]") {
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 8;
   const auto log = servo_with_mismatch(options, 1000.0, 2);
-  const auto targets = mintime::plants::servo_set_points();
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto& before = log[(i + 1) * 2500 - 1];
-    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
-    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
-    CHECK(std::abs(before.x(1)) < 0.01);
-  }
+  check_first_targets_reached(log, 2, 2500);
   for (const auto& s : log) REQUIRE(s.u.allFinite());
   CHECK(count_steps(log, mintime::StepStatus::NoPlan) == 0);
   CHECK(count_steps(log, mintime::StepStatus::Optimal) > static_cast<int>(log.size()) * 9 / 10);
@@ -226,13 +231,7 @@ TEST_CASE("real-time iteration: the servo at 1 kHz on one Newton step per sample
   options.sample_time = 1e-3;
   options.real_time_iteration = true;
   const auto log = servo_with_mismatch(options, 1000.0, 2);
-  const auto targets = mintime::plants::servo_set_points();
-  for (std::size_t i = 0; i < 2; ++i) {
-    const auto& before = log[(i + 1) * 2500 - 1];
-    INFO("target " << targets[i] << ": x = " << before.x(0) << ", x' = " << before.x(1));
-    CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
-    CHECK(std::abs(before.x(1)) < 0.01);
-  }
+  check_first_targets_reached(log, 2, 2500);
   for (const auto& s : log) {
     REQUIRE(s.u.allFinite());
     REQUIRE(s.step.feedback_ms <= s.step.step_ms);

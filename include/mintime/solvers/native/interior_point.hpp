@@ -78,8 +78,7 @@ class InteriorPoint {
   }
 
   /// The solver options' part that this method reads is copied here, and nowhere else.
-  IpmOutcome solve(Nlp& nlp, const IpmStart& start, const SolverOptions& options, double objective_scale,
-                   Clock::time_point deadline) {
+  static IpmSettings settings_of(const SolverOptions& options) {
     IpmSettings settings;
     settings.tolerance = options.tolerance;
     settings.constraint_tolerance = options.constraint_tolerance;
@@ -87,7 +86,12 @@ class InteriorPoint {
     settings.acceptable_iterations = options.acceptable_iterations;
     settings.max_iterations = options.max_iterations;
     settings.print_level = options.native.print_level;
-    return solve(nlp, start, settings, objective_scale, deadline);
+    return settings;
+  }
+
+  IpmOutcome solve(Nlp& nlp, const IpmStart& start, const SolverOptions& options, double objective_scale,
+                   Clock::time_point deadline) {
+    return solve(nlp, start, settings_of(options), objective_scale, deadline);
   }
 
   IpmOutcome solve(Nlp& nlp, const IpmStart& start, const IpmSettings& settings, double objective_scale,

@@ -127,7 +127,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       }
       const IpmStart start = make_start(predicted, warm);
       const double scale = objective_scale(*nlp_, x0_.data(), options_.normalize_objective);
-      IpmSettings settings = settings_of(options_);
+      IpmSettings settings = InteriorPoint<ShootingNlp<Plant>>::settings_of(options_);
       settings.max_iterations = std::max(0, iterations);
       const IpmOutcome outcome = ipm_.prepare(*nlp_, start, settings, scale, deadline_after(t0, options_.max_wall_seconds));
       ready_ = ipm_.prepared() && nlp_->start_sensitivity(start_sensitivity_);
@@ -185,17 +185,6 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
  private:
   static void finish(std::chrono::steady_clock::time_point t0, Solution<Plant>& sol) {
     sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  static IpmSettings settings_of(const SolverOptions& options) {
-    IpmSettings settings;
-    settings.tolerance = options.tolerance;
-    settings.constraint_tolerance = options.constraint_tolerance;
-    settings.acceptable_tolerance = options.acceptable_tolerance;
-    settings.acceptable_iterations = options.acceptable_iterations;
-    settings.max_iterations = options.max_iterations;
-    settings.print_level = options.native.print_level;
-    return settings;
   }
 
   void fail_with(const std::exception& e, Solution<Plant>& sol) {
