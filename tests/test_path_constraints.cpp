@@ -131,6 +131,27 @@ TEST_CASE("a target tolerance: rest to rest over 4 within 0.5 takes 2*sqrt(3.5)"
   CHECK(mintime::validate(p).find("target_tolerance") != std::string::npos);
 }
 
+TEST_CASE("multi-stage with a terminal constraint: from 20 nodes to the one interval of full thrust", "[terminal][multistage]") {
+  // r = x1 = 4, the speed free: the optimum is one arc (u = 1, T = sqrt(8)), so n* = 2 nodes.
+  mintime::Problem<ReachPosition> p;
+  p.target_free = {true, true};
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.terminal_lower << 4.0;
+  p.terminal_upper << 4.0;
+  p.intervals = 19;
+  p.time_guess = 3.0;
+  for (mintime::SolverBackend backend : tests::backends()) {
+    INFO(mintime::to_string(backend));
+    const auto r = mintime::MultiStageSolver<ReachPosition>(mintime::SolverOptions(backend)).solve(p);
+    INFO(r.message << " / " << r.solution.message);
+    REQUIRE(mintime::is_success(r.solution.status));
+    CHECK(r.solution.nodes() == 2);
+    CHECK(std::abs(r.solution.T - std::sqrt(8.0)) < 1e-6);
+    CHECK(r.solution.verification.passed);
+  }
+}
+
 TEST_CASE("terminal constraints: a position alone, an energy level", "[terminal]") {
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
