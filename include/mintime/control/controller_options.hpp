@@ -95,8 +95,9 @@ struct ControllerOptions {
   /// state predicted one sample ahead, runs preparation_iterations warm iterations there and
   /// factorises the Newton system; the next step's feedback moves it to the measured state
   /// and takes that one step (no integration: a back-substitution). A full warm solve runs
-  /// instead at a new target, a late or early sample (by more than a quarter period), after a
-  /// multi-stage grid change, and whenever the last preparation degraded: its solve failed,
+  /// instead at a new target, a late or early sample (by more than a quarter period), after
+  /// set_plant(), and whenever the last preparation degraded (multi-stage steps are posed and
+  /// their grids adopted at full steps only): its solve failed,
   /// its point violates the constraints by more than early_termination_max_violation, its
   /// feedback step was cut below real_time_min_step by a bound, or (every
   /// real_time_verify_every preparations) its verification missed by more than
