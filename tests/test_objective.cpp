@@ -128,6 +128,16 @@ TEST_CASE("multi-stage: the DC motor's voltage limit and the hybrid objective", 
   }
 }
 
+namespace {
+/// Budgets by iterations, not wall time: the same steps on a loaded machine or under a sanitizer.
+template <class Plant>
+void deterministic(mintime::ControllerOptions<Plant>& o) {
+  o.step_budget_seconds = 10.0;
+  o.cold_budget_seconds = 10.0;
+  o.solver.max_iterations = 30;
+}
+}  // namespace
+
 TEST_CASE("controller: closed loops with the voltage limit and with the hybrid objective", "[objective][control][path]") {
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
@@ -139,6 +149,7 @@ TEST_CASE("controller: closed loops with the voltage limit and with the hybrid o
       const auto model = mintime::plants::dc_motor_problem(6);
       mintime::ControllerOptions<mintime::plants::DcMotor> options(backend);
       options.sample_time = sim.sample_time;
+      deterministic(options);
       mintime::Controller<mintime::plants::DcMotor> controller(model, options);
       mintime::plants::DcMotor real;
       real.inertia = 1.1;
@@ -160,6 +171,7 @@ TEST_CASE("controller: closed loops with the voltage limit and with the hybrid o
       const auto model = mintime::plants::time_energy_problem(0.5, 8);
       mintime::ControllerOptions<TimeEnergyPlant> options(backend);
       options.sample_time = sim.sample_time;
+      deterministic(options);
       mintime::Controller<TimeEnergyPlant> controller(model, options);
       mintime::ClosedLoopOptions<TimeEnergyPlant> loop;
       loop.sample_time = sim.sample_time;
