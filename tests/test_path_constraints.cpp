@@ -33,6 +33,19 @@ struct ReachPosition : mintime::plants::DoubleIntegrator {
   }
 };
 
+/// x1 = 4 from rest at 0 with the speed free, |u| <= 1: full thrust, T = sqrt(8).
+mintime::Problem<ReachPosition> reach_position_problem(int intervals) {
+  mintime::Problem<ReachPosition> p;
+  p.target_free = {true, true};
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.terminal_lower << 4.0;
+  p.terminal_upper << 4.0;
+  p.intervals = intervals;
+  p.time_guess = 3.0;
+  return p;
+}
+
 /// The undamped oscillator that must reach the energy level (x1² + x2²)/2 = 2.
 struct ReachEnergy : mintime::plants::HarmonicOscillator {
   static constexpr int nr = 1;
@@ -133,14 +146,7 @@ TEST_CASE("a target tolerance: rest to rest over 4 within 0.5 takes 2*sqrt(3.5)"
 
 TEST_CASE("multi-stage with a terminal constraint: from 20 nodes to the one interval of full thrust", "[terminal][multistage]") {
   // r = x1 = 4, the speed free: the optimum is one arc (u = 1, T = sqrt(8)), so n* = 2 nodes.
-  mintime::Problem<ReachPosition> p;
-  p.target_free = {true, true};
-  p.control_lower << -1.0;
-  p.control_upper << 1.0;
-  p.terminal_lower << 4.0;
-  p.terminal_upper << 4.0;
-  p.intervals = 19;
-  p.time_guess = 3.0;
+  const auto p = reach_position_problem(19);
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     const auto r = mintime::MultiStageSolver<ReachPosition>(mintime::SolverOptions(backend)).solve(p);
@@ -156,14 +162,7 @@ TEST_CASE("terminal constraints: a position alone, an energy level", "[terminal]
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     {  // r = x1 = 4 with the speed free: full thrust, T = sqrt(8)
-      mintime::Problem<ReachPosition> p;
-      p.target_free = {true, true};
-      p.control_lower << -1.0;
-      p.control_upper << 1.0;
-      p.terminal_lower << 4.0;
-      p.terminal_upper << 4.0;
-      p.intervals = 1;
-      p.time_guess = 3.0;
+      const auto p = reach_position_problem(1);
       const auto sol = mintime::Solver<ReachPosition>(mintime::SolverOptions(backend)).solve(p);
       REQUIRE(mintime::is_success(sol.status));
       CHECK(std::abs(sol.T - std::sqrt(8.0)) < 1e-6);

@@ -109,16 +109,22 @@ WarmStart warm_start_kind(const Solution<Plant>* warm, const Problem<Plant>& pro
   return use_multipliers && layout ? WarmStart::PrimalDual : WarmStart::Primal;
 }
 
+/// sol.T = Σ dt and sol.cost = T + the final-state cost, from sol's trajectories.
+template <class Plant>
+void set_time_and_cost(const Problem<Plant>& problem, Solution<Plant>& sol) {
+  sol.T = 0.0;
+  for (double d : sol.dt) sol.T += d;
+  sol.cost = sol.T;
+  if ((problem.final_state_weight.array() != 0.0).any()) sol.cost += problem.final_state_weight.dot(sol.s.back());
+}
+
 /// Trajectories, T and the largest violation from the final point `x`; then, for a
 /// successful status, the independent verification.
 template <class Plant>
 void finish_solution(ShootingNlp<Plant>& nlp, const double* x, const Problem<Plant>& problem,
                      const VerificationOptions& verification, Solution<Plant>& sol) {
   nlp.to_trajectory(x, sol.s, sol.u, sol.dt);
-  sol.T = 0.0;
-  for (double d : sol.dt) sol.T += d;
-  sol.cost = sol.T;
-  if ((problem.final_state_weight.array() != 0.0).any()) sol.cost += problem.final_state_weight.dot(sol.s.back());
+  set_time_and_cost(problem, sol);
   sol.max_violation = nlp.max_violation(x);
   if (is_success(sol.status) && verification.enabled) {
     sol.verification = verify(problem, sol, verification);

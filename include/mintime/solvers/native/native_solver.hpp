@@ -174,10 +174,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     copy_iterate(sol);
     nlp_->to_trajectory(ipm_.x().data(), sol.s, sol.u, sol.dt);
     sol.s.front() = start;
-    sol.T = 0.0;
-    for (double d : sol.dt) sol.T += d;
-    sol.cost = sol.T;
-    if ((problem.final_state_weight.array() != 0.0).any()) sol.cost += problem.final_state_weight.dot(sol.s.back());
+    set_time_and_cost(problem, sol);
     finish(t0, sol);
     return alpha;
   }
