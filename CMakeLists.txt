@@ -28,7 +28,8 @@ include(CMakePackageConfigHelpers)
 # ---------------------------------------------------------------------------
 option(MINTIME_BUILD_TESTS "Build the mintime tests" ${MINTIME_IS_TOP_LEVEL})
 option(MINTIME_BUILD_EXAMPLES "Build the mintime examples" ON)
-option(MINTIME_BUILD_BENCHMARKS "Build the mintime benchmarks" ON)
+# Off by default: the benchmarks take as long to build as the tests and are run on purpose.
+option(MINTIME_BUILD_BENCHMARKS "Build the mintime benchmarks (ctest -L benchmark)" OFF)
 option(MINTIME_WERROR "Treat compiler warnings as errors in mintime's own targets" OFF)
 option(MINTIME_GPL_SUITESPARSE "Link CHOLMOD and UMFPACK (GPL code in SuiteSparse 5.x) for the native solver's KKT backends" ON)
 

@@ -9,6 +9,9 @@
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo_plants.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_control {
+
 using mintime::StepStatus;
 using mintime::plants::Rocket;
 using mintime::plants::Servo;
@@ -430,3 +433,5 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
     CHECK(std::abs(before.x(1)) < 0.01);
   }
 }
+
+}  // namespace test_control

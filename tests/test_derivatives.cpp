@@ -13,6 +13,9 @@
 #include <set>
 #include <vector>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_derivatives {
+
 namespace {
 
 using Dense = Eigen::MatrixXd;
@@ -496,3 +499,5 @@ TEST_CASE("the second-order adjoint reports an infinite plant Hessian in hessian
   // The Jet2 pass tests the Hessians itself.
   CHECK_FALSE(mintime::second_order_jet(CuspPlant{}, Integrator::RK4, 10, z, eval));
 }
+
+}  // namespace test_derivatives

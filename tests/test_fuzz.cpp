@@ -11,6 +11,9 @@
 #include <mintime/plants/zoo.hpp>
 #include <random>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_fuzz {
+
 using mintime::SolverBackend;
 using mintime::Status;
 
@@ -190,3 +193,5 @@ TEST_CASE("fuzz: a controller built on a problem with inconsistent bounds never 
     }
   }
 }
+
+}  // namespace test_fuzz

@@ -7,6 +7,9 @@
 #include <mintime/problem.hpp>
 #include <vector>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_integrators {
+
 namespace {
 
 struct Decay {  // x' = -x + u: x(t) = u + (x0 - u) e^{-t}
@@ -137,3 +140,5 @@ TEST_CASE("intervals integrated in lockstep equal one-by-one integration bit for
     }
   }
 }
+
+}  // namespace test_integrators

@@ -11,6 +11,9 @@
 #include <mintime/solvers/native/interior_point.hpp>
 #include <vector>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_interior_point_parts {
+
 using mintime::ipm::AlgorithmParameters;
 using mintime::ipm::Filter;
 using mintime::ipm::InertiaCorrection;
@@ -242,3 +245,5 @@ TEST_CASE("second-order correction: the Maratos step is rejected, its correction
   CHECK(std::abs(x * x + y * y - 1.0) < 0.1 * theta_full_step);  // back near the circle
   CHECK(std::abs(y) < 0.5 * std::sin(angle));   // and nearer the optimum (1, 0)
 }
+
+}  // namespace test_interior_point_parts

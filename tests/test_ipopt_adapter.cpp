@@ -9,6 +9,9 @@
 
 #include "broken_plant.hpp"
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_ipopt_adapter {
+
 using mintime::Derivatives;
 using mintime::Grid;
 using mintime::Integrator;
@@ -105,3 +108,5 @@ TEST_CASE("status names are stable", "[status]") {
   CHECK(mintime::is_success(Status::AcceptableLevel));
   CHECK_FALSE(mintime::is_success(Status::MaxIterations));
 }
+
+}  // namespace test_ipopt_adapter

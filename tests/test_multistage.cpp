@@ -6,6 +6,9 @@
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_multistage {
+
 using mintime::Grid;
 using mintime::Status;
 using mintime::plants::Rocket;
@@ -317,3 +320,5 @@ TEST_CASE("arc detection reaches n* and T* from 20 nodes in a handful of solves,
     });
   }
 }
+
+}  // namespace test_multistage

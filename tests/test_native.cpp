@@ -14,6 +14,9 @@
 #include "broken_plant.hpp"
 #include "maratos_nlp.hpp"
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_native {
+
 using mintime::Grid;
 using mintime::Integrator;
 using mintime::KktBackend;
@@ -539,3 +542,5 @@ TEST_CASE("real-time iteration: the feedback is the exact solution's first-order
   CHECK(solver.feedback_into(p.start, fed) == 0.0);
   CHECK(fed.status == Status::SolverError);
 }
+
+}  // namespace test_native

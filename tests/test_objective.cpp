@@ -9,6 +9,9 @@
 #include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/time_energy.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_objective {
+
 using mintime::Status;
 using mintime::plants::TimeEnergyPlant;
 
@@ -187,3 +190,5 @@ TEST_CASE("controller: closed loops with the voltage limit and with the hybrid o
     }
   }
 }
+
+}  // namespace test_objective

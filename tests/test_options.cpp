@@ -8,6 +8,9 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_options {
+
 using mintime::SolverBackend;
 using mintime::SolverOptions;
 using mintime::Status;
@@ -143,3 +146,5 @@ TEST_CASE("validate refuses finite bounds that the solvers would read as no boun
   infinite.state_lower[0] = -mintime::infinity;  // an infinite bound is the way to say "none"
   CHECK(mintime::validate(infinite).empty());
 }
+
+}  // namespace test_options

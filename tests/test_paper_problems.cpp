@@ -8,6 +8,9 @@
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_paper_problems {
+
 using mintime::Grid;
 using mintime::Integrator;
 using mintime::SolverBackend;
@@ -173,3 +176,5 @@ TEST_CASE("bad input is refused with a status and a message, never solved", "[pa
     { auto q = p; q.interval_max = 0.0; refused(q); }
   }
 }
+
+}  // namespace test_paper_problems

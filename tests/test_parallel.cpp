@@ -9,6 +9,9 @@
 #include <thread>
 #include <vector>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_parallel {
+
 namespace {
 /// Runs `jobs` loops of `count` on `pool` and checks that each index ran once per loop.
 void check_each_index_once(mintime::ParallelFor& pool, int count, int jobs, std::chrono::microseconds pause = {}) {
@@ -95,3 +98,5 @@ TEST_CASE("ParallelFor shuts down cleanly whether its helpers spin or sleep", "[
   }  // every destructor joined its helpers (a hang here would time the test out)
   SUCCEED();
 }
+
+}  // namespace test_parallel

@@ -10,6 +10,9 @@
 #include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/zoo.hpp>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_path_constraints {
+
 using mintime::Status;
 using mintime::plants::RocketWithSpeedPath;
 
@@ -199,3 +202,5 @@ TEST_CASE("terminal constraints: a position alone, an energy level", "[terminal]
   bad.terminal_upper << 2.0;
   CHECK(mintime::validate(bad).find("terminal constraint 0") != std::string::npos);
 }
+
+}  // namespace test_path_constraints

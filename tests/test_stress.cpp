@@ -7,6 +7,9 @@
 #include <mintime/plants/paper_plants.hpp>
 #include <random>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_stress {
+
 namespace {
 
 template <class Plant>
@@ -72,3 +75,5 @@ TEST_CASE("rocket: random starts and targets, some unreachable, are verified or 
     check_random_rockets(mintime::SolverOptions(backend));
   }
 }
+
+}  // namespace test_stress

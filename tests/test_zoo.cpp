@@ -9,6 +9,9 @@
 #include <mintime/plants/zoo.hpp>
 #include <string>
 
+// Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
+namespace test_zoo {
+
 using mintime::SolverBackend;
 using mintime::Status;
 
@@ -91,3 +94,5 @@ TEST_CASE("zoo: the paper's guess alone is one solve", "[zoo][cold_start]") {
   CHECK(mintime::is_success(cascade.status));
   CHECK(cascade.iterations > single.iterations);
 }
+
+}  // namespace test_zoo

@@ -167,14 +167,14 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     IpoptStartPoint& start = tnlp_->start_point();
     start.x.resize(static_cast<std::size_t>(nlp.variables()));
     const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
-    if (kind != WarmStart::None) {
+    if (kind != WarmStart::None && warm != nullptr) {  // the second test for GCC 14's -Warray-bounds
       // The primal point comes from the trajectories, so a shifted plan (the controller's
       // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
       nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
     } else {
       nlp.initial_guess(start.x.data());
     }
-    if (kind == WarmStart::PrimalDual) {
+    if (kind == WarmStart::PrimalDual && warm != nullptr) {
       start.lambda = warm->constraint_multipliers;
       start.z_lower = warm->lower_bound_multipliers;
       start.z_upper = warm->upper_bound_multipliers;

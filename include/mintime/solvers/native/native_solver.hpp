@@ -231,7 +231,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       start.bound_push = options_.trajectory_bound_push;
       start.centred_bound_multipliers = true;
     }
-    if (kind == WarmStart::PrimalDual) {
+    if (kind == WarmStart::PrimalDual && warm != nullptr) {
       start.lambda = warm->constraint_multipliers.data();
       start.z_lower = warm->lower_bound_multipliers.data();
       start.z_upper = warm->upper_bound_multipliers.data();
