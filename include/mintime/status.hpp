@@ -75,4 +75,12 @@ inline bool is_success(Status status) {
   return status == Status::Solved || status == Status::AcceptableLevel;
 }
 
+/// True for a solve that failed outright (infeasible, numerical or evaluation failure, a
+/// solver error): not a budget running out and not a refused input. The controller retries
+/// such a warm solve cold.
+inline bool is_failure(Status status) {
+  return status == Status::Infeasible || status == Status::NumericalFailure || status == Status::EvaluationError ||
+         status == Status::SolverError;
+}
+
 }  // namespace mintime

@@ -56,6 +56,7 @@
 #include "controller_options.hpp"
 #include "holding_control.hpp"
 #include "plan_shift.hpp"
+#include "real_time_iteration.hpp"
 
 namespace mintime {
 
@@ -75,7 +76,7 @@ class Controller {
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
       background_ = std::make_unique<BackgroundSearch<Plant>>(with_budget_for_search(options_), options_.multi_stage);
     log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
-    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &prepared_}) clear_keeping_capacity(*buffer);  // sizes the messages
+    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
   const Solution<Plant>& plan() const { return plan_; }
@@ -87,7 +88,7 @@ class Controller {
   void set_plant(const Plant& plant) {
     problem_.plant = plant;
     held_known_ = false;  // the holding control depends on the model
-    rti_ready_ = false;   // prepared on the old model
+    rti_.discard();  // prepared on the old model
   }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const {
@@ -119,7 +120,7 @@ class Controller {
     clear_keeping_capacity(warm_);
     has_plan_ = false;
     restarting_ = false;
-    rti_ready_ = false;
+    rti_.discard();
     failures_ = early_ = 0;
     ++search_generation_;  // a background search posed before the reset is dropped
   }
@@ -150,9 +151,9 @@ class Controller {
     prepare_pending_ = true;
     last_measured_ = measured;
     last_target_ = target;
-    if (real_time_feedback_usable(target, now)) {
-      NativeSolver<Plant>& native = *solver_.native();
-      rti_alpha_ = native.feedback_into(measured, result_);
+    if (options_.real_time_iteration && solver_.native() != nullptr &&
+        rti_.usable(problem_, target, now, options_.sample_time)) {
+      rti_.feedback(*solver_.native(), measured, result_);
       std::swap(plan_, result_);
       warm_ = plan_;
       has_plan_ = true;
@@ -168,7 +169,7 @@ class Controller {
     pose_problem(measured, target, elapsed);
     Solution<Plant>& sol = result_;
     solve_step(t0, out, sol);
-    rti_alpha_ = 1.0;
+    rti_.full_step();
     return finish(out, adopt(sol, out), t0);
   }
 
@@ -178,18 +179,15 @@ class Controller {
   double prepare() {
     if (!prepare_pending_) return 0.0;
     prepare_pending_ = false;
-    rti_ready_ = false;
+    rti_.discard();
     NativeSolver<Plant>* native = solver_.native();
     if (!options_.real_time_iteration || native == nullptr || !(options_.sample_time > 0.0) || !has_plan_ ||
-        !(rti_alpha_ >= options_.real_time_min_step))
+        !rti_.may_prepare(options_))
       return 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     const double period = options_.sample_time;
-    // Where the plant will be at the next sample: u_0 is held for a period (the plan's first
-    // interval is at least one long), so the model integrated from the measurement.
-    const State start = last_measured_.cwiseMax(problem_.state_lower).cwiseMin(problem_.state_upper);
-    const State predicted =
-        integrate_interval(problem_.plant, problem_.integrator, start, last_u_, period, std::max(1, problem_.substeps));
+    // u_0 is held for a period (the plan's first interval is at least one long).
+    const State predicted = RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period);
     if (predicted.allFinite()) {
       shifted_ = warm_;
       shift_plan(shifted_, period);
@@ -199,17 +197,7 @@ class Controller {
       while (shifted_.intervals() < intervals_) grow_in_place(shifted_);
       pose_problem(predicted, last_target_, period);
       problem_.intervals = shifted_.intervals();
-      const bool verify = options_.real_time_verify_every > 0 && ++preparations_ % options_.real_time_verify_every == 0;
-      const bool ready = native->prepare_into(problem_, &shifted_, options_.preparation_iterations, prepared_, verify);
-      const auto& v = prepared_.verification;
-      const bool degraded = is_failure(prepared_.status) || !(prepared_.max_violation <= options_.early_termination_max_violation) ||
-                            (v.performed && !v.passed &&
-                             !(v.target_error <= options_.inaccurate_plan_tolerance &&
-                               v.bound_violation <= options_.inaccurate_plan_tolerance &&
-                               v.path_violation <= options_.inaccurate_plan_tolerance));
-      rti_ready_ = ready && !degraded;
-      rti_time_ = last_time_ + period;
-      rti_target_ = last_target_;
+      rti_.prepare(*native, problem_, shifted_, last_time_ + period, options_);
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!log_.empty()) log_[log_.size() < log_.capacity() ? log_.size() - 1 : (log_next_ + log_.size() - 1) % log_.size()].step_ms += ms;
@@ -217,14 +205,6 @@ class Controller {
   }
 
  private:
-  /// The prepared system may answer this sample: prepared, for this target, at this time.
-  bool real_time_feedback_usable(const State& target, double now) const {
-    if (!rti_ready_ || solver_.native() == nullptr) return false;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != rti_target_[i]) return false;
-    return std::abs(now - rti_time_) <= 0.25 * options_.sample_time;
-  }
-
   /// (0) A finite measurement and target, and time that does not go backwards.
   bool input_valid(const State& measured, const State& target, double now) const {
     for (int i = 0; i < Plant::nx; ++i)
@@ -412,11 +392,6 @@ class Controller {
     return options_.solver.max_iterations;
   }
 
-  /// The solve ended without a usable result for a reason other than its budget.
-  static bool is_failure(Status s) {
-    return s == Status::Infeasible || s == Status::NumericalFailure || s == Status::EvaluationError || s == Status::SolverError;
-  }
-
   /// The background search is not bound by the step budget, only by the solver's own.
   static SolverOptions with_budget_for_search(const ControllerOptions<Plant>& o) {
     return o.solver;
@@ -495,13 +470,9 @@ class Controller {
   int early_ = 0;
   long steps_ = 0;
   // Real-time iteration (prepare() and feedback()).
-  Solution<Plant> prepared_;       ///< the point the prepared system was linearised at
-  State last_measured_ = State::Zero(), last_target_ = State::Zero(), rti_target_ = State::Zero();
-  bool prepare_pending_ = false;   ///< a feedback() ran and prepare() has not
-  bool rti_ready_ = false;         ///< a prepared system waits for the sample at rti_time_
-  double rti_time_ = 0.0;
-  double rti_alpha_ = 1.0;         ///< the last feedback step's length (1: not cut)
-  long preparations_ = 0;
+  RealTimeIteration<Plant> rti_;
+  State last_measured_ = State::Zero(), last_target_ = State::Zero();
+  bool prepare_pending_ = false;  ///< a feedback() ran and prepare() has not
   std::vector<ControlStep<Plant>> log_;  ///< ring buffer of log_capacity steps
   std::size_t log_next_ = 0;             ///< oldest entry once the ring is full
 };
