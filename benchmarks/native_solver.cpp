@@ -12,7 +12,7 @@
 //    (rocket, dynamic and uniform grids, 4 to 5000 nodes), and whole native solves, per
 //    backend. This is how the default backend was chosen.
 // 3. Scaling: rocket on the uniform grid with forward Euler (the paper's reference setting),
-//    100 -> 1000 -> 2000 -> 5000 nodes (up to --max-nodes), native and Ipopt, with statuses.
+//    100 -> 1000 -> 2000 -> 5000 -> 10000 nodes (up to --max-nodes), native and Ipopt, with statuses.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -219,7 +219,7 @@ mintime::Problem<Rocket> euler_uniform(int nodes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeats = 20, max_nodes = 5000;
+  int repeats = 20, max_nodes = 10000;
   std::string out;
   if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--max-nodes", &max_nodes}}, out)) return 2;
   repeats = std::max(1, repeats);
@@ -260,10 +260,10 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "scaling: rocket, uniform grid, Euler (native / Ipopt)\n");
   bench::Json scaling = bench::Json::object();
   double native_base = 0.0, ipopt_base = 0.0;
-  for (int nodes : {100, 1000, 2000, 5000}) {
+  for (int nodes : {100, 1000, 2000, 5000, 10000}) {
     if (nodes > max_nodes) continue;
     const auto p = euler_uniform(nodes);
-    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : 3;  // medians of few at the top
+    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1;  // few at the top
     mintime::NativeSolver<Rocket> native;
     mintime::IpoptSolver<Rocket> ipopt;
     mintime::Solution<Rocket> a, b;
@@ -283,14 +283,24 @@ int main(int argc, char** argv) {
     o["ipopt_iterations"] = b.iterations;
     o["native_T"] = a.T;
     o["ipopt_T"] = b.T;
+    // Iterations differ between sizes (from 2000 nodes on, the solvers may find the chattering
+    // cruise of docs/performance.md#scaling), so the cost of one iteration is reported too.
+    // No plan may beat the relaxed optimum of the chattering cruise (tools/rocket_relaxed) by
+    // more than forward Euler's error on these grids (the re-simulation bounds it).
+    constexpr double relaxed_optimum = 7.518886, euler_margin = 1e-3;
+    o["native_above_relaxed_optimum"] = a.T >= relaxed_optimum - euler_margin;
+    o["ipopt_above_relaxed_optimum"] = b.T >= relaxed_optimum - euler_margin;
+    o["native_ms_per_iteration"] = ns.median() / std::max(1, a.iterations);
+    o["ipopt_ms_per_iteration"] = is.median() / std::max(1, b.iterations);
     o["native_us_per_node"] = 1e3 * ns.median() / nodes;
     o["ipopt_us_per_node"] = 1e3 * is.median() / nodes;
     o["native_ratio_to_100_nodes"] = ns.median() / native_base;
     o["ipopt_ratio_to_100_nodes"] = is.median() / ipopt_base;
     scaling["nodes_" + std::to_string(nodes)] = o;
-    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, x%.1f vs 100 nodes) | ipopt %9.2f ms (%s, %3d it, x%.1f) | ipopt/native x%.1f\n",
-                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / native_base, is.median(),
-                 mintime::to_string(b.status), b.iterations, is.median() / ipopt_base, is.median() / ns.median());
+    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs 100 nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
+                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / std::max(1, a.iterations), a.T,
+                 ns.median() / native_base, is.median(), mintime::to_string(b.status), b.iterations,
+                 is.median() / std::max(1, b.iterations), b.T, is.median() / ipopt_base, is.median() / ns.median());
   }
 
   bench::Json root;
