@@ -5,6 +5,10 @@
 //   if (step.status == mintime::StepStatus::NoPlan) warn("holding the target control");
 //   apply(step.u);  // always finite and within the control bounds
 
+#include <algorithm>
+#include <cstddef>
+#include <vector>
+
 #include "../model.hpp"
 #include "../status.hpp"
 
@@ -50,6 +54,53 @@ struct ControlStep {
 struct StepTiming {
   int steps = 0;
   double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
+};
+
+/// The last `capacity` steps in a ring sized once, so recording a step never allocates.
+template <class Plant>
+class StepLog {
+ public:
+  explicit StepLog(std::size_t capacity) { ring_.reserve(std::max<std::size_t>(1, capacity)); }
+
+  void record(const ControlStep<Plant>& step) {
+    if (ring_.size() < ring_.capacity()) {
+      ring_.push_back(step);
+    } else {
+      ring_[next_] = step;
+      next_ = (next_ + 1) % ring_.size();
+    }
+  }
+  bool empty() const { return ring_.empty(); }
+  /// The newest step (the log must not be empty).
+  ControlStep<Plant>& newest() { return ring_[(next_ + ring_.size() - 1) % ring_.size()]; }
+
+  /// Oldest first.
+  std::vector<ControlStep<Plant>> steps() const {
+    std::vector<ControlStep<Plant>> out(ring_.begin() + static_cast<std::ptrdiff_t>(next_), ring_.end());
+    out.insert(out.end(), ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(next_));
+    return out;
+  }
+
+  /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
+  StepTiming timing(std::size_t skip = 0) const {
+    StepTiming t;
+    if (ring_.size() <= skip) return t;
+    const std::vector<ControlStep<Plant>> all = steps();
+    std::vector<double> ms;
+    ms.reserve(all.size() - skip);
+    for (std::size_t i = skip; i < all.size(); ++i) ms.push_back(all[i].step_ms);
+    std::sort(ms.begin(), ms.end());
+    auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
+    t.steps = static_cast<int>(ms.size());
+    t.median_ms = at(0.5);
+    t.p99_ms = at(0.99);
+    t.max_ms = ms.back();
+    return t;
+  }
+
+ private:
+  std::vector<ControlStep<Plant>> ring_;
+  std::size_t next_ = 0;  ///< the oldest entry once the ring is full
 };
 
 }  // namespace mintime

@@ -71,11 +71,10 @@ class Controller {
   explicit Controller(Problem<Plant> problem, ControllerOptions<Plant> options = {})
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
-        base_interval_min_(problem_.interval_min) {
+        base_interval_min_(problem_.interval_min), log_(options_.log_capacity) {
     if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
       background_ = std::make_unique<BackgroundSearch<Plant>>(with_budget_for_search(options_), options_.multi_stage);
-    log_.reserve(std::max<std::size_t>(1, options_.log_capacity));
     for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
@@ -91,28 +90,9 @@ class Controller {
     rti_.discard();  // prepared on the old model
   }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
-  std::vector<ControlStep<Plant>> log() const {
-    std::vector<ControlStep<Plant>> out(log_.begin() + static_cast<std::ptrdiff_t>(log_next_), log_.end());
-    out.insert(out.end(), log_.begin(), log_.begin() + static_cast<std::ptrdiff_t>(log_next_));
-    return out;
-  }
-
+  std::vector<ControlStep<Plant>> log() const { return log_.steps(); }
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
-  StepTiming timing(std::size_t skip = 0) const {
-    StepTiming t;
-    const std::vector<ControlStep<Plant>> steps = log();
-    if (steps.size() <= skip) return t;
-    std::vector<double> ms;
-    ms.reserve(steps.size() - skip);
-    for (std::size_t i = skip; i < steps.size(); ++i) ms.push_back(steps[i].step_ms);
-    std::sort(ms.begin(), ms.end());
-    auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
-    t.steps = static_cast<int>(ms.size());
-    t.median_ms = at(0.5);
-    t.p99_ms = at(0.99);
-    t.max_ms = ms.back();
-    return t;
-  }
+  StepTiming timing(std::size_t skip = 0) const { return log_.timing(skip); }
 
   /// Forgets the plan: the next step solves from the paper's initial guess.
   void reset() {
@@ -151,8 +131,7 @@ class Controller {
     prepare_pending_ = true;
     last_measured_ = measured;
     last_target_ = target;
-    if (options_.real_time_iteration && solver_.native() != nullptr &&
-        rti_.usable(problem_, target, now, options_.sample_time)) {
+    if (solver_.native() != nullptr && rti_.usable(problem_, target, now, options_.sample_time)) {
       rti_.feedback(*solver_.native(), measured, result_);
       std::swap(plan_, result_);
       warm_ = plan_;
@@ -200,7 +179,7 @@ class Controller {
       rti_.prepare(*native, problem_, shifted_, last_time_ + period, options_);
     }
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!log_.empty()) log_[log_.size() < log_.capacity() ? log_.size() - 1 : (log_next_ + log_.size() - 1) % log_.size()].step_ms += ms;
+    if (!log_.empty()) log_.newest().step_ms += ms;
     return ms;
   }
 
@@ -366,7 +345,7 @@ class Controller {
     out.T = has_plan_ ? plan_.T : 0.0;
     out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     out.feedback_ms = out.step_ms;
-    record(out);
+    log_.record(out);
     return out;
   }
 
@@ -403,15 +382,6 @@ class Controller {
     return s;
   }
 
-
-  void record(const ControlStep<Plant>& step) {
-    if (log_.size() < log_.capacity()) {
-      log_.push_back(step);
-    } else {
-      log_[log_next_] = step;
-      log_next_ = (log_next_ + 1) % log_.size();
-    }
-  }
 
   Control safe_target_control() const {
     return target_control_.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
@@ -473,8 +443,7 @@ class Controller {
   RealTimeIteration<Plant> rti_;
   State last_measured_ = State::Zero(), last_target_ = State::Zero();
   bool prepare_pending_ = false;  ///< a feedback() ran and prepare() has not
-  std::vector<ControlStep<Plant>> log_;  ///< ring buffer of log_capacity steps
-  std::size_t log_next_ = 0;             ///< oldest entry once the ring is full
+  StepLog<Plant> log_;
 };
 
 }  // namespace mintime
