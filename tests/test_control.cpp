@@ -52,6 +52,56 @@ TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[c
   CHECK(p.dt[0] == 0.0);
 }
 
+TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must be held a sample",
+          "[control][rti]") {
+  // A plan at a switching point, as an interior-point solve leaves it one sample later: a
+  // sliver left of the pinned first interval, a collapsed second one, then the arc.
+  const auto problem = mintime::plants::servo_controller_problem();
+  const Servo plant;
+  const Eigen::Matrix<double, 1, 1> brake(-1.0);
+  mintime::Solution<Servo> plan;
+  plan.dt = {1e-9, 0.0, 0.3};
+  plan.u = {brake, brake, brake};
+  plan.s = {Eigen::Vector2d(1.5, 4.0)};
+  for (std::size_t k = 0; k < 3; ++k)
+    plan.s.push_back(mintime::integrate_interval(plant, problem.integrator, plan.s[k], plan.u[k], plan.dt[k], problem.substeps));
+  auto defect = [&](const mintime::Solution<Servo>& p, std::size_t k) {
+    return (mintime::integrate_interval(plant, problem.integrator, p.s[k], p.u[k], p.dt[k], problem.substeps) - p.s[k + 1])
+        .lpNorm<Eigen::Infinity>();
+  };
+  const double sample = 1e-4;
+
+  // What the bounds alone would do: the first interval raised to a sample, s_1 left behind
+  // by the state's change in a sample (here 1.6e-3 rad/s, above a real-time iteration's 1e-3).
+  auto raised = plan;
+  raised.dt[0] = sample;
+  CHECK(defect(raised, 0) > 1e-3);
+
+  auto lengthened = plan;
+  REQUIRE(mintime::lengthen_first_interval(lengthened, problem, sample));
+  CHECK(lengthened.dt[0] == sample);
+  CHECK(lengthened.dt[1] == 0.0);  // nothing to lend: passed over
+  CHECK(lengthened.dt[2] == Approx(0.3 - (sample - 1e-9)).epsilon(1e-12));
+  CHECK(lengthened.dt[0] + lengthened.dt[1] + lengthened.dt[2] == Approx(1e-9 + 0.3).epsilon(1e-14));
+  CHECK(defect(lengthened, 0) < 1e-15);  // re-simulated
+  CHECK(defect(lengthened, 1) < 1e-15);
+  // The lender starts a sample further along its arc and is that much shorter: consistent up
+  // to the fixed-step integrator's error with the changed step (1.3e-7 here).
+  CHECK(defect(lengthened, 2) < 1e-6);
+  CHECK(lengthened.s.back() == plan.s.back());  // the end node (the target side) is untouched
+
+  // Long enough already, or nothing that can lend: unchanged.
+  auto already = plan;
+  already.dt[0] = 2 * sample;
+  CHECK_FALSE(mintime::lengthen_first_interval(already, problem, sample));
+  CHECK(already.dt[0] == 2 * sample);
+  auto short_plan = plan;
+  short_plan.dt = {1e-9, 0.0, 0.5 * sample};
+  CHECK_FALSE(mintime::lengthen_first_interval(short_plan, problem, sample));
+  CHECK(short_plan.dt[0] == 1e-9);
+  CHECK(short_plan.s[1] == plan.s[1]);
+}
+
 #ifdef MINTIME_WITH_IPOPT
 TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence and stands still",
           "[control][servo]") {

@@ -3,6 +3,7 @@
 //
 //   mintime::shift_plan(plan, /*elapsed=*/0.005);   // drop expired intervals, shorten the first
 //   plan.s[0] = measured_state;
+//   mintime::lengthen_first_interval(plan, problem, /*minimum=*/0.001);  // u_0 is held a sample
 //
 // Intervals that have fully expired are erased together with their node and control, as in
 // the paper; the first remaining interval is shortened by the time already spent in it. At
@@ -10,6 +11,8 @@
 
 #include <algorithm>
 
+#include "../integrators/integrator.hpp"
+#include "../problem.hpp"
 #include "../solution.hpp"
 
 namespace mintime {
@@ -31,6 +34,39 @@ int shift_plan(Solution<Plant>& plan, double elapsed) {
   for (double d : plan.dt) plan.T += d;
   plan.cost = plan.T + final_state_cost;
   return dropped;
+}
+
+/// The next problem holds u_0 for at least `minimum` (its first_interval_min). A shifted
+/// plan's first interval is usually shorter: an interior-point plan keeps a pinned first
+/// interval just above its bound, so the shift leaves a sliver of it. Raising the length
+/// alone (what the bounds would do) leaves s_1 a sample behind: a defect of the state's
+/// change in a sample, larger than a real-time iteration's tolerance at high rates.
+/// Instead the time is taken from the intervals that follow (the first that can lend it,
+/// passing over collapsed ones, as at a switching point), and the nodes up to there are
+/// re-simulated from s_0 with the plan's controls: the plan stays consistent wherever the
+/// lending interval has the first one's control (a pinned interval on the arc that
+/// follows). Returns false, changing nothing, where the rest of the plan is too short.
+template <class Plant>
+bool lengthen_first_interval(Solution<Plant>& plan, const Problem<Plant>& problem, double minimum) {
+  if (plan.dt.size() < 2 || !(plan.dt.front() < minimum)) return false;
+  double spare = 0.0;
+  std::size_t lender = 1;
+  for (; lender < plan.dt.size(); ++lender) {
+    spare += std::max(0.0, plan.dt[lender] - problem.interval_min);
+    if (spare >= minimum - plan.dt.front()) break;
+  }
+  if (lender == plan.dt.size()) return false;
+  double needed = minimum - plan.dt.front();
+  for (std::size_t k = 1; k <= lender; ++k) {
+    const double lent = std::min(needed, std::max(0.0, plan.dt[k] - problem.interval_min));
+    plan.dt[k] -= lent;
+    needed -= lent;
+  }
+  plan.dt.front() = minimum;
+  const int substeps = std::max(1, problem.substeps);
+  for (std::size_t k = 0; k < lender; ++k)
+    plan.s[k + 1] = integrate_interval(problem.plant, problem.integrator, plan.s[k], plan.u[k], plan.dt[k], substeps);
+  return true;
 }
 
 }  // namespace mintime
