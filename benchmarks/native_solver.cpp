@@ -13,6 +13,9 @@
 //    backend. This is how the default backend was chosen.
 // 3. Scaling: rocket on the uniform grid with forward Euler (the paper's reference setting),
 //    100 -> 1000 -> 2000 -> 5000 -> 10000 nodes (up to --max-nodes), native and Ipopt, with statuses.
+// 4. Scaling where the optimum keeps its structure: the servo (0 -> 2 rad, a cruise on the
+//    velocity bound, no singular arc to chatter on) on the uniform grid with forward Euler,
+//    1000 -> 10000 nodes, native and Ipopt. `--servo-scaling-only 1` runs this part alone.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -209,6 +212,55 @@ bench::Json solves_per_backend(const char* name, const mintime::Problem<Plant>& 
   return o;
 }
 
+mintime::Problem<mintime::plants::Servo> servo_euler_uniform(int nodes) {
+  auto p = mintime::plants::servo_problem(0.0, 2.0, nodes - 1);
+  p.grid = Grid::Uniform;
+  p.integrator = mintime::Integrator::Euler;
+  p.substeps = 1;
+  return p;
+}
+
+/// Section 4: time per cold solve at 1000 and 10000 nodes and its ratio, native and Ipopt.
+bench::Json servo_scaling(int repeats, int max_nodes) {
+  using mintime::plants::Servo;
+  std::fprintf(stderr, "scaling: servo 0 -> 2 rad, uniform grid, Euler (native / Ipopt)\n");
+  bench::Json scaling = bench::Json::object();
+  double native_base = 0.0, ipopt_base = 0.0;
+  for (int nodes : {1000, 10000}) {
+    if (nodes > max_nodes) continue;
+    const auto p = servo_euler_uniform(nodes);
+    const int reps = nodes <= 1000 ? std::max(3, repeats / 4) : 3;
+    mintime::NativeSolver<Servo> native;
+    mintime::IpoptSolver<Servo> ipopt;
+    mintime::Solution<Servo> a, b;
+    const bench::Samples ns = cold_solves(native, p, reps, a);
+    const bench::Samples is = cold_solves(ipopt, p, nodes <= 1000 ? reps : 1, b);
+    if (nodes == 1000) {
+      native_base = ns.median();
+      ipopt_base = is.median();
+    }
+    bench::Json o;
+    o["native_ms"] = ns.median();
+    o["ipopt_ms"] = is.median();
+    o["native_status"] = mintime::to_string(a.status);
+    o["ipopt_status"] = mintime::to_string(b.status);
+    o["native_iterations"] = a.iterations;
+    o["ipopt_iterations"] = b.iterations;
+    o["native_T"] = a.T;
+    o["ipopt_T"] = b.T;
+    o["native_ms_per_iteration"] = ns.median() / std::max(1, a.iterations);
+    o["ipopt_ms_per_iteration"] = is.median() / std::max(1, b.iterations);
+    o["native_ratio_to_1000_nodes"] = ns.median() / native_base;
+    o["ipopt_ratio_to_1000_nodes"] = is.median() / ipopt_base;
+    scaling["nodes_" + std::to_string(nodes)] = o;
+    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs 1000 nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f)\n",
+                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / std::max(1, a.iterations), a.T,
+                 ns.median() / native_base, is.median(), mintime::to_string(b.status), b.iterations,
+                 is.median() / std::max(1, b.iterations), b.T, is.median() / ipopt_base);
+  }
+  return scaling;
+}
+
 mintime::Problem<Rocket> euler_uniform(int nodes) {
   auto p = mintime::plants::rocket_problem(nodes - 1, Grid::Uniform);
   p.integrator = mintime::Integrator::Euler;
@@ -219,11 +271,20 @@ mintime::Problem<Rocket> euler_uniform(int nodes) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int repeats = 20, max_nodes = 10000;
+  int repeats = 20, max_nodes = 10000, servo_scaling_only = 0;
   std::string out;
-  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--max-nodes", &max_nodes}}, out)) return 2;
+  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--max-nodes", &max_nodes}, {"--servo-scaling-only", &servo_scaling_only}}, out))
+    return 2;
   repeats = std::max(1, repeats);
   mintime::tune_allocator_for_solver();  // Ipopt's best setting; the native solver does not allocate
+  if (servo_scaling_only != 0) {
+    bench::Json root;
+    root["benchmark"] = "native_solver";
+    root["repeats"] = repeats;
+    root["scaling_uniform_servo"] = servo_scaling(repeats, max_nodes);
+    bench::emit(root, out);
+    return 0;
+  }
 
   std::fprintf(stderr, "Table I (Ipopt / native)\n");
   bench::Json table;
@@ -311,6 +372,7 @@ int main(int argc, char** argv) {
   root["kkt_systems"] = kkt;
   root["solves_per_backend"] = per_backend;
   root["scaling_uniform"] = scaling;
+  root["scaling_uniform_servo"] = servo_scaling(repeats, max_nodes);
   bench::emit(root, out);
   return 0;
 }
