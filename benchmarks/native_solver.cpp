@@ -220,43 +220,58 @@ mintime::Problem<mintime::plants::Servo> servo_euler_uniform(int nodes) {
   return p;
 }
 
+/// One size of a scaling table: cold solves with each solver (Ipopt `ipopt_repeats` times),
+/// their medians, statuses, iterations, optima and cost per iteration.
+template <class Plant>
+bench::Json scaling_row(const mintime::Problem<Plant>& p, int repeats, int ipopt_repeats, mintime::Solution<Plant>& a,
+                        mintime::Solution<Plant>& b, double& native_ms, double& ipopt_ms) {
+  mintime::NativeSolver<Plant> native;
+  mintime::IpoptSolver<Plant> ipopt;
+  native_ms = cold_solves(native, p, repeats, a).median();
+  ipopt_ms = cold_solves(ipopt, p, ipopt_repeats, b).median();
+  bench::Json o;
+  o["native_ms"] = native_ms;
+  o["ipopt_ms"] = ipopt_ms;
+  o["speedup"] = ipopt_ms / native_ms;
+  o["native_status"] = mintime::to_string(a.status);
+  o["ipopt_status"] = mintime::to_string(b.status);
+  o["native_iterations"] = a.iterations;
+  o["ipopt_iterations"] = b.iterations;
+  o["native_T"] = a.T;
+  o["ipopt_T"] = b.T;
+  o["native_ms_per_iteration"] = native_ms / std::max(1, a.iterations);
+  o["ipopt_ms_per_iteration"] = ipopt_ms / std::max(1, b.iterations);
+  return o;
+}
+
+template <class Plant>
+void print_scaling_row(int nodes, int base_nodes, const mintime::Solution<Plant>& a, const mintime::Solution<Plant>& b,
+                       double native_ms, double ipopt_ms, double native_base, double ipopt_base) {
+  std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs %d nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
+               nodes, native_ms, mintime::to_string(a.status), a.iterations, native_ms / std::max(1, a.iterations), a.T,
+               native_ms / native_base, base_nodes, ipopt_ms, mintime::to_string(b.status), b.iterations,
+               ipopt_ms / std::max(1, b.iterations), b.T, ipopt_ms / ipopt_base, ipopt_ms / native_ms);
+}
+
 /// Section 4: time per cold solve at 1000 and 10000 nodes and its ratio, native and Ipopt.
 bench::Json servo_scaling(int repeats, int max_nodes) {
-  using mintime::plants::Servo;
   std::fprintf(stderr, "scaling: servo 0 -> 2 rad, uniform grid, Euler (native / Ipopt)\n");
   bench::Json scaling = bench::Json::object();
   double native_base = 0.0, ipopt_base = 0.0;
   for (int nodes : {1000, 10000}) {
     if (nodes > max_nodes) continue;
-    const auto p = servo_euler_uniform(nodes);
     const int reps = nodes <= 1000 ? std::max(3, repeats / 4) : 3;
-    mintime::NativeSolver<Servo> native;
-    mintime::IpoptSolver<Servo> ipopt;
-    mintime::Solution<Servo> a, b;
-    const bench::Samples ns = cold_solves(native, p, reps, a);
-    const bench::Samples is = cold_solves(ipopt, p, nodes <= 1000 ? reps : 1, b);
+    mintime::Solution<mintime::plants::Servo> a, b;
+    double native_ms = 0.0, ipopt_ms = 0.0;
+    bench::Json o = scaling_row(servo_euler_uniform(nodes), reps, nodes <= 1000 ? reps : 1, a, b, native_ms, ipopt_ms);
     if (nodes == 1000) {
-      native_base = ns.median();
-      ipopt_base = is.median();
+      native_base = native_ms;
+      ipopt_base = ipopt_ms;
     }
-    bench::Json o;
-    o["native_ms"] = ns.median();
-    o["ipopt_ms"] = is.median();
-    o["native_status"] = mintime::to_string(a.status);
-    o["ipopt_status"] = mintime::to_string(b.status);
-    o["native_iterations"] = a.iterations;
-    o["ipopt_iterations"] = b.iterations;
-    o["native_T"] = a.T;
-    o["ipopt_T"] = b.T;
-    o["native_ms_per_iteration"] = ns.median() / std::max(1, a.iterations);
-    o["ipopt_ms_per_iteration"] = is.median() / std::max(1, b.iterations);
-    o["native_ratio_to_1000_nodes"] = ns.median() / native_base;
-    o["ipopt_ratio_to_1000_nodes"] = is.median() / ipopt_base;
+    o["native_ratio_to_1000_nodes"] = native_ms / native_base;
+    o["ipopt_ratio_to_1000_nodes"] = ipopt_ms / ipopt_base;
     scaling["nodes_" + std::to_string(nodes)] = o;
-    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs 1000 nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f)\n",
-                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / std::max(1, a.iterations), a.T,
-                 ns.median() / native_base, is.median(), mintime::to_string(b.status), b.iterations,
-                 is.median() / std::max(1, b.iterations), b.T, is.median() / ipopt_base);
+    print_scaling_row(nodes, 1000, a, b, native_ms, ipopt_ms, native_base, ipopt_base);
   }
   return scaling;
 }
@@ -330,27 +345,14 @@ int main(int argc, char** argv) {
   double native_base = 0.0, ipopt_base = 0.0;
   for (int nodes : {100, 1000, 2000, 5000, 10000}) {
     if (nodes > max_nodes) continue;
-    const auto p = euler_uniform(nodes);
     const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1;  // few at the top
-    mintime::NativeSolver<Rocket> native;
-    mintime::IpoptSolver<Rocket> ipopt;
     mintime::Solution<Rocket> a, b;
-    const bench::Samples ns = cold_solves(native, p, reps, a);
-    const bench::Samples is = cold_solves(ipopt, p, nodes <= 1000 ? reps : 1, b);
+    double native_ms = 0.0, ipopt_ms = 0.0;
+    bench::Json o = scaling_row(euler_uniform(nodes), reps, nodes <= 1000 ? reps : 1, a, b, native_ms, ipopt_ms);
     if (nodes == 100) {
-      native_base = ns.median();
-      ipopt_base = is.median();
+      native_base = native_ms;
+      ipopt_base = ipopt_ms;
     }
-    bench::Json o;
-    o["native_ms"] = ns.median();
-    o["ipopt_ms"] = is.median();
-    o["speedup"] = is.median() / ns.median();
-    o["native_status"] = mintime::to_string(a.status);
-    o["ipopt_status"] = mintime::to_string(b.status);
-    o["native_iterations"] = a.iterations;
-    o["ipopt_iterations"] = b.iterations;
-    o["native_T"] = a.T;
-    o["ipopt_T"] = b.T;
     // Iterations differ between sizes (from 2000 nodes on, the solvers may find the chattering
     // cruise of docs/performance.md#scaling), so the cost of one iteration is reported too.
     // No plan may beat the relaxed optimum of the chattering cruise (tools/rocket_relaxed) by
@@ -358,17 +360,12 @@ int main(int argc, char** argv) {
     constexpr double relaxed_optimum = 7.518886, euler_margin = 1e-3;
     o["native_above_relaxed_optimum"] = a.T >= relaxed_optimum - euler_margin;
     o["ipopt_above_relaxed_optimum"] = b.T >= relaxed_optimum - euler_margin;
-    o["native_ms_per_iteration"] = ns.median() / std::max(1, a.iterations);
-    o["ipopt_ms_per_iteration"] = is.median() / std::max(1, b.iterations);
-    o["native_us_per_node"] = 1e3 * ns.median() / nodes;
-    o["ipopt_us_per_node"] = 1e3 * is.median() / nodes;
-    o["native_ratio_to_100_nodes"] = ns.median() / native_base;
-    o["ipopt_ratio_to_100_nodes"] = is.median() / ipopt_base;
+    o["native_us_per_node"] = 1e3 * native_ms / nodes;
+    o["ipopt_us_per_node"] = 1e3 * ipopt_ms / nodes;
+    o["native_ratio_to_100_nodes"] = native_ms / native_base;
+    o["ipopt_ratio_to_100_nodes"] = ipopt_ms / ipopt_base;
     scaling["nodes_" + std::to_string(nodes)] = o;
-    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs 100 nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
-                 nodes, ns.median(), mintime::to_string(a.status), a.iterations, ns.median() / std::max(1, a.iterations), a.T,
-                 ns.median() / native_base, is.median(), mintime::to_string(b.status), b.iterations,
-                 is.median() / std::max(1, b.iterations), b.T, is.median() / ipopt_base, is.median() / ns.median());
+    print_scaling_row(nodes, 100, a, b, native_ms, ipopt_ms, native_base, ipopt_base);
   }
 
   bench::Json root;
