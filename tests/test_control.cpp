@@ -100,6 +100,29 @@ TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must
   CHECK_FALSE(mintime::lengthen_first_interval(short_plan, problem, sample));
   CHECK(short_plan.dt[0] == 1e-9);
   CHECK(short_plan.s[1] == plan.s[1]);
+
+  // The NLP's floor is the larger of first_interval_min and interval_min (which the controller
+  // raises near the target), capped at interval_max: the interval is lengthened to that.
+  auto regulating = problem;
+  regulating.interval_min = 0.01;
+  auto to_floor = plan;
+  to_floor.dt = {2e-3, 0.0, 0.3};
+  REQUIRE(mintime::lengthen_first_interval(to_floor, regulating, sample));
+  CHECK(to_floor.dt[0] == 0.01);
+  CHECK(to_floor.dt[0] + to_floor.dt[1] + to_floor.dt[2] == Approx(2e-3 + 0.3).epsilon(1e-14));
+  CHECK(defect(to_floor, 0) < 1e-15);
+  auto capped = problem;
+  capped.interval_max = 0.5 * sample;
+  auto under_cap = plan;
+  REQUIRE(mintime::lengthen_first_interval(under_cap, capped, sample));
+  CHECK(under_cap.dt[0] == 0.5 * sample);
+
+  // A uniform grid has one length for every interval: nothing to lend.
+  auto uniform = problem;
+  uniform.grid = mintime::Grid::Uniform;
+  auto on_uniform = plan;
+  CHECK_FALSE(mintime::lengthen_first_interval(on_uniform, uniform, sample));
+  CHECK(on_uniform.dt == plan.dt);
 }
 
 #ifdef MINTIME_WITH_IPOPT

@@ -176,6 +176,7 @@ class Controller {
       while (shifted_.intervals() < intervals_) grow_in_place(shifted_);
       pose_problem(predicted, last_target_, period);
       problem_.intervals = shifted_.intervals();
+      shifted_.s.front() = problem_.start;  // the prediction clamped to the state bounds, as the NLP fixes it
       lengthen_first_interval(shifted_, problem_, problem_.first_interval_min);
       rti_.prepare(*native, problem_, shifted_, last_time_ + period, options_);
     }
