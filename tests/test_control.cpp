@@ -117,6 +117,34 @@ TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must
   REQUIRE(mintime::lengthen_first_interval(under_cap, capped, sample));
   CHECK(under_cap.dt[0] == 0.5 * sample);
 
+  // Where the lender's control differs from u_0 (a plan settling at the target), borrowing
+  // moves the defect to the lender; it is kept only where that defect is the smaller one, so
+  // the plan is never less consistent than with the length raised by its bound alone.
+  auto max_defect = [&](const mintime::Solution<Servo>& p) {
+    double worst = 0.0;
+    for (std::size_t k = 0; k < p.dt.size(); ++k) worst = std::max(worst, defect(p, k));
+    return worst;
+  };
+  for (const double settling_u : {-1.0, -0.12, 0.58}) {
+    mintime::Solution<Servo> settling;
+    settling.dt = {0.0184, 0.03, 0.0577};
+    settling.u = {Eigen::Matrix<double, 1, 1>(settling_u), Eigen::Matrix<double, 1, 1>(-1.0), Eigen::Matrix<double, 1, 1>(1.0)};
+    settling.s = {Eigen::Vector2d(2.034, -0.575)};
+    for (std::size_t k = 0; k < 3; ++k)
+      settling.s.push_back(mintime::integrate_interval(plant, problem.integrator, settling.s[k], settling.u[k],
+                                                       settling.dt[k], problem.substeps));
+    auto raised_only = settling;
+    raised_only.dt[0] = 0.0195;
+    auto fitted = settling;
+    auto near_target = problem;
+    near_target.interval_min = 0.0195;
+    const bool lengthened_here = mintime::lengthen_first_interval(fitted, near_target, sample);
+    if (!lengthened_here) fitted.dt[0] = 0.0195;  // what the bounds do
+    INFO("u_0 = " << settling_u << (lengthened_here ? ", borrowed" : ", raised"));
+    CHECK(max_defect(fitted) <= max_defect(raised_only) + 1e-15);
+    if (settling_u == -1.0) CHECK(lengthened_here);  // the lender has u_0's control
+  }
+
   // A uniform grid has one length for every interval: nothing to lend.
   auto uniform = problem;
   uniform.grid = mintime::Grid::Uniform;

@@ -44,10 +44,13 @@ int shift_plan(Solution<Plant>& plan, double elapsed) {
 /// change in a sample, larger than a real-time iteration's tolerance at high rates.
 /// Instead the time is taken from the intervals that follow (the first that can lend it,
 /// passing over collapsed ones, as at a switching point), and the nodes up to there are
-/// re-simulated from s_0 with the plan's controls: the plan stays consistent wherever the
-/// lending interval has the first one's control (a pinned interval on the arc that
-/// follows). Dynamic grids only (a uniform grid has one length for all intervals). Returns
-/// false, changing nothing, where the rest of the plan is too short or the grid is uniform.
+/// re-simulated from s_0 with the plan's controls. That moves the defect to the lending
+/// interval, where it vanishes if the lender has the first interval's control (a pinned
+/// interval on the arc that follows) and is of the controls' difference otherwise (a plan
+/// settling at the target), so the borrowing is kept only where it leaves the smaller defect.
+/// Dynamic grids only (a uniform grid has one length for all intervals). Returns false,
+/// changing nothing, where the rest of the plan is too short, the grid is uniform, or raising
+/// the length alone is as consistent.
 template <class Plant>
 bool lengthen_first_interval(Solution<Plant>& plan, const Problem<Plant>& problem, double minimum) {
   const double floor = std::min(std::max(problem.interval_min, minimum), problem.interval_max);
@@ -59,16 +62,24 @@ bool lengthen_first_interval(Solution<Plant>& plan, const Problem<Plant>& proble
     if (spare >= floor - plan.dt.front()) break;
   }
   if (lender == plan.dt.size()) return false;
-  double needed = floor - plan.dt.front();
-  for (std::size_t k = 1; k <= lender; ++k) {
-    const double lent = std::min(needed, std::max(0.0, plan.dt[k] - problem.interval_min));
-    plan.dt[k] -= lent;
-    needed -= lent;
-  }
-  plan.dt.front() = floor;
   const int substeps = std::max(1, problem.substeps);
-  for (std::size_t k = 0; k < lender; ++k)
-    plan.s[k + 1] = integrate_interval(problem.plant, problem.integrator, plan.s[k], plan.u[k], plan.dt[k], substeps);
+  auto flow = [&](const StateOf<Plant>& from, std::size_t k, double dt) {
+    return integrate_interval(problem.plant, problem.integrator, from, plan.u[k], dt, substeps);
+  };
+  // The lengths after borrowing, without changing the plan yet.
+  auto borrowed_length = [&](std::size_t k) {
+    if (k == 0) return floor;
+    double needed = floor - plan.dt.front();
+    for (std::size_t j = 1; j < k; ++j) needed -= std::min(needed, std::max(0.0, plan.dt[j] - problem.interval_min));
+    return plan.dt[k] - std::min(needed, std::max(0.0, plan.dt[k] - problem.interval_min));
+  };
+  const double raised_defect = (flow(plan.s[0], 0, floor) - plan.s[1]).template lpNorm<Eigen::Infinity>();
+  StateOf<Plant> node = plan.s[0];
+  for (std::size_t k = 0; k < lender; ++k) node = flow(node, k, borrowed_length(k));
+  const double borrowed_defect = (flow(node, lender, borrowed_length(lender)) - plan.s[lender + 1]).template lpNorm<Eigen::Infinity>();
+  if (!(borrowed_defect < raised_defect)) return false;
+  for (std::size_t k = lender + 1; k-- > 0;) plan.dt[k] = borrowed_length(k);  // reads only dt[0..k]
+  for (std::size_t k = 0; k < lender; ++k) plan.s[k + 1] = flow(plan.s[k], k, plan.dt[k]);
   return true;
 }
 
