@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <initializer_list>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <string>
@@ -220,60 +221,60 @@ mintime::Problem<mintime::plants::Servo> servo_euler_uniform(int nodes) {
   return p;
 }
 
-/// One size of a scaling table: cold solves with each solver (Ipopt `ipopt_repeats` times),
-/// their medians, statuses, iterations, optima and cost per iteration.
-template <class Plant>
-bench::Json scaling_row(const mintime::Problem<Plant>& p, int repeats, int ipopt_repeats, mintime::Solution<Plant>& a,
-                        mintime::Solution<Plant>& b, double& native_ms, double& ipopt_ms) {
-  mintime::NativeSolver<Plant> native;
-  mintime::IpoptSolver<Plant> ipopt;
-  native_ms = cold_solves(native, p, repeats, a).median();
-  ipopt_ms = cold_solves(ipopt, p, ipopt_repeats, b).median();
-  bench::Json o;
-  o["native_ms"] = native_ms;
-  o["ipopt_ms"] = ipopt_ms;
-  o["speedup"] = ipopt_ms / native_ms;
-  o["native_status"] = mintime::to_string(a.status);
-  o["ipopt_status"] = mintime::to_string(b.status);
-  o["native_iterations"] = a.iterations;
-  o["ipopt_iterations"] = b.iterations;
-  o["native_T"] = a.T;
-  o["ipopt_T"] = b.T;
-  o["native_ms_per_iteration"] = native_ms / std::max(1, a.iterations);
-  o["ipopt_ms_per_iteration"] = ipopt_ms / std::max(1, b.iterations);
-  return o;
-}
-
-template <class Plant>
-void print_scaling_row(int nodes, int base_nodes, const mintime::Solution<Plant>& a, const mintime::Solution<Plant>& b,
-                       double native_ms, double ipopt_ms, double native_base, double ipopt_base) {
-  std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs %d nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
-               nodes, native_ms, mintime::to_string(a.status), a.iterations, native_ms / std::max(1, a.iterations), a.T,
-               native_ms / native_base, base_nodes, ipopt_ms, mintime::to_string(b.status), b.iterations,
-               ipopt_ms / std::max(1, b.iterations), b.T, ipopt_ms / ipopt_base, ipopt_ms / native_ms);
+/// A scaling table: per size up to `max_nodes`, cold solves with each solver (the native one
+/// `repeats_at(nodes)` times, Ipopt as often up to 1000 nodes and once above), their medians,
+/// statuses, iterations, optima, cost per iteration and time relative to the first size;
+/// `extra(row, native, ipopt, nodes)` adds a table's own figures.
+template <class Plant, class MakeProblem, class RepeatsAt, class Extra>
+bench::Json scaling_table(std::initializer_list<int> sizes, int max_nodes, MakeProblem make, RepeatsAt repeats_at,
+                          Extra extra) {
+  bench::Json table = bench::Json::object();
+  const int base_nodes = *sizes.begin();
+  const std::string ratio = "_ratio_to_" + std::to_string(base_nodes) + "_nodes";
+  double native_base = 0.0, ipopt_base = 0.0;
+  for (int nodes : sizes) {
+    if (nodes > max_nodes) continue;
+    const mintime::Problem<Plant> p = make(nodes);
+    const int reps = repeats_at(nodes);
+    mintime::NativeSolver<Plant> native;
+    mintime::IpoptSolver<Plant> ipopt;
+    mintime::Solution<Plant> a, b;
+    const double native_ms = cold_solves(native, p, reps, a).median();
+    const double ipopt_ms = cold_solves(ipopt, p, nodes <= 1000 ? reps : 1, b).median();
+    if (nodes == base_nodes) {
+      native_base = native_ms;
+      ipopt_base = ipopt_ms;
+    }
+    bench::Json o;
+    o["native_ms"] = native_ms;
+    o["ipopt_ms"] = ipopt_ms;
+    o["speedup"] = ipopt_ms / native_ms;
+    o["native_status"] = mintime::to_string(a.status);
+    o["ipopt_status"] = mintime::to_string(b.status);
+    o["native_iterations"] = a.iterations;
+    o["ipopt_iterations"] = b.iterations;
+    o["native_T"] = a.T;
+    o["ipopt_T"] = b.T;
+    o["native_ms_per_iteration"] = native_ms / std::max(1, a.iterations);
+    o["ipopt_ms_per_iteration"] = ipopt_ms / std::max(1, b.iterations);
+    extra(o, a, b, nodes);
+    o["native" + ratio] = native_ms / native_base;
+    o["ipopt" + ratio] = ipopt_ms / ipopt_base;
+    table["nodes_" + std::to_string(nodes)] = o;
+    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs %d nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
+                 nodes, native_ms, mintime::to_string(a.status), a.iterations, native_ms / std::max(1, a.iterations), a.T,
+                 native_ms / native_base, base_nodes, ipopt_ms, mintime::to_string(b.status), b.iterations,
+                 ipopt_ms / std::max(1, b.iterations), b.T, ipopt_ms / ipopt_base, ipopt_ms / native_ms);
+  }
+  return table;
 }
 
 /// Section 4: time per cold solve at 1000 and 10000 nodes and its ratio, native and Ipopt.
 bench::Json servo_scaling(int repeats, int max_nodes) {
   std::fprintf(stderr, "scaling: servo 0 -> 2 rad, uniform grid, Euler (native / Ipopt)\n");
-  bench::Json scaling = bench::Json::object();
-  double native_base = 0.0, ipopt_base = 0.0;
-  for (int nodes : {1000, 10000}) {
-    if (nodes > max_nodes) continue;
-    const int reps = nodes <= 1000 ? std::max(3, repeats / 4) : 3;
-    mintime::Solution<mintime::plants::Servo> a, b;
-    double native_ms = 0.0, ipopt_ms = 0.0;
-    bench::Json o = scaling_row(servo_euler_uniform(nodes), reps, nodes <= 1000 ? reps : 1, a, b, native_ms, ipopt_ms);
-    if (nodes == 1000) {
-      native_base = native_ms;
-      ipopt_base = ipopt_ms;
-    }
-    o["native_ratio_to_1000_nodes"] = native_ms / native_base;
-    o["ipopt_ratio_to_1000_nodes"] = ipopt_ms / ipopt_base;
-    scaling["nodes_" + std::to_string(nodes)] = o;
-    print_scaling_row(nodes, 1000, a, b, native_ms, ipopt_ms, native_base, ipopt_base);
-  }
-  return scaling;
+  return scaling_table<mintime::plants::Servo>(
+      {1000, 10000}, max_nodes, servo_euler_uniform,
+      [&](int nodes) { return nodes <= 1000 ? std::max(3, repeats / 4) : 3; }, [](bench::Json&, const auto&, const auto&, int) {});
 }
 
 mintime::Problem<Rocket> euler_uniform(int nodes) {
@@ -341,32 +342,20 @@ int main(int argc, char** argv) {
       solves_per_backend("rocket, uniform, 1000 nodes, Euler", euler_uniform(1000), std::max(3, repeats / 4));
 
   std::fprintf(stderr, "scaling: rocket, uniform grid, Euler (native / Ipopt)\n");
-  bench::Json scaling = bench::Json::object();
-  double native_base = 0.0, ipopt_base = 0.0;
-  for (int nodes : {100, 1000, 2000, 5000, 10000}) {
-    if (nodes > max_nodes) continue;
-    const int reps = nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1;  // few at the top
-    mintime::Solution<Rocket> a, b;
-    double native_ms = 0.0, ipopt_ms = 0.0;
-    bench::Json o = scaling_row(euler_uniform(nodes), reps, nodes <= 1000 ? reps : 1, a, b, native_ms, ipopt_ms);
-    if (nodes == 100) {
-      native_base = native_ms;
-      ipopt_base = ipopt_ms;
-    }
-    // Iterations differ between sizes (from 2000 nodes on, the solvers may find the chattering
-    // cruise of docs/performance.md#scaling), so the cost of one iteration is reported too.
-    // No plan may beat the relaxed optimum of the chattering cruise (tools/rocket_relaxed) by
-    // more than forward Euler's error on these grids (the re-simulation bounds it).
-    constexpr double relaxed_optimum = 7.518886, euler_margin = 1e-3;
-    o["native_above_relaxed_optimum"] = a.T >= relaxed_optimum - euler_margin;
-    o["ipopt_above_relaxed_optimum"] = b.T >= relaxed_optimum - euler_margin;
-    o["native_us_per_node"] = 1e3 * native_ms / nodes;
-    o["ipopt_us_per_node"] = 1e3 * ipopt_ms / nodes;
-    o["native_ratio_to_100_nodes"] = native_ms / native_base;
-    o["ipopt_ratio_to_100_nodes"] = ipopt_ms / ipopt_base;
-    scaling["nodes_" + std::to_string(nodes)] = o;
-    print_scaling_row(nodes, 100, a, b, native_ms, ipopt_ms, native_base, ipopt_base);
-  }
+  // Iterations differ between sizes (from 2000 nodes on, the solvers may find the chattering
+  // cruise of docs/performance.md#scaling), so the cost of one iteration is reported too.
+  // No plan may beat the relaxed optimum of the chattering cruise (tools/rocket_relaxed) by
+  // more than forward Euler's error on these grids (the re-simulation bounds it).
+  const bench::Json scaling = scaling_table<Rocket>(
+      {100, 1000, 2000, 5000, 10000}, max_nodes, euler_uniform,
+      [&](int nodes) { return nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1; },
+      [](bench::Json& o, const mintime::Solution<Rocket>& a, const mintime::Solution<Rocket>& b, int nodes) {
+        constexpr double relaxed_optimum = 7.518886, euler_margin = 1e-3;
+        o["native_above_relaxed_optimum"] = a.T >= relaxed_optimum - euler_margin;
+        o["ipopt_above_relaxed_optimum"] = b.T >= relaxed_optimum - euler_margin;
+        o["native_us_per_node"] = 1e3 * o["native_ms"].get<double>() / nodes;
+        o["ipopt_us_per_node"] = 1e3 * o["ipopt_ms"].get<double>() / nodes;
+      });
 
   bench::Json root;
   root["benchmark"] = "native_solver";

@@ -85,10 +85,9 @@ class StepLog {
   StepTiming timing(std::size_t skip = 0) const {
     StepTiming t;
     if (ring_.size() <= skip) return t;
-    const std::vector<ControlStep<Plant>> all = steps();
     std::vector<double> ms;
-    ms.reserve(all.size() - skip);
-    for (std::size_t i = skip; i < all.size(); ++i) ms.push_back(all[i].step_ms);
+    ms.reserve(ring_.size() - skip);
+    for (std::size_t i = skip; i < ring_.size(); ++i) ms.push_back(ring_[(next_ + i) % ring_.size()].step_ms);  // oldest first
     std::sort(ms.begin(), ms.end());
     auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
     t.steps = static_cast<int>(ms.size());

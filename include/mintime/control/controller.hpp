@@ -384,7 +384,6 @@ class Controller {
     return s;
   }
 
-
   Control safe_target_control() const {
     return target_control_.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
   }

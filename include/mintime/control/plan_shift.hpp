@@ -55,31 +55,32 @@ template <class Plant>
 bool lengthen_first_interval(Solution<Plant>& plan, const Problem<Plant>& problem, double minimum) {
   const double floor = std::min(std::max(problem.interval_min, minimum), problem.interval_max);
   if (problem.grid != Grid::Dynamic || plan.dt.size() < 2 || !(plan.dt.front() < floor)) return false;
-  double spare = 0.0;
+  const double needed = floor - plan.dt.front();
+  auto spare = [&](std::size_t k) { return std::max(0.0, plan.dt[k] - problem.interval_min); };
+  // The intervals passed over lend all their spare time (down to interval_min), the lender the rest.
+  double spare_before = 0.0;
   std::size_t lender = 1;
-  for (; lender < plan.dt.size(); ++lender) {
-    spare += std::max(0.0, plan.dt[lender] - problem.interval_min);
-    if (spare >= floor - plan.dt.front()) break;
-  }
+  for (; lender < plan.dt.size() && spare_before + spare(lender) < needed; ++lender) spare_before += spare(lender);
   if (lender == plan.dt.size()) return false;
-  const int substeps = std::max(1, problem.substeps);
-  auto flow = [&](const StateOf<Plant>& from, std::size_t k, double dt) {
-    return integrate_interval(problem.plant, problem.integrator, from, plan.u[k], dt, substeps);
-  };
-  // The lengths after borrowing, without changing the plan yet.
   auto borrowed_length = [&](std::size_t k) {
-    if (k == 0) return floor;
-    double needed = floor - plan.dt.front();
-    for (std::size_t j = 1; j < k; ++j) needed -= std::min(needed, std::max(0.0, plan.dt[j] - problem.interval_min));
-    return plan.dt[k] - std::min(needed, std::max(0.0, plan.dt[k] - problem.interval_min));
+    return k == 0 ? floor : k < lender ? std::min(plan.dt[k], problem.interval_min) : plan.dt[k] - (needed - spare_before);
   };
-  const double raised_defect = (flow(plan.s[0], 0, floor) - plan.s[1]).template lpNorm<Eigen::Infinity>();
-  StateOf<Plant> node = plan.s[0];
-  for (std::size_t k = 0; k < lender; ++k) node = flow(node, k, borrowed_length(k));
-  const double borrowed_defect = (flow(node, lender, borrowed_length(lender)) - plan.s[lender + 1]).template lpNorm<Eigen::Infinity>();
+  const int substeps = std::max(1, problem.substeps);
+  auto flow = [&](const StateOf<Plant>& from, std::size_t k) {
+    return integrate_interval(problem.plant, problem.integrator, from, plan.u[k], borrowed_length(k), substeps);
+  };
+  // Both candidates share the new s_1; the nodes of the passed-over intervals (usually
+  // collapsed, so one cheap step) are integrated again only if the borrowing is kept.
+  const StateOf<Plant> s1 = flow(plan.s[0], 0);
+  const double raised_defect = (s1 - plan.s[1]).template lpNorm<Eigen::Infinity>();
+  StateOf<Plant> node = s1;
+  for (std::size_t k = 1; k < lender; ++k) node = flow(node, k);
+  const double borrowed_defect = (flow(node, lender) - plan.s[lender + 1]).template lpNorm<Eigen::Infinity>();
   if (!(borrowed_defect < raised_defect)) return false;
-  for (std::size_t k = lender + 1; k-- > 0;) plan.dt[k] = borrowed_length(k);  // reads only dt[0..k]
-  for (std::size_t k = 0; k < lender; ++k) plan.s[k + 1] = flow(plan.s[k], k, plan.dt[k]);
+  plan.s[1] = s1;
+  for (std::size_t k = 1; k < lender; ++k) plan.s[k + 1] = flow(plan.s[k], k);
+  plan.dt[lender] = borrowed_length(lender);  // the lender first: the others' lengths do not depend on it
+  for (std::size_t k = 0; k < lender; ++k) plan.dt[k] = borrowed_length(k);
   return true;
 }
 
