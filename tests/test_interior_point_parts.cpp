@@ -1,5 +1,6 @@
 // The native interior point's parts on their own: the filter, the inertia correction's
-// perturbation sequence, the fraction-to-the-boundary rule, and the per-iteration report.
+// perturbation sequence, the fraction-to-the-boundary rule, the watchdog, the filter reset, and the
+// per-iteration report.
 #include "catch.hpp"
 #include "maratos_nlp.hpp"
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <mintime/solvers/native/fraction_to_boundary.hpp>
 #include <mintime/solvers/native/inertia_correction.hpp>
 #include <mintime/solvers/native/interior_point.hpp>
+#include <mintime/solvers/native/watchdog.hpp>
 #include <vector>
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
@@ -244,6 +246,132 @@ TEST_CASE("second-order correction: the Maratos step is rejected, its correction
   const double x = data.it.x[0], y = data.it.x[1];
   CHECK(std::abs(x * x + y * y - 1.0) < 0.1 * theta_full_step);  // back near the circle
   CHECK(std::abs(y) < 0.5 * std::sin(angle));   // and nearer the optimum (1, 0)
+}
+
+
+TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts its start back", "[native][parts][watchdog]") {
+  using namespace mintime::ipm;
+  MaratosNlp nlp;
+  IpmData data;
+  data.setup(2, 1, nlp.jacobian_pattern(), nlp.hessian_pattern().nonzeros());
+  Watchdog watchdog;
+  watchdog.setup(2, 1);
+  watchdog.reset();
+  watchdog.begin_search(0.1);
+
+  // Due after watchdog_shortened_iterations shortened steps in a row; a full step restarts the count.
+  for (int k = 0; k + 1 < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
+  CHECK_FALSE(watchdog.due());
+  watchdog.count_step(false);
+  for (int k = 0; k + 1 < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
+  CHECK_FALSE(watchdog.due());
+  watchdog.count_step(true);
+  REQUIRE(watchdog.due());
+
+  data.it.x = {0.5, 0.25};
+  data.d.x = {1.0, -1.0};
+  const FilterAcceptance reference{0.3, 2.0, -1.0, 1e-4, 1e4};
+  watchdog.start(data, reference, 0.75);
+  CHECK(watchdog.active());
+  CHECK_FALSE(watchdog.due());
+  CHECK(watchdog.alpha_test() == 0.75);
+  CHECK(watchdog.reference().theta == 0.3);
+  CHECK(watchdog.reference().phi == 2.0);
+
+  // At most watchdog_trial_iterations unchecked steps; then the start and its direction come back.
+  for (int k = 0; k < AlgorithmParameters::watchdog_trial_iterations; ++k) CHECK(watchdog.another_trial());
+  CHECK_FALSE(watchdog.another_trial());
+  data.it.x = {9.0, 9.0};
+  data.d.x = {0.0, 0.0};
+  watchdog.give_up(data);
+  CHECK_FALSE(watchdog.active());
+  CHECK(data.it.x == std::vector<double>{0.5, 0.25});
+  CHECK(data.d.x == std::vector<double>{1.0, -1.0});
+
+  SECTION("a new barrier parameter ends a watch and the count") {
+    for (int k = 0; k < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
+    watchdog.start(data, reference, 1.0);
+    watchdog.begin_search(0.1);
+    CHECK(watchdog.active());  // same μ: the watch goes on
+    watchdog.begin_search(0.02);
+    CHECK_FALSE(watchdog.active());
+    CHECK_FALSE(watchdog.due());
+  }
+  SECTION("an accepted full step ends the watch") {
+    for (int k = 0; k < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
+    watchdog.start(data, reference, 1.0);
+    watchdog.succeed();
+    CHECK_FALSE(watchdog.active());
+    CHECK_FALSE(watchdog.due());
+  }
+}
+
+
+TEST_CASE("filter reset: cleared after filter_reset_trigger iterations blocked by the filter", "[native][parts][filter]") {
+  using namespace mintime::ipm;
+  using P = AlgorithmParameters;
+  Filter filter;
+  FilterReset reset;
+  reset.begin_solve();
+  reset.begin_search(0.1);
+  // One iteration whose last rejected trial was dominated by a filter entry, then accepted.
+  const auto blocked_iteration = [&] {
+    reset.record(TrialVerdict::Filtered, filter);
+    return reset.record(TrialVerdict::Accepted, filter);
+  };
+  filter.add(1.0, 1.0);
+  for (int k = 0; k + 1 < P::filter_reset_trigger; ++k) CHECK_FALSE(blocked_iteration());
+  CHECK(filter.size() == 1);
+  CHECK(blocked_iteration());
+  CHECK(filter.size() == 0);
+  CHECK(reset.resets() == 1);
+
+  SECTION("a last rejection for too little progress breaks the run") {
+    filter.add(1.0, 1.0);
+    for (int k = 0; k + 1 < P::filter_reset_trigger; ++k) CHECK_FALSE(blocked_iteration());
+    reset.record(TrialVerdict::Filtered, filter);
+    reset.record(TrialVerdict::NoProgress, filter);  // the last rejection is not the filter's
+    CHECK_FALSE(reset.record(TrialVerdict::Accepted, filter));
+    CHECK_FALSE(blocked_iteration());
+    CHECK(filter.size() == 1);
+  }
+  SECTION("a trial above θ_max leaves the last reason as it was") {
+    filter.add(1.0, 1.0);
+    for (int k = 0; k + 1 < P::filter_reset_trigger; ++k) CHECK_FALSE(blocked_iteration());
+    reset.record(TrialVerdict::Filtered, filter);
+    reset.record(TrialVerdict::AboveThetaMax, filter);
+    CHECK(reset.record(TrialVerdict::Accepted, filter));
+  }
+  SECTION("a new barrier parameter starts the count again") {
+    filter.add(1.0, 1.0);
+    for (int k = 0; k + 1 < P::filter_reset_trigger; ++k) CHECK_FALSE(blocked_iteration());
+    reset.begin_search(0.02);
+    CHECK_FALSE(blocked_iteration());
+    CHECK(filter.size() == 1);
+  }
+  SECTION("at most max_filter_resets per solve") {
+    for (int r = 1; r < P::max_filter_resets; ++r)
+      for (int k = 0; k < P::filter_reset_trigger; ++k) blocked_iteration();
+    CHECK(reset.resets() == P::max_filter_resets);
+    filter.add(1.0, 1.0);
+    for (int k = 0; k < 2 * P::filter_reset_trigger; ++k) CHECK_FALSE(blocked_iteration());
+    CHECK(filter.size() == 1);
+    reset.begin_solve();
+    CHECK(reset.resets() == 0);
+  }
+}
+
+TEST_CASE("filter acceptance: the reference point is tested before the filter", "[native][parts][filter]") {
+  using namespace mintime::ipm;
+  Filter filter;
+  filter.add(0.5, 0.5);
+  const FilterAcceptance test{/*theta=*/1.0, /*phi=*/1.0, /*slope=*/-1.0, /*theta_min=*/1e-4, /*theta_max=*/10.0};
+  bool f_type = true;
+  CHECK(test.judge(filter, 1.0, 0.9, 0.4, f_type) == TrialVerdict::Accepted);  // θ down, not dominated
+  CHECK_FALSE(f_type);  // θ > θ_min: an h-type step
+  CHECK(test.judge(filter, 1.0, 0.9, 0.9, f_type) == TrialVerdict::Filtered);  // θ down, but (0.5, 0.5) dominates
+  CHECK(test.judge(filter, 1.0, 1.0, 1.0, f_type) == TrialVerdict::NoProgress);
+  CHECK(test.judge(filter, 1.0, 11.0, 0.0, f_type) == TrialVerdict::AboveThetaMax);
 }
 
 }  // namespace test_interior_point_parts

@@ -10,6 +10,7 @@
 #include <random>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include <mintime/plants/zoo.hpp>
 
 #include "broken_plant.hpp"
 #include "maratos_nlp.hpp"
@@ -163,6 +164,36 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
   SECTION("servo controller problem (RK5 x 10)") { same_optimum_as_ipopt(mintime::plants::servo_controller_problem()); }
 }
 #endif
+
+TEST_CASE("the watchdog: a model with more intervals than arcs converges without crawling", "[native][solve][watchdog]") {
+  // The servo's 1 rad move is bang-bang (2 arcs) on 3 intervals, so the interval lengths are
+  // not unique: the filter rejected full steps near the optimum and the backtracking took 417
+  // iterations from the paper's guess (Ipopt: 74); with the watchdog 186, with the filter
+  // reset as well 146.
+  const auto p = mintime::plants::servo_controller_problem();
+  mintime::NativeSolver<mintime::plants::Servo> solver;
+  const auto s = solver.solve(p);
+  INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
+  REQUIRE(mintime::is_success(s.status));
+  CHECK(s.iterations < 250);
+  // The optimum of the finer RK5 x 50 model, on which Ipopt agrees (Table I): 0.624841.
+  CHECK(std::abs(s.T - 0.624841) < 1e-5);
+}
+
+TEST_CASE("the filter reset: the pendulum swing-up solves from the paper's guess", "[native][solve][filter]") {
+  // From the straight-line guess the first iterations fill the filter with points of low T;
+  // the swing-up's steps then trade a larger θ for a lower φ and the filter blocked them: the
+  // solve crawled to T = 126 and reported a local infeasibility after 464 iterations (Ipopt,
+  // which resets such a filter, 47). T* from tools/zoo_optima (costate shooting, docs/zoo.md).
+  const auto zoo = mintime::plants::zoo_pendulum_swing_up();
+  mintime::SolverOptions options(mintime::SolverBackend::Native);
+  options.cold_start = mintime::ColdStart::PaperGuess;
+  const auto s = mintime::NativeSolver<mintime::plants::Pendulum>(options).solve(zoo.problem);
+  INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
+  REQUIRE(mintime::is_success(s.status));
+  CHECK(std::abs(s.T - zoo.optimal_time) <= zoo.tolerance * zoo.optimal_time);
+  CHECK(s.iterations < 150);
+}
 
 TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges", "[native][solve]") {
   // The shared ΔT's pivot is a Schur complement over 2000 intervals whose sign rounding

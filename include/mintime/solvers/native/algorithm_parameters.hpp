@@ -70,6 +70,10 @@ struct AlgorithmParameters {
   static constexpr int max_soc = 4;                ///< p_max: second-order corrections per line search
   static constexpr double kappa_soc = 0.99;        ///< κ_soc: each correction must reduce θ by this factor
   static constexpr int filter_capacity = 64;       ///< filter entries kept (the oldest go first)
+  static constexpr int filter_reset_trigger = 5;   ///< iterations in a row whose last rejection was the filter's, then it is cleared (Ipopt's)
+  static constexpr int max_filter_resets = 5;      ///< filter resets per solve at most (Ipopt's)
+  static constexpr int watchdog_shortened_iterations = 10;  ///< shortened steps in a row, then a watch (Ipopt's watchdog_shortened_iter_trigger)
+  static constexpr int watchdog_trial_iterations = 3;       ///< unchecked full steps per watch at most (Ipopt's watchdog_trial_iter_max)
 
   // --- Re-centring, crawling and restoration -------------------------------------------
   static constexpr int max_recentrings = 4;              ///< per solve, before restoration

@@ -20,7 +20,8 @@
 //   inertia_correction.hpp    δ_w, δ_c and the degenerate-system logic
 //   fraction_to_boundary.hpp  the longest steps inside the bounds
 //   line_search.hpp           the backtracking filter line search with second-order corrections
-//   filter.hpp                the filter
+//   watchdog.hpp              full steps taken unchecked after a run of shortened ones
+//   filter.hpp                the filter, its acceptance test and Ipopt's filter reset
 //   restoration_phase.hpp     Gauss–Newton, then elastic feasibility restoration
 //   algorithm_parameters.hpp  every constant, by its W&B / Ipopt name
 //   iteration_summary.hpp     the per-iteration report (callback or stderr)
@@ -114,9 +115,10 @@ class InteriorPoint {
       if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data())) return IpmOutcome::EvaluationError;
       if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
       summarise_direction();
-      const int corrections = data_.second_order_corrections;
+      const int corrections = data_.second_order_corrections, watched = data_.watched_steps;
       const ipm::LineSearchResult searched = line_search_.search(nlp, data_, direction_);
       if (data_.second_order_corrections > corrections) summary_.event = IterationEvent::SecondOrderCorrection;
+      if (data_.watched_steps > watched) summary_.event = IterationEvent::WatchdogStep;
       const Flow flow = searched == ipm::LineSearchResult::StepTaken ? after_step(nlp, error, outcome)
                                                                       : after_failed_search(nlp, searched, outcome);
       if (flow == Flow::Stop) return outcome;
@@ -187,6 +189,8 @@ class InteriorPoint {
   int iterations() const { return data_.iterations; }
   /// Steps of this solve taken through a second-order correction.
   int second_order_corrections() const { return data_.second_order_corrections; }
+  /// Full steps of this solve that the watchdog took without the filter's verdict.
+  int watched_steps() const { return data_.watched_steps; }
   double mu() const { return data_.mu; }
 
  private:
@@ -200,9 +204,11 @@ class InteriorPoint {
     data_.deadline = deadline;
     data_.iterations = 0;
     data_.second_order_corrections = 0;
+    data_.watched_steps = 0;
     data_.filter.reset();
     data_.problem.read_bounds(nlp);
     direction_.begin_solve();
+    line_search_.begin_solve();
     mu_update_.begin(/*primal_dual_warm_start=*/start.lambda != nullptr);
     convergence_.begin();
     recentrings_ = tiny_steps_ = 0;
@@ -288,6 +294,7 @@ class InteriorPoint {
     } else {
       const ipm::RestorationOutcome r = restoration_.restore(nlp, data_, direction_, settings_, elastic_allowed_);
       summary_.elastic_restoration = restoration_.used_elastic();
+      line_search_.reset_watchdog();  // a new point: shortened steps before it do not count
       return r;
     }
   }

@@ -39,6 +39,7 @@ struct IpmData {
   double alpha_last = 0.0;  ///< primal step of the last accepted line-search point
   int iterations = 0;
   int second_order_corrections = 0;  ///< accepted corrected steps in this solve
+  int watched_steps = 0;             ///< full steps the watchdog took unchecked in this solve
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
 
   void setup(int n, int m, const SparsityPattern& jacobian, int hessian_nonzeros) {

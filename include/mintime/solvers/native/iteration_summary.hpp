@@ -21,6 +21,7 @@ enum class IterationEvent {
   Recentring,              ///< the line search failed: μ raised, multipliers re-centred
   Restoration,             ///< the line search failed: feasibility restoration
   TinyStepRestoration,     ///< crawling (tiny accepted steps far from feasibility): restoration
+  WatchdogStep,            ///< a full step taken without the filter's verdict (watchdog.hpp)
 };
 
 inline const char* to_string(IterationEvent e) {
@@ -30,6 +31,7 @@ inline const char* to_string(IterationEvent e) {
     case IterationEvent::Recentring: return "line search failed: re-centring";
     case IterationEvent::Restoration: return "line search failed: restoration";
     case IterationEvent::TinyStepRestoration: return "tiny steps: restoration";
+    case IterationEvent::WatchdogStep: return "watchdog";
   }
   return "";
 }
@@ -70,7 +72,9 @@ inline void print_iteration(std::FILE* out, const IterationSummary& s, int print
     std::fprintf(out, "%s it %3d  %s\n", who, s.iteration, to_string(s.event));
   if (print_level > 1)
     std::fprintf(out, "%s step: dx %.2e dlambda %.2e alpha_max %.2e%s\n", who, s.step_x, s.step_lambda, s.alpha_max,
-                 s.event == IterationEvent::SecondOrderCorrection ? " (second-order correction taken)" : "");
+                 s.event == IterationEvent::SecondOrderCorrection ? " (second-order correction taken)"
+                 : s.event == IterationEvent::WatchdogStep        ? " (watchdog: full step unchecked)"
+                                                                  : "");
   std::fprintf(out, "%s it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", who, s.iterations, s.mu,
                s.theta, s.objective, s.optimality_error, s.delta_w, s.alpha);
   if (print_level > 2)

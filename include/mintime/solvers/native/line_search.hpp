@@ -4,6 +4,7 @@
 // Ipopt's IpBacktrackingLineSearch with IpFilterLSAcceptor).
 //
 //   ipm::FilterLineSearch search;  search.setup(n, m);
+//   search.begin_solve();                                    // once per solve
 //   switch (search.search(nlp, data, direction)) {
 //     case ipm::LineSearchResult::StepTaken: /* data.it is the accepted point */ break;
 //     case ipm::LineSearchResult::Failed:    /* re-centre or restore */ break;
@@ -17,6 +18,11 @@
 // point's constraint values folded into the right-hand side) before backtracking. Not
 // farther out: there, corrections verified fewer random Van der Pol problems in more
 // iterations, and moved the paper's Van der Pol solve to another local optimum.
+//
+// Two of Ipopt's heuristics keep the filter from stalling the search: the watchdog
+// (watchdog.hpp: after a run of shortened steps, full steps taken unchecked for a while) and
+// the filter reset (filter.hpp: a filter that alone rejected the last trial in several
+// iterations in a row is cleared).
 
 #include <algorithm>
 #include <cmath>
@@ -25,6 +31,7 @@
 #include "fraction_to_boundary.hpp"
 #include "ipm_data.hpp"
 #include "search_direction.hpp"
+#include "watchdog.hpp"
 
 namespace mintime::ipm {
 
@@ -62,48 +69,57 @@ inline void take_step(IpmData& data, double alpha, double alpha_dual) {
   data.problem.s_bounds.clamp_multipliers(it.s, it.v_L, it.v_U, data.mu);
 }
 
-/// The filter's acceptance test of a trial point, against the current iterate (θ, φ, ∇φᵀd).
-struct FilterAcceptance {
-  double theta = 0.0, phi = 0.0, slope = 0.0, theta_min = 0.0, theta_max = 0.0;
-
-  /// Trial (th_t, phi_t) with the first trial's step `a` in the switching condition and the
-  /// Armijo rule. `f_type`: accepted on the objective alone (the filter is then not augmented).
-  bool accepts(const Filter& filter, double a, double th_t, double phi_t, bool& f_type) const {
-    f_type = false;
-    if (!std::isfinite(phi_t) || th_t > theta_max || !filter.acceptable(th_t, phi_t)) return false;
-    const bool switching = slope < 0.0 && a * std::pow(-slope, P::s_phi) > P::delta * std::pow(theta, P::s_theta);
-    if (switching && theta <= theta_min) {
-      f_type = true;
-      return phi_t <= phi + P::eta_phi * a * slope;
-    }
-    return th_t <= (1.0 - P::gamma_theta) * theta || phi_t <= phi - P::gamma_phi * theta;
-  }
-
-  /// W&B's α_min (eq. 23) times alpha_min_frac: below it, no step can be acceptable.
-  double alpha_min() const {
-    double alpha_min = P::gamma_theta;
-    if (slope < 0.0)
-      alpha_min = std::min({P::gamma_theta, P::gamma_phi * theta / -slope,
-                            theta <= theta_min ? P::delta * std::pow(theta, P::s_theta) / std::pow(-slope, P::s_phi) : 1.0});
-    return alpha_min * P::alpha_min_frac;
-  }
-};
-
 class FilterLineSearch {
  public:
   void setup(int n, int m) {
     kept_.resize(n, m);
     c_soc_.assign(idx(m), 0.0);
+    watchdog_.setup(n, m);
   }
+
+  /// A new solve: no watch, no shortened steps counted, every filter reset available.
+  void begin_solve() {
+    watchdog_.reset();
+    filter_reset_.begin_solve();
+  }
+  /// A restored point: shortened steps before it do not count.
+  void reset_watchdog() { watchdog_.reset(); }
 
   template <class Nlp>
   LineSearchResult search(Nlp& nlp, IpmData& data, SearchDirection& direction) {
     const double tau = fraction_to_boundary_tau(data.mu);
-    double alpha = primal_step_max(data.problem, data.it, data.d, tau);
+    double alpha_max = primal_step_max(data.problem, data.it, data.d, tau);
+    FilterAcceptance test{data.theta(), data.barrier(), barrier_slope(data), data.theta_min, data.theta_max};
+    watchdog_.begin_search(data.mu);
+    filter_reset_.begin_search(data.mu);
+    if (watchdog_.due()) watchdog_.start(data, test, alpha_max);
+    bool skip_full_step = false;
+    if (watchdog_.active()) {
+      const WatchedStep watched = watched_full_step(nlp, data, alpha_max, tau);
+      if (watched == WatchedStep::Taken) return LineSearchResult::StepTaken;
+      // Given up: back at the watch's start, the search goes on along its direction from half
+      // its full step (that one failed the filter when the watch began).
+      watchdog_.give_up(data);
+      if (!data.evaluate(nlp)) return LineSearchResult::Failed;  // evaluated there before
+      if (data.deadline_passed()) return LineSearchResult::TimedOut;
+      test = watchdog_.reference();
+      alpha_max = primal_step_max(data.problem, data.it, data.d, tau);
+      skip_full_step = true;
+    }
+    return backtrack(nlp, data, direction, test, alpha_max, tau, skip_full_step);
+  }
+
+ private:
+  enum class WatchedStep { Taken, GivenUp };
+
+  /// The backtracking from alpha_max (from half of it with `skip_full_step`).
+  template <class Nlp>
+  LineSearchResult backtrack(Nlp& nlp, IpmData& data, SearchDirection& direction, const FilterAcceptance& test,
+                             double alpha_max, double tau, bool skip_full_step) {
     const double alpha_dual = dual_step_max(data.it, data.d, tau);
-    const FilterAcceptance test{data.theta(), data.barrier(), barrier_slope(data), data.theta_min, data.theta_max};
     const double alpha_min = test.alpha_min();
-    for (bool first = true; alpha >= alpha_min; alpha *= P::alpha_red_factor, first = false) {
+    double alpha = skip_full_step ? P::alpha_red_factor * alpha_max : alpha_max;
+    for (bool first = !skip_full_step; alpha >= alpha_min; alpha *= P::alpha_red_factor, first = false) {
       // A long backtracking (each trial integrating every interval) can outlast a real-time
       // budget on its own: the deadline is checked between trial points too.
       if (!first && data.deadline_passed()) return LineSearchResult::TimedOut;
@@ -111,8 +127,9 @@ class FilterLineSearch {
       if (!data.evaluate_trial(nlp)) continue;  // NaN/Inf at the trial point: a shorter step
       const double th_t = data.trial_theta();
       bool f_type = false;
-      if (test.accepts(data.filter, alpha, th_t, data.trial_barrier(), f_type)) {
+      if (judge(data, test, alpha, th_t, f_type)) {
         accept(data, test, alpha, alpha_dual, f_type);
+        watchdog_.count_step(/*shortened=*/!first);
         return LineSearchResult::StepTaken;
       }
       if (first && th_t >= test.theta && test.theta <= data.theta_min) {
@@ -120,14 +137,43 @@ class FilterLineSearch {
         // Maratos effect). Without a correction the search halves the step instead, and
         // near a flat optimum it alternates long and short steps for dozens of iterations.
         const SocResult soc = second_order_correction(nlp, data, direction, test, alpha, tau);
-        if (soc == SocResult::Accepted) return LineSearchResult::StepTaken;
+        if (soc == SocResult::Accepted) {
+          watchdog_.count_step(/*shortened=*/false);
+          return LineSearchResult::StepTaken;
+        }
         if (soc == SocResult::DeadlinePassed) return LineSearchResult::TimedOut;
       }
     }
     return LineSearchResult::Failed;
   }
 
- private:
+  /// One full step of a watch: accepted if the filter takes it against the watch's start
+  /// (which then ends), else taken unchecked while the watch allows.
+  template <class Nlp>
+  WatchedStep watched_full_step(Nlp& nlp, IpmData& data, double alpha_max, double tau) {
+    data.make_trial(alpha_max);
+    if (!data.evaluate_trial(nlp)) return WatchedStep::GivenUp;
+    const double alpha_dual = dual_step_max(data.it, data.d, tau);
+    bool f_type = false;
+    const FilterAcceptance& reference = watchdog_.reference();
+    if (judge(data, reference, watchdog_.alpha_test(), data.trial_theta(), f_type)) {
+      accept(data, reference, alpha_max, alpha_dual, f_type);
+      watchdog_.succeed();
+      return WatchedStep::Taken;
+    }
+    if (!watchdog_.another_trial()) return WatchedStep::GivenUp;
+    take_step(data, alpha_max, alpha_dual);  // unchecked: the filter is not augmented
+    ++data.watched_steps;
+    return WatchedStep::Taken;
+  }
+
+  /// The filter's verdict on the trial point, recorded for the filter reset heuristic.
+  bool judge(IpmData& data, const FilterAcceptance& test, double a, double th_t, bool& f_type) {
+    const TrialVerdict verdict = test.judge(data.filter, a, th_t, data.trial_barrier(), f_type);
+    filter_reset_.record(verdict, data.filter);
+    return verdict == TrialVerdict::Accepted;
+  }
+
   /// ∇φ_μᵀd: the barrier objective's directional derivative along (Δx, Δs).
   static double barrier_slope(const IpmData& data) {
     const BoundBlock& xb = data.problem.x_bounds;
@@ -171,7 +217,7 @@ class FilterLineSearch {
       if (!data.evaluate_trial(nlp)) break;
       const double th_soc = data.trial_theta();
       bool f_type = false;
-      if (test.accepts(data.filter, alpha0, th_soc, data.trial_barrier(), f_type)) {
+      if (judge(data, test, alpha0, th_soc, f_type)) {
         accept(data, test, alpha_soc, dual_step_max(data.it, data.d, tau), f_type);
         ++data.second_order_corrections;
         return SocResult::Accepted;
@@ -187,6 +233,8 @@ class FilterLineSearch {
 
   Direction kept_;            ///< the search direction while a correction is in data.d
   std::vector<double> c_soc_;  ///< the correction's constraint residual
+  Watchdog watchdog_;
+  FilterReset filter_reset_;
 };
 
 }  // namespace mintime::ipm
