@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <mintime/solvers/native/filter.hpp>
+#include <mintime/solvers/native/filter_acceptor.hpp>
 #include <mintime/solvers/native/fraction_to_boundary.hpp>
 #include <mintime/solvers/native/inertia_correction.hpp>
 #include <mintime/solvers/native/interior_point.hpp>
@@ -269,12 +270,13 @@ TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts i
   REQUIRE(watchdog.due());
 
   data.it.x = {0.5, 0.25};
+  data.it.lambda = {-1.5};
+  data.it.z_L = {0.1, 0.2};
   data.d.x = {1.0, -1.0};
   const FilterAcceptance reference{0.3, 2.0, -1.0, 1e-4, 1e4};
-  watchdog.start(data, reference, 0.75);
+  watchdog.start(data, reference);
   CHECK(watchdog.active());
   CHECK_FALSE(watchdog.due());
-  CHECK(watchdog.alpha_test() == 0.75);
   CHECK(watchdog.reference().theta == 0.3);
   CHECK(watchdog.reference().phi == 2.0);
 
@@ -282,15 +284,20 @@ TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts i
   for (int k = 0; k < AlgorithmParameters::watchdog_trial_iterations; ++k) CHECK(watchdog.another_trial());
   CHECK_FALSE(watchdog.another_trial());
   data.it.x = {9.0, 9.0};
+  data.it.lambda = {7.0};
+  data.it.z_L = {3.0, 3.0};
   data.d.x = {0.0, 0.0};
   watchdog.give_up(data);
   CHECK_FALSE(watchdog.active());
+  CHECK_FALSE(watchdog.due());  // the count starts again from the restored point
   CHECK(data.it.x == std::vector<double>{0.5, 0.25});
+  CHECK(data.it.lambda == std::vector<double>{-1.5});
+  CHECK(data.it.z_L == std::vector<double>{0.1, 0.2});
   CHECK(data.d.x == std::vector<double>{1.0, -1.0});
 
   SECTION("a new barrier parameter ends a watch and the count") {
     for (int k = 0; k < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
-    watchdog.start(data, reference, 1.0);
+    watchdog.start(data, reference);
     watchdog.begin_search(0.1);
     CHECK(watchdog.active());  // same μ: the watch goes on
     watchdog.begin_search(0.02);
@@ -299,7 +306,7 @@ TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts i
   }
   SECTION("an accepted full step ends the watch") {
     for (int k = 0; k < AlgorithmParameters::watchdog_shortened_iterations; ++k) watchdog.count_step(true);
-    watchdog.start(data, reference, 1.0);
+    watchdog.start(data, reference);
     watchdog.succeed();
     CHECK_FALSE(watchdog.active());
     CHECK_FALSE(watchdog.due());

@@ -176,6 +176,7 @@ TEST_CASE("the watchdog: a model with more intervals than arcs converges without
   INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
   REQUIRE(mintime::is_success(s.status));
   CHECK(s.iterations < 250);
+  CHECK(solver.interior_point().watched_steps() > 0);
   // The optimum of the finer RK5 x 50 model, on which Ipopt agrees (Table I): 0.624841.
   CHECK(std::abs(s.T - 0.624841) < 1e-5);
 }

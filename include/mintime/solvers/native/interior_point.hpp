@@ -21,7 +21,8 @@
 //   fraction_to_boundary.hpp  the longest steps inside the bounds
 //   line_search.hpp           the backtracking filter line search with second-order corrections
 //   watchdog.hpp              full steps taken unchecked after a run of shortened ones
-//   filter.hpp                the filter, its acceptance test and Ipopt's filter reset
+//   filter.hpp                the filter
+//   filter_acceptor.hpp       the acceptance test of a trial point, Ipopt's filter reset
 //   restoration_phase.hpp     Gauss–Newton, then elastic feasibility restoration
 //   algorithm_parameters.hpp  every constant, by its W&B / Ipopt name
 //   iteration_summary.hpp     the per-iteration report (callback or stderr)
@@ -118,8 +119,9 @@ class InteriorPoint {
       const int corrections = data_.second_order_corrections, watched = data_.watched_steps;
       const ipm::LineSearchResult searched = line_search_.search(nlp, data_, direction_);
       if (data_.second_order_corrections > corrections) summary_.event = IterationEvent::SecondOrderCorrection;
-      if (data_.watched_steps > watched) summary_.event = IterationEvent::WatchdogStep;
-      const Flow flow = searched == ipm::LineSearchResult::StepTaken ? after_step(nlp, error, outcome)
+      const bool watched_step = data_.watched_steps > watched;
+      if (watched_step) summary_.event = IterationEvent::WatchdogStep;
+      const Flow flow = searched == ipm::LineSearchResult::StepTaken ? after_step(nlp, error, watched_step, outcome)
                                                                       : after_failed_search(nlp, searched, outcome);
       if (flow == Flow::Stop) return outcome;
       if (flow == Flow::Proceed && diverging()) return IpmOutcome::NumericalFailure;
@@ -224,7 +226,9 @@ class InteriorPoint {
   double barrier_error(double mu) const { return ipm::optimality_error(data_, mu).value(); }
 
   /// After an accepted step: the new point's derivatives, and the escape from crawling.
-  Flow after_step(Nlp& nlp, double error, IpmOutcome& outcome) {
+  /// `watched`: a watchdog step taken unchecked, which is no sign of crawling (and a
+  /// restoration from it would lose the watch's start).
+  Flow after_step(Nlp& nlp, double error, bool watched, IpmOutcome& outcome) {
     // Newton's quadratic convergence: from an error e with the barrier at or below the
     // tolerance the next error is about max(e², mu), so below sqrt(tol) the next point
     // probably converges and needs first derivatives only. (The barrier's floor, tol/10, is
@@ -235,7 +239,7 @@ class InteriorPoint {
     if constexpr (kNested) {
       if (nlp.accepted_by_outer()) return stop(outcome, IpmOutcome::Converged);
     }
-    tiny_steps_ = data_.alpha_last < P::tiny_step ? tiny_steps_ + 1 : 0;
+    if (!watched) tiny_steps_ = data_.alpha_last < P::tiny_step ? tiny_steps_ + 1 : 0;
     if (kNested || !escape_crawl_ || tiny_steps_ < P::tiny_steps_before_restoration ||
         !(data_.theta() > settings_.constraint_tolerance))
       return Flow::Proceed;

@@ -21,13 +21,14 @@
 //
 // Two of Ipopt's heuristics keep the filter from stalling the search: the watchdog
 // (watchdog.hpp: after a run of shortened steps, full steps taken unchecked for a while) and
-// the filter reset (filter.hpp: a filter that alone rejected the last trial in several
-// iterations in a row is cleared).
+// the filter reset (filter_acceptor.hpp: a filter that alone rejected the last trial in
+// several iterations in a row is cleared).
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "filter_acceptor.hpp"
 #include "fraction_to_boundary.hpp"
 #include "ipm_data.hpp"
 #include "search_direction.hpp"
@@ -92,7 +93,7 @@ class FilterLineSearch {
     FilterAcceptance test{data.theta(), data.barrier(), barrier_slope(data), data.theta_min, data.theta_max};
     watchdog_.begin_search(data.mu);
     filter_reset_.begin_search(data.mu);
-    if (watchdog_.due()) watchdog_.start(data, test, alpha_max);
+    if (watchdog_.due()) watchdog_.start(data, test);
     bool skip_full_step = false;
     if (watchdog_.active()) {
       const WatchedStep watched = watched_full_step(nlp, data, alpha_max, tau);
@@ -100,7 +101,9 @@ class FilterLineSearch {
       // Given up: back at the watch's start, the search goes on along its direction from half
       // its full step (that one failed the filter when the watch began).
       watchdog_.give_up(data);
-      if (!data.evaluate(nlp)) return LineSearchResult::Failed;  // evaluated there before
+      // First derivatives suffice: the step from here is re-evaluated once accepted, and the
+      // next Hessian is taken there.
+      if (!data.evaluate(nlp, /*hessian_expected=*/false)) return LineSearchResult::Failed;  // evaluated there before
       if (data.deadline_passed()) return LineSearchResult::TimedOut;
       test = watchdog_.reference();
       alpha_max = primal_step_max(data.problem, data.it, data.d, tau);
@@ -112,14 +115,16 @@ class FilterLineSearch {
  private:
   enum class WatchedStep { Taken, GivenUp };
 
-  /// The backtracking from alpha_max (from half of it with `skip_full_step`).
+  /// The backtracking from alpha_max (from half of it with `skip_full_step`). The first trial
+  /// is tried even below α_min and counts as a full step, as in Ipopt.
   template <class Nlp>
   LineSearchResult backtrack(Nlp& nlp, IpmData& data, SearchDirection& direction, const FilterAcceptance& test,
                              double alpha_max, double tau, bool skip_full_step) {
     const double alpha_dual = dual_step_max(data.it, data.d, tau);
     const double alpha_min = test.alpha_min();
     double alpha = skip_full_step ? P::alpha_red_factor * alpha_max : alpha_max;
-    for (bool first = !skip_full_step; alpha >= alpha_min; alpha *= P::alpha_red_factor, first = false) {
+    for (bool first = true; skip_full_step ? first || alpha >= alpha_min : alpha >= alpha_min;
+         alpha *= P::alpha_red_factor, first = false) {
       // A long backtracking (each trial integrating every interval) can outlast a real-time
       // budget on its own: the deadline is checked between trial points too.
       if (!first && data.deadline_passed()) return LineSearchResult::TimedOut;
@@ -132,7 +137,8 @@ class FilterLineSearch {
         watchdog_.count_step(/*shortened=*/!first);
         return LineSearchResult::StepTaken;
       }
-      if (first && th_t >= test.theta && test.theta <= data.theta_min) {
+      // After a watch, no correction: the factorisation is the last watched point's, not this one's.
+      if (first && !skip_full_step && th_t >= test.theta && test.theta <= data.theta_min) {
         // The full step was rejected because the constraints' curvature raised θ (the
         // Maratos effect). Without a correction the search halves the step instead, and
         // near a flat optimum it alternates long and short steps for dozens of iterations.
@@ -156,7 +162,7 @@ class FilterLineSearch {
     const double alpha_dual = dual_step_max(data.it, data.d, tau);
     bool f_type = false;
     const FilterAcceptance& reference = watchdog_.reference();
-    if (judge(data, reference, watchdog_.alpha_test(), data.trial_theta(), f_type)) {
+    if (judge(data, reference, alpha_max, data.trial_theta(), f_type)) {
       accept(data, reference, alpha_max, alpha_dual, f_type);
       watchdog_.succeed();
       return WatchedStep::Taken;

@@ -147,6 +147,10 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   /// True while a preparation waits for its feedback.
   bool prepared() const { return ready_; }
 
+  /// The interior point of the last solve or preparation, for diagnostics (its iterations,
+  /// second-order corrections, watchdog steps, μ).
+  const InteriorPoint<ShootingNlp<Plant>>& interior_point() const { return ipm_; }
+
   /// The feedback for the start `measured` (clipped to the state bounds): the plan after one
   /// Newton step, status MaxIterations ("one real-time iteration"), max_violation NaN (not
   /// evaluated), no verification. Returns the step length α in (0, 1], below 1 where the

@@ -8,7 +8,7 @@
 //
 //   ipm::Watchdog watchdog;  watchdog.setup(n, m);
 //   watchdog.begin_search(data.mu);                          // a new μ ends a watch
-//   if (watchdog.due()) watchdog.start(data, test, alpha_max);
+//   if (watchdog.due()) watchdog.start(data, test);
 //   ... full step; watchdog.count_step(shortened) after every accepted step
 //   if (!watchdog.another_trial()) watchdog.give_up(data);    // back at the start, its direction
 //
@@ -18,7 +18,7 @@
 // backtracking then takes fractions of the step for hundreds of iterations.
 
 #include "algorithm_parameters.hpp"
-#include "filter.hpp"
+#include "filter_acceptor.hpp"
 #include "ipm_data.hpp"
 
 namespace mintime::ipm {
@@ -36,7 +36,8 @@ class Watchdog {
     shortened_ = 0;
   }
 
-  /// Called before every line search: a watch belongs to one barrier problem.
+  /// Called before every line search: a watch belongs to one barrier problem (a new μ ends it
+  /// where it is, without going back to its start, as Ipopt's line search does).
   void begin_search(double mu) {
     if (mu != mu_) reset();
     mu_ = mu;
@@ -46,13 +47,12 @@ class Watchdog {
   bool due() const { return !active_ && shortened_ >= P::watchdog_shortened_iterations; }
 
   /// Keeps the iterate and its direction, and the test that later full steps must pass.
-  void start(const IpmData& data, const FilterAcceptance& reference, double alpha_max) {
+  void start(const IpmData& data, const FilterAcceptance& reference) {
     active_ = true;
     trials_ = 0;
     iterate_ = data.it;  // same sizes: no allocation
     direction_ = data.d;
     reference_ = reference;
-    alpha_test_ = alpha_max;
   }
 
   /// After an accepted line-search step; `shortened`: shorter than the fraction to the boundary.
@@ -75,15 +75,15 @@ class Watchdog {
     reset();
   }
 
+  /// The watch's start: watched full steps are judged against it (at their own step length,
+  /// as Ipopt's source does).
   const FilterAcceptance& reference() const { return reference_; }
-  /// The step of the switching condition and the Armijo rule during the watch (its first).
-  double alpha_test() const { return alpha_test_; }
 
  private:
   Iterate iterate_;
   Direction direction_;
   FilterAcceptance reference_;
-  double alpha_test_ = 1.0, mu_ = -1.0;
+  double mu_ = -1.0;
   int shortened_ = 0, trials_ = 0;
   bool active_ = false;
 };
