@@ -60,9 +60,10 @@ struct FilterAcceptance {
 /// Ipopt's filter reset heuristic (max_filter_resets, filter_reset_trigger): when, in
 /// filter_reset_trigger iterations in a row, the last trial point rejected (below θ_max) before
 /// the accepted one made enough progress against the reference point but was dominated by a
-/// filter entry, the filter is cleared, at most max_filter_resets times per solve. The filter keeps the points of a region the iterates have left; far from any
-/// trajectory (a swing-up from the straight-line guess) those entries block every step that
-/// trades a larger θ for a much lower φ, and the search crawls.
+/// filter entry, the filter is cleared, at most max_filter_resets times per solve. The filter
+/// keeps the points of a region the iterates have left; far from any trajectory (a swing-up
+/// from the straight-line guess) those entries block every step that trades a larger θ for a
+/// much lower φ, and the search crawls.
 class FilterReset {
  public:
   void begin_solve() {

@@ -123,8 +123,7 @@ class FilterLineSearch {
     const double alpha_dual = dual_step_max(data.it, data.d, tau);
     const double alpha_min = test.alpha_min();
     double alpha = skip_full_step ? P::alpha_red_factor * alpha_max : alpha_max;
-    for (bool first = true; skip_full_step ? first || alpha >= alpha_min : alpha >= alpha_min;
-         alpha *= P::alpha_red_factor, first = false) {
+    for (bool first = true; (first && skip_full_step) || alpha >= alpha_min; alpha *= P::alpha_red_factor, first = false) {
       // A long backtracking (each trial integrating every interval) can outlast a real-time
       // budget on its own: the deadline is checked between trial points too.
       if (!first && data.deadline_passed()) return LineSearchResult::TimedOut;
