@@ -48,4 +48,5 @@ struct MaratosNlp {
     return true;
   }
   void set_defer_hessians(bool) {}
+  bool has_values() const { return false; }  // closed forms: nothing to share between passes
 };

@@ -4,6 +4,7 @@
 #include "catch.hpp"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mintime/grids/shooting_nlp.hpp>
 #include <mintime/objective/running_cost.hpp>
 #include <mintime/plants/constrained_plants.hpp>
@@ -367,6 +368,39 @@ TEST_CASE("Jet2 elementary functions match their closed-form derivatives", "[der
   const double mixed = (F(0.7 + h, -0.4 + h) - F(0.7 + h, -0.4 - h) - F(0.7 - h, -0.4 + h) + F(0.7 - h, -0.4 - h)) / (4 * h * h);
   CHECK(f.h(0, 1) == Approx(mixed).epsilon(1e-5));
   CHECK(f.h(1, 0) == f.h(0, 1));
+}
+
+TEST_CASE("Jet2's tanh (one exp away from 0) is within 2 ulp of the long-double tanh", "[derivatives]") {
+  // Independent truth: tanhl in extended precision. The grid is log-spaced over |x| in
+  // [1e-12, 400], both signs, so it covers std::tanh's side of the switch at 0.55, the
+  // switch itself, the exp side and the saturation at +-1.
+  double worst_ulps = 0.0, worst_at = 0.0;
+  for (int k = 0; k <= 200000; ++k) {
+    const double magnitude = std::pow(10.0, -12.0 + 14.6 * k / 200000.0);
+    for (const double x : {magnitude, -magnitude}) {
+      const long double truth = std::tanh(static_cast<long double>(x));
+      const double nearest = static_cast<double>(truth);
+      const double ulp = std::nextafter(std::abs(nearest), 2.0) - std::abs(nearest);
+      const double ulps = static_cast<double>(std::abs(static_cast<long double>(mintime::detail::tanh_by_exp(x)) - truth)) / ulp;
+      if (ulps > worst_ulps) worst_ulps = ulps, worst_at = x;
+    }
+  }
+  INFO("worst " << worst_ulps << " ulp at x = " << worst_at);
+  CHECK(worst_ulps <= 2.0);
+  CHECK(mintime::detail::tanh_by_exp(0.0) == 0.0);
+  CHECK(std::signbit(mintime::detail::tanh_by_exp(-0.0)));
+  CHECK(mintime::detail::tanh_by_exp(std::numeric_limits<double>::infinity()) == 1.0);
+  CHECK(mintime::detail::tanh_by_exp(-std::numeric_limits<double>::infinity()) == -1.0);
+  CHECK(std::isnan(mintime::detail::tanh_by_exp(std::numeric_limits<double>::quiet_NaN())));
+  // The jet's derivatives are those of the value it carries: 1 - t^2 and -2t(1 - t^2).
+  using J = mintime::Jet2<1>;
+  for (const double x : {-3.1, -0.55, 0.3, 0.56, 2.0, 25.0}) {
+    const J t = tanh(J::variable(x, 0));
+    const double truth = static_cast<double>(std::tanh(static_cast<long double>(x)));
+    CHECK(t.v == Approx(truth).epsilon(1e-15));
+    CHECK(t.g(0) == Approx(1.0 - truth * truth).epsilon(1e-14).margin(1e-300));
+    CHECK(t.h(0, 0) == Approx(-2.0 * truth * (1.0 - truth * truth)).epsilon(1e-14).margin(1e-300));
+  }
 }
 
 TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start columns zero", "[derivatives]") {

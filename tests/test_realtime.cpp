@@ -113,7 +113,10 @@ TEST_CASE("warm-started servo controller steps allocate nothing in the library's
   const double dt = 0.005;
   long own = 0, foreign = 0;
   int warm_steps = 0, optimal = 0;
-  for (int k = 0; k < 200; ++k) {
+  // 1.5 s for a 0.62 s move: with a 15 % heavier plant the loop overshoots and settles back
+  // within about 0.6 s more, on steps capped at 8 iterations, whose path moves with the last
+  // bits of the derivatives.
+  for (int k = 0; k < 300; ++k) {
     mintime::ControlStep<Servo> step;
     {
       AllocationWindow window;

@@ -41,9 +41,19 @@ class RealTimeIteration {
 
   /// The model's state one `period` after `measured` (clamped to the state bounds) with `u`
   /// held: where the next sample's problem starts. Not finite when the model leaves its domain.
-  static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u, double period) {
+  /// `first_interval` is the length of the plan's interval that holds u: its sub-steps
+  /// (first_interval / substeps) are the finest the plan itself is integrated with, and the
+  /// prediction takes none shorter; a period is usually a small part of that interval, so
+  /// this is one step where `problem.substeps` steps would resolve a sample a hundred times
+  /// more finely than the plan that feeds on it.
+  static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u, double period,
+                               double first_interval) {
     const State start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
-    return integrate_interval(problem.plant, problem.integrator, start, u, period, std::max(1, problem.substeps));
+    const int substeps = std::max(1, problem.substeps);
+    const int steps = first_interval > period
+                          ? std::clamp(static_cast<int>(std::ceil(substeps * period / first_interval)), 1, substeps)
+                          : substeps;
+    return integrate_interval(problem.plant, problem.integrator, start, u, period, steps);
   }
 
   /// Whether a preparation may follow the last step: the feedback step was not cut short.

@@ -35,6 +35,17 @@
 
 namespace mintime {
 
+namespace detail {
+/// tanh through one exp where that is accurate: for |x| >= 0.55, 1 - 2/(e^{2|x|} + 1) stays
+/// within 1.5 ulp (measured against long double, as glibc's tanh, which goes through the
+/// costlier expm1: docs/derivatives.md). Closer to 0 the subtraction would cancel, so std::tanh.
+inline double tanh_by_exp(double x) {
+  const double a = std::abs(x);
+  if (!(a >= 0.55)) return std::tanh(x);  // also NaN
+  return std::copysign(1.0 - 2.0 / (std::exp(2.0 * a) + 1.0), x);
+}
+}  // namespace detail
+
 template <int N>
 struct Jet2 {
   using Vector = Eigen::Matrix<double, N, 1>;
@@ -201,7 +212,7 @@ struct Jet2 {
     return chain(a, f, p * std::pow(a.v, p - 1.0), p * (p - 1.0) * std::pow(a.v, p - 2.0));
   }
   MINTIME_JET_INLINE friend Jet2 tanh(const Jet2& a) {
-    const double t = std::tanh(a.v), d = 1.0 - t * t;
+    const double t = detail::tanh_by_exp(a.v), d = 1.0 - t * t;
     return chain(a, t, d, -2.0 * t * d);
   }
   MINTIME_JET_INLINE friend Jet2 sinh(const Jet2& a) { const double s = std::sinh(a.v); return chain(a, s, std::cosh(a.v), s); }

@@ -141,6 +141,10 @@ class ShootingNlp {
     for (auto& v : lengths_) changed = v.read(x) || changed;
     if (changed) computed_ = -1;
   }
+  /// True if the constraint values at the current point are computed (by a value or a
+  /// derivative pass): a caller that wants values and derivatives at a new point asks for the
+  /// derivatives first, and one integration gives both.
+  bool has_values() const { return computed_ >= static_cast<int>(DerivativeOrder::Values); }
 
   double objective() const {
     double f = 0.0;

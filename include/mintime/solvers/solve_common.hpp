@@ -72,9 +72,11 @@ inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_
 
 /// The solver's pool for `threads` evaluation threads, (re)built when the count changes (at
 /// set-up, never inside a solve that keeps its options); null for a single thread.
-/// More threads than the process may use are clamped (effective_threads).
+/// More threads than the process may use are clamped (effective_threads). A single thread
+/// asks the system nothing: reading the affinity mask is a system call, and this runs at
+/// every solve and every real-time preparation.
 inline ParallelFor* parallel_for(std::unique_ptr<ParallelFor>& pool, int threads, int spin_microseconds) {
-  threads = effective_threads(threads);
+  if (threads > 1) threads = effective_threads(threads);
   if (threads <= 1) {
     pool.reset();
     return nullptr;

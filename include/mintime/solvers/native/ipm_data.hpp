@@ -73,6 +73,10 @@ struct IpmData {
   bool evaluate(Nlp& nlp, bool hessian_expected = true) {
     nlp.set_defer_hessians(!hessian_expected);
     nlp.set_point(it.x.data());
+    // At a new point (a start, a restored or re-centred one) the derivative pass integrates
+    // the intervals and yields their values too; asking for the values first would integrate
+    // twice. After a line search the values are the accepted trial's and are kept.
+    if (!nlp.has_values() && !nlp.jacobian(jac.data())) return false;
     f = scale * nlp.objective();
     if (!std::isfinite(f) || !nlp.constraints(g.data())) return false;
     nlp.objective_gradient(grad.data());

@@ -84,6 +84,7 @@ class RestorationNlp {
   const SparsityPattern& jacobian_pattern() const { return jacobian_; }
   const SparsityPattern& hessian_pattern() const { return hessian_; }
   void set_defer_hessians(bool defer) { nlp_->set_defer_hessians(defer); }
+  bool has_values() const { return nlp_->has_values(); }
 
   void variable_bounds(double* lo, double* hi) const {
     nlp_->variable_bounds(lo, hi);
