@@ -235,7 +235,9 @@ int main(int argc, char** argv) {
   root["servo_10khz_4_nodes_native"] = servo_case("servo, 10 kHz, native", SolverBackend::Native, 1e4, 0.8e-4, runs);
   root["servo_10khz_real_time_iteration"] =
       servo_case("servo, 10 kHz, native, real-time iteration", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true);
-  // RK5 x 5 instead of x 10 in the model: verified as accurately (benchmarks/integrators), half the cost.
+  // RK5 x 5 instead of x 10 in the model: half the cost; verified on the 0 -> 1 rad move, not on
+  // this loop's longer ones, whose plans miss the target by up to 5e-3 rad (benchmarks/integrators;
+  // the loop applies them within inaccurate_plan_tolerance).
   root["servo_10khz_real_time_iteration_rk5x5"] = servo_case(
       "servo, 10 kHz, native, real-time iteration, RK5 x 5", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true, 5);
   root["servo_1khz_real_time_iteration"] =

@@ -10,7 +10,9 @@
 // integration error's effect on the optimum), and whether the independent verification
 // (RK4 at >= 40 steps per interval, target 1e-3, bounds 1e-4) passes. Reported per plant:
 // the cheapest pair that passes the verification with |T - T_ref| <= 1e-4·T, beside the
-// problem's default.
+// problem's default. The servo's controller model is swept on every move of the closed loop
+// of Section III-C as well (0 -> 2, 2 -> -1, -1 -> 3, 3 -> 0.5 rad): a model serves the loop
+// only if it is accurate on all of them.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -74,13 +76,37 @@ bench::Json sweep(const char* name, const mintime::Problem<Plant>& base, int rep
                     {"status", mintime::to_string(sol.status)}, {"iterations", sol.iterations}, {"solve_ms", ms.json()},
                     {"T", sol.T}, {"T_error", error}, {"verified", sol.verification.passed},
                     {"target_error", sol.verification.target_error}, {"bound_violation", sol.verification.bound_violation},
-                    {"default", is_default}});
+                    {"accurate", accurate}, {"default", is_default}});
   }
   std::fprintf(stderr, "  cheapest within 1e-4 of T_ref and verified: %s, %.3f ms (default %.3f ms)\n", cheapest.c_str(),
                cheapest_ms, default_ms);
   return {{"default", std::string(mintime::to_string(base.integrator)) + " x " + std::to_string(base.substeps)},
           {"T_reference", t_ref}, {"cheapest_accurate", cheapest}, {"cheapest_accurate_ms", cheapest_ms},
           {"default_ms", default_ms}, {"settings", rows}};
+}
+
+/// The cheapest setting accurate (verified, within 1e-4·T) in every one of `sweeps`, by the
+/// sum of its median solve times; "none" if no setting is.
+bench::Json cheapest_in_all(const std::vector<bench::Json>& sweeps) {
+  std::string best = "none";
+  double best_ms = mintime::infinity;
+  const bench::Json& first = sweeps.front()["settings"];
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    bool accurate = true;
+    double ms = 0.0;
+    for (const bench::Json& sw : sweeps) {
+      const bench::Json& row = sw["settings"][k];
+      accurate = accurate && row["accurate"].get<bool>();
+      ms += row["solve_ms"]["median"].get<double>();
+    }
+    if (accurate && ms < best_ms) {
+      best_ms = ms;
+      best = first[k]["integrator"].get<std::string>() + " x " + std::to_string(first[k]["substeps"].get<int>());
+    }
+  }
+  std::fprintf(stderr, "servo model, every move of the loop: cheapest accurate and verified on all: %s (%.3f ms summed)\n",
+               best.c_str(), best_ms);
+  return {{"cheapest_accurate_on_every_move", best}, {"summed_ms", best_ms}};
 }
 
 }  // namespace
@@ -97,6 +123,21 @@ int main(int argc, char** argv) {
   root["rocket_dynamic_4_nodes"] = sweep("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats);
   root["van_der_pol_dynamic_5_nodes"] = sweep("Van der Pol, dynamic, 5 nodes, 9 checks", mintime::plants::van_der_pol_problem(4), repeats);
   root["servo_dynamic_4_nodes"] = sweep("servo, dynamic, 4 nodes (controller model)", mintime::plants::servo_controller_problem(), repeats);
+  std::vector<bench::Json> moves;
+  bench::Json loop = bench::Json::object();
+  const double set_points[] = {0.0, 2.0, -1.0, 3.0, 0.5};
+  for (int k = 0; k + 1 < 5; ++k) {
+    mintime::Problem<mintime::plants::Servo> p = mintime::plants::servo_controller_problem();
+    p.start << set_points[k], 0.0;
+    p.target << set_points[k + 1], 0.0;
+    char name[96], key[48];
+    std::snprintf(name, sizeof name, "servo controller model, %g -> %g rad", set_points[k], set_points[k + 1]);
+    std::snprintf(key, sizeof key, "from_%g_to_%g", set_points[k], set_points[k + 1]);
+    moves.push_back(sweep(name, p, repeats));
+    loop[key] = moves.back();
+  }
+  loop["summary"] = cheapest_in_all(moves);
+  root["servo_loop_moves"] = loop;
   root["dc_motor_dynamic_13_nodes"] = sweep("DC motor, dynamic, 13 nodes, 4 checks", mintime::plants::dc_motor_problem(12), repeats);
   bench::emit(root, out);
   return 0;

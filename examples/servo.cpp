@@ -64,8 +64,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000000));
   int substeps = 0;
   app.add_option("--substeps", substeps,
-                 "integrator sub-steps per interval of the controller's model (default 10, RK5; 5 passes the "
-                 "verification too at half the cost: benchmarks/integrators)")
+                 "integrator sub-steps per interval of the controller's model (default 10, RK5; 5 costs half "
+                 "but misses the target by up to 5e-3 rad on this loop's long moves, 20 passes the verification "
+                 "on all of them: benchmarks/integrators)")
       ->type_name("N")
       ->check(CLI::Range(1, 1000));
   bool real_time_iteration = false;
