@@ -43,9 +43,9 @@ class RealTimeIteration {
   /// held: where the next sample's problem starts. Not finite when the model leaves its domain.
   /// `first_interval` is the length of the plan's interval that holds u: its sub-steps
   /// (first_interval / substeps) are the finest the plan itself is integrated with, and the
-  /// prediction takes none shorter; a period is usually a small part of that interval, so
-  /// this is one step where `problem.substeps` steps would resolve a sample a hundred times
-  /// more finely than the plan that feeds on it.
+  /// prediction takes none shorter. A period is usually a small part of that interval, so
+  /// this is one step, where `problem.substeps` steps would resolve one sample far more finely
+  /// than the plan it feeds is resolved.
   static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u, double period,
                                double first_interval) {
     const State start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
