@@ -370,23 +370,31 @@ TEST_CASE("Jet2 elementary functions match their closed-form derivatives", "[der
   CHECK(f.h(1, 0) == f.h(0, 1));
 }
 
-TEST_CASE("Jet2's tanh (one exp away from 0) is within 2 ulp of the long-double tanh", "[derivatives]") {
-  // Independent truth: tanhl in extended precision. The grid is log-spaced over |x| in
-  // [1e-12, 400], both signs, so it covers std::tanh's side of the switch at 0.55, the
-  // switch itself, the exp side and the saturation at +-1.
+TEST_CASE("Jet2's tanh: one exp within 2 ulp of the long-double tanh away from 0, std::tanh near it", "[derivatives]") {
+  // Independent truth: tanhl in extended precision, on a grid log-spaced over |x| in
+  // [1e-12, 400], both signs: std::tanh's side of the switch at 0.55, the switch itself, the
+  // exp side and the saturation at +-1. Below the switch the function is std::tanh itself
+  // (glibc's, which measures up to 2.05 ulp by this count near 0.25).
   double worst_ulps = 0.0, worst_at = 0.0;
+  int not_std_below = 0;
   for (int k = 0; k <= 200000; ++k) {
     const double magnitude = std::pow(10.0, -12.0 + 14.6 * k / 200000.0);
     for (const double x : {magnitude, -magnitude}) {
+      const double t = mintime::detail::tanh_by_exp(x);
+      if (magnitude < 0.55) {
+        not_std_below += t != std::tanh(x);
+        continue;
+      }
       const long double truth = std::tanh(static_cast<long double>(x));
       const double nearest = static_cast<double>(truth);
       const double ulp = std::nextafter(std::abs(nearest), 2.0) - std::abs(nearest);
-      const double ulps = static_cast<double>(std::abs(static_cast<long double>(mintime::detail::tanh_by_exp(x)) - truth)) / ulp;
+      const double ulps = static_cast<double>(std::abs(static_cast<long double>(t) - truth)) / ulp;
       if (ulps > worst_ulps) worst_ulps = ulps, worst_at = x;
     }
   }
   INFO("worst " << worst_ulps << " ulp at x = " << worst_at);
   CHECK(worst_ulps <= 2.0);
+  CHECK(not_std_below == 0);
   CHECK(mintime::detail::tanh_by_exp(0.0) == 0.0);
   CHECK(std::signbit(mintime::detail::tanh_by_exp(-0.0)));
   CHECK(mintime::detail::tanh_by_exp(std::numeric_limits<double>::infinity()) == 1.0);
