@@ -411,6 +411,38 @@ TEST_CASE("Jet2's tanh: one exp within 2 ulp of the long-double tanh away from 0
   }
 }
 
+TEST_CASE("the start sensitivity of the first interval's rows equals central differences in the start", "[derivatives]") {
+  // Independent truth: the NLP's own constraint values at the same point with the start
+  // moved by +-h in each component. The servo (tanh) with an interior check, so the rows are
+  // continuity and check rows.
+  auto p = mintime::plants::servo_controller_problem();
+  p.interior_checks = 1;
+  mintime::ShootingNlp<mintime::plants::Servo> nlp(p, mintime::Derivatives::Exact);
+  std::vector<double> x(static_cast<std::size_t>(nlp.variables())), jac(static_cast<std::size_t>(nlp.jacobian_pattern().nonzeros()));
+  nlp.initial_guess(x.data());
+  nlp.set_point(x.data());
+  REQUIRE(nlp.jacobian(jac.data()));
+  const int rows = nlp.start_rows();
+  REQUIRE(rows > mintime::plants::Servo::nx);  // continuity and check rows
+  Eigen::Matrix<double, Eigen::Dynamic, mintime::plants::Servo::nx> S(rows, mintime::plants::Servo::nx);
+  REQUIRE(nlp.start_sensitivity(S));
+  const double h = 1e-6;
+  for (int j = 0; j < mintime::plants::Servo::nx; ++j) {
+    std::vector<double> gp(static_cast<std::size_t>(nlp.constraints())), gm(gp.size());
+    for (const double sign : {1.0, -1.0}) {
+      auto q = p;
+      q.start(j) += sign * h;
+      mintime::ShootingNlp<mintime::plants::Servo> moved(q, mintime::Derivatives::Exact);
+      moved.set_point(x.data());
+      REQUIRE(moved.constraints(sign > 0 ? gp.data() : gm.data()));
+    }
+    for (int r = 0; r < rows; ++r) {
+      const double fd = (gp[static_cast<std::size_t>(r)] - gm[static_cast<std::size_t>(r)]) / (2 * h);
+      CHECK(S(r, j) == Approx(fd).epsilon(1e-6).margin(1e-8));
+    }
+  }
+}
+
 TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start columns zero", "[derivatives]") {
   // Independent truth: Eigen's nested AutoDiff over all of z.
   using Plant = mintime::plants::Rocket;

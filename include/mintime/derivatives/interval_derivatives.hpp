@@ -136,15 +136,17 @@ bool second_order_jet_tail(const Plant& plant, Integrator method, int substeps,
   return ok;
 }
 
-/// First order with Eigen's AutoDiffScalar, seeded like second_order_jet_tail.
-template <int D, class Plant>
-bool first_order_tail(const Plant& plant, Integrator method, int substeps,
-                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+/// First order with Eigen's AutoDiffScalar over the D entries of z from `First` on (the
+/// other entries are constants): the Jacobian's columns First .. First + D - 1, the rest zero.
+template <int First, int D, class Plant>
+bool first_order_block(const Plant& plant, Integrator method, int substeps,
+                       const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
   using Eval = IntervalEvaluation<Plant>;
-  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz, offset = nz - D;
+  constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz;
+  static_assert(First >= 0 && D >= 1 && First + D <= nz, "the seeded block lies inside z");
   using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, D, 1>>;
   auto seed = [&](int j) {
-    return j < offset ? D1(z(j), Eigen::Matrix<double, D, 1>::Zero()) : D1(z(j), D, j - offset);
+    return j < First || j >= First + D ? D1(z(j), Eigen::Matrix<double, D, 1>::Zero()) : D1(z(j), D, j - First);
   };
   Eigen::Matrix<D1, nx, 1> s;
   Eigen::Matrix<D1, nu, 1> u;
@@ -155,8 +157,8 @@ bool first_order_tail(const Plant& plant, Integrator method, int substeps,
   auto store = [&](typename Eval::Point& pt, const Eigen::Matrix<D1, nx, 1>& x) {
     for (int i = 0; i < nx; ++i) {
       pt.x(i) = x(i).value();
-      if constexpr (offset > 0) pt.jac.row(i).template head<offset>().setZero();
-      pt.jac.row(i).template tail<D>() = x(i).derivatives().transpose();
+      if constexpr (D < nz) pt.jac.row(i).setZero();
+      pt.jac.row(i).template segment<D>(First) = x(i).derivatives().transpose();
     }
     ok = ok && pt.x.allFinite() && pt.jac.allFinite();
   };
@@ -165,6 +167,13 @@ bool first_order_tail(const Plant& plant, Integrator method, int substeps,
       [&](int p, const Eigen::Matrix<D1, nx, 1>& x) { store(eval.checks[static_cast<std::size_t>(p)], x); });
   store(eval.end, x_end);
   return ok;
+}
+
+/// First order over the last D entries of z, seeded like second_order_jet_tail.
+template <int D, class Plant>
+bool first_order_tail(const Plant& plant, Integrator method, int substeps,
+                      const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+  return first_order_block<IntervalEvaluation<Plant>::nz - D, D>(plant, method, substeps, z, eval);
 }
 
 }  // namespace detail

@@ -214,8 +214,9 @@ class ShootingNlp {
   template <class Out>
   bool start_sensitivity(Out& S) {
     if (!ensure(DerivativeOrder::First)) return false;
-    if (!evaluate_interval(problem_.plant, problem_.integrator, problem_.substeps, edges_.front().z(),
-                           DerivativeOrder::First, Derivatives::Exact, start_evaluation_, /*fixed_start=*/false))
+    // Only the start's columns are wanted: the jets carry the nx directions of s_0 alone.
+    if (!detail::first_order_block<0, nx>(problem_.plant, problem_.integrator, problem_.substeps, edges_.front().z(),
+                                          start_evaluation_))
       return false;
     edges_.front().start_jacobian(start_evaluation_, S);
     return S.allFinite();
