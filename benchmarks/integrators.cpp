@@ -125,16 +125,17 @@ int main(int argc, char** argv) {
   root["servo_dynamic_4_nodes"] = sweep("servo, dynamic, 4 nodes (controller model)", mintime::plants::servo_controller_problem(), repeats);
   std::vector<bench::Json> moves;
   bench::Json loop = bench::Json::object();
-  const double set_points[] = {0.0, 2.0, -1.0, 3.0, 0.5};
-  for (int k = 0; k + 1 < 5; ++k) {
+  double from = 0.0;  // the loop starts at rest at 0 rad
+  for (const double to : mintime::plants::servo_set_points()) {
     mintime::Problem<mintime::plants::Servo> p = mintime::plants::servo_controller_problem();
-    p.start << set_points[k], 0.0;
-    p.target << set_points[k + 1], 0.0;
+    p.start << from, 0.0;
+    p.target << to, 0.0;
     char name[96], key[48];
-    std::snprintf(name, sizeof name, "servo controller model, %g -> %g rad", set_points[k], set_points[k + 1]);
-    std::snprintf(key, sizeof key, "from_%g_to_%g", set_points[k], set_points[k + 1]);
+    std::snprintf(name, sizeof name, "servo controller model, %g -> %g rad", from, to);
+    std::snprintf(key, sizeof key, "from_%g_to_%g", from, to);
     moves.push_back(sweep(name, p, repeats));
     loop[key] = moves.back();
+    from = to;
   }
   loop["summary"] = cheapest_in_all(moves);
   root["servo_loop_moves"] = loop;

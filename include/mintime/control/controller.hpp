@@ -166,8 +166,7 @@ class Controller {
     const auto t0 = std::chrono::steady_clock::now();
     const double period = options_.sample_time;
     // u_0 is held for a period (the plan's first interval is at least one long).
-    const double held_for = warm_.dt.empty() ? 0.0 : warm_.dt.front();  // the plan's interval holding u_0
-    const State predicted = RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period, held_for);
+    const State predicted = RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period, warm_);
     if (predicted.allFinite()) {
       shifted_ = warm_;
       shift_plan(shifted_, period);

@@ -41,14 +41,15 @@ class RealTimeIteration {
 
   /// The model's state one `period` after `measured` (clamped to the state bounds) with `u`
   /// held: where the next sample's problem starts. Not finite when the model leaves its domain.
-  /// `first_interval` is the length of the plan's interval that holds u: its sub-steps
-  /// (first_interval / substeps) are the finest the plan itself is integrated with, and the
-  /// prediction takes none shorter. A period is usually a small part of that interval, so
-  /// this is one step, where `problem.substeps` steps would resolve one sample far more finely
-  /// than the plan it feeds is resolved.
+  /// `plan` is the plan whose first interval holds u: that interval's sub-steps (its length /
+  /// substeps) are the finest the plan itself is integrated with, and the prediction takes
+  /// none shorter. A period is usually a small part of that interval, so this is one step,
+  /// where `problem.substeps` steps would resolve one sample far more finely than the plan
+  /// it feeds is resolved.
   static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u, double period,
-                               double first_interval) {
+                               const Solution<Plant>& plan) {
     const State start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
+    const double first_interval = plan.dt.empty() ? 0.0 : plan.dt.front();
     const int substeps = std::max(1, problem.substeps);
     const int steps = first_interval > period
                           ? std::clamp(static_cast<int>(std::ceil(substeps * period / first_interval)), 1, substeps)

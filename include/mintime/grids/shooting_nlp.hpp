@@ -141,9 +141,8 @@ class ShootingNlp {
     for (auto& v : lengths_) changed = v.read(x) || changed;
     if (changed) computed_ = -1;
   }
-  /// True if the constraint values at the current point are computed (by a value or a
-  /// derivative pass): a caller that wants values and derivatives at a new point asks for the
-  /// derivatives first, and one integration gives both.
+  /// True if the current point's constraint values are computed (by any pass): at a new point,
+  /// asking for derivatives first gives values and derivatives in one integration.
   bool has_values() const { return computed_ >= static_cast<int>(DerivativeOrder::Values); }
 
   double objective() const {
@@ -214,9 +213,8 @@ class ShootingNlp {
   template <class Out>
   bool start_sensitivity(Out& S) {
     if (!ensure(DerivativeOrder::First)) return false;
-    // Only the start's columns are wanted: the jets carry the nx directions of s_0 alone.
-    if (!detail::first_order_block<0, nx>(problem_.plant, problem_.integrator, problem_.substeps, edges_.front().z(),
-                                          start_evaluation_))
+    if (!detail::first_order_block<0, nx>(problem_.plant, problem_.integrator, problem_.substeps,  // s_0's directions
+                                          edges_.front().z(), start_evaluation_))
       return false;
     edges_.front().start_jacobian(start_evaluation_, S);
     return S.allFinite();
