@@ -370,6 +370,7 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
   // old plan (Fallback) until three failures in a row force a restart.
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 15;
+  options.reinit_after_stalled_steps = 1 << 30;  // the retry alone (the stall restart ends such runs too)
   options.cold_retry_on_failure = false;
   const auto without = servo_with_mismatch(options, 200.0, 4);
   options.cold_retry_on_failure = true;
@@ -396,6 +397,40 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
     CHECK(std::abs(before.x(0) - targets[i]) < 0.01);
     CHECK(std::abs(before.x(1)) < 0.01);
   }
+}
+
+TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its switches", "[native][control][rti]") {
+  // Past a switch under model mismatch the plan's first intervals collapse and the state has
+  // crossed the model's switching curve. Warm solves from there stay too infeasible to apply
+  // (fraction-to-boundary steps of 1e-4 at the warm start's barrier parameter), and the loop
+  // runs open on its old plan until reinit_after_early_terminations (200 steps) ends it.
+  mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
+  options.sample_time = 1e-4;
+  options.real_time_iteration = true;
+  options.solver.max_iterations = 3;  // an iteration budget: the loop is deterministic
+  options.reinit_after_stalled_steps = 1 << 30;
+  const auto without = servo_with_mismatch(options, 1e4, 2);
+  options.reinit_after_stalled_steps = 3;
+  const auto with = servo_with_mismatch(options, 1e4, 2);
+  auto longest_interrupted_run = [](const mintime::ClosedLoopLog<Servo>& log) {
+    int longest = 0, run = 0;
+    for (const auto& s : log) {
+      run = s.step.status == mintime::StepStatus::EarlyTerminated ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+    return longest;
+  };
+  auto full_steps = [](const mintime::ClosedLoopLog<Servo>& log) {
+    return static_cast<int>(log.size()) - count_steps(log, mintime::StepStatus::RealTimeIteration);
+  };
+  const int stalled_without = longest_interrupted_run(without), stalled_with = longest_interrupted_run(with);
+  INFO("longest run of interrupted steps " << stalled_without << " without the restart, " << stalled_with << " with it; full steps "
+                                           << full_steps(without) << " and " << full_steps(with));
+  CHECK(stalled_without >= 150);  // the scenario does stall
+  CHECK(stalled_with < 50);
+  CHECK(full_steps(with) <= full_steps(without) / 2);
+  CHECK(count_steps(with, mintime::StepStatus::NoPlan) == 0);
+  check_first_targets_reached(with, 2, 25000);
 }
 
 TEST_CASE("holding_control finds the control that keeps the plant at rest, or says none does", "[control]") {

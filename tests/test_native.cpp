@@ -238,6 +238,33 @@ TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross
 #endif
 }
 
+TEST_CASE("an interrupted solve resumes at its barrier parameter, a converged one at the warm start's", "[native][solve]") {
+  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  mintime::SolverOptions o(mintime::SolverBackend::Native);
+  o.max_iterations = 2;
+  const auto interrupted = mintime::NativeSolver<Rocket>(o).solve(p);
+  REQUIRE(interrupted.status == Status::MaxIterations);
+  INFO("mu after two iterations from the paper's guess: " << interrupted.barrier_parameter);
+  CHECK(interrupted.barrier_parameter > 100.0 * o.warm_start_mu_init);
+  CHECK(interrupted.barrier_parameter <= o.mu_init);
+  // A solve capped at 0 iterations only poses its start: its μ is the one it started at.
+  o.max_iterations = 0;
+  mintime::NativeSolver<Rocket> probe(o);
+  const auto resumed = probe.solve(p, interrupted);
+  CHECK(resumed.status == Status::MaxIterations);
+  CHECK(probe.interior_point().mu() == interrupted.barrier_parameter);
+  const auto converged = mintime::NativeSolver<Rocket>().solve(p);
+  REQUIRE(converged.status == Status::Solved);
+  CHECK(converged.barrier_parameter < o.warm_start_mu_init);
+  probe.solve(p, converged);
+  CHECK(probe.interior_point().mu() == o.warm_start_mu_init);
+  // A μ raised further (re-centrings in a stuck solve) resumes at most at the cold start's.
+  auto raised = interrupted;
+  raised.barrier_parameter = 1e3;
+  probe.solve(p, raised);
+  CHECK(probe.interior_point().mu() == o.mu_init);
+}
+
 TEST_CASE("native failures end with the documented statuses", "[native][status]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   mintime::SolverOptions o(mintime::SolverBackend::Native);

@@ -41,6 +41,9 @@ struct Solution {
   Grid grid = Grid::Dynamic;
 
   int iterations = 0;          ///< solver iterations
+  /// The native interior point's barrier parameter μ at the returned point (0 from Ipopt).
+  /// A primal-dual warm start from an interrupted solve (TimeLimit, MaxIterations) resumes at it.
+  double barrier_parameter = 0.0;
   double solve_ms = 0.0;       ///< wall time of the solve call, set-up included
   /// Largest violation of any constraint or bound (continuity, target, state, control and
   /// interval-length bounds, interior checks) at the returned point, in the problem's units.
@@ -69,6 +72,7 @@ void clear_keeping_capacity(Solution<Plant>& sol) {
   sol.u.clear();
   sol.s.clear();
   sol.iterations = 0;
+  sol.barrier_parameter = 0.0;
   sol.solve_ms = 0.0;
   sol.max_violation = std::numeric_limits<double>::quiet_NaN();
   sol.verification = Verification{};

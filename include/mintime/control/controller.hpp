@@ -28,7 +28,8 @@
 // limit) is retried from the paper's guess with what is left of the step's budget; if that
 // runs out, the next steps continue it. Multi-stage steps are not retried.
 //
-// Re-initialisation policy: after `reinit_after_failures` consecutive failed steps the plan is
+// Re-initialisation policy: after `reinit_after_failures` consecutive failed steps (or
+// reinit_after_stalled_steps interrupted ones whose iterate could not be applied) the plan is
 // discarded and the next step starts from the paper's initial guess (a cold solve). Such a
 // restart runs within restart_budget_seconds (default: the step budget) and, if the budget
 // runs out, continues over the following steps; only the first step and steps after an
@@ -73,8 +74,9 @@ class Controller {
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
         base_interval_min_(problem_.interval_min), log_(options_.log_capacity) {
     if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
+    // The background search is bound by the solver's own budget only, not by the step's.
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
-      background_ = std::make_unique<BackgroundSearch<Plant>>(with_budget_for_search(options_), options_.multi_stage);
+      background_ = std::make_unique<BackgroundSearch<Plant>>(options_.solver, options_.multi_stage);
     for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()}) clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
@@ -101,7 +103,7 @@ class Controller {
     has_plan_ = false;
     restarting_ = false;
     rti_.discard();
-    failures_ = early_ = 0;
+    failures_ = early_ = stalled_ = 0;
     ++search_generation_;  // a background search posed before the reset is dropped
   }
 
@@ -136,7 +138,7 @@ class Controller {
       std::swap(plan_, result_);
       warm_ = plan_;
       has_plan_ = true;
-      failures_ = early_ = 0;
+      failures_ = early_ = 0;  // not a converged solve: a stalled or cold continuation goes on
       out.u = plan_.u.front();
       out.solver_status = plan_.status;
       out.iterations = 1;
@@ -146,10 +148,9 @@ class Controller {
     shift_plans(measured, target, elapsed);
     out.adopted_search = adopt_search(measured, target, now);
     pose_problem(measured, target, elapsed);
-    Solution<Plant>& sol = result_;
-    solve_step(t0, out, sol);
+    solve_step(t0, out, result_);
     rti_.full_step();
-    return finish(out, adopt(sol, out), t0);
+    return finish(out, adopt(result_, out), t0);
   }
 
   /// Real-time iteration's preparation for the next sample (see real_time_iteration): a
@@ -268,10 +269,11 @@ class Controller {
       // floor the stress suite's servo loop had no-plan steps and 2 ms steps).
       const double left = options_.step_budget_seconds - seconds_since(t0);
       const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
-      const int iterations_left = step_iterations() - sol.iterations;
+      const int iterations_left = options_.solver.max_iterations - sol.iterations;
       if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 3.0 * per_iteration &&
           iterations_left > 0) {
         out.cold_retry = true;
+        continuing_cold_ = true;
         problem_.first_interval_min = 0.0;
         const int warm_iterations = sol.iterations;
         cold_solve(left, iterations_left, ColdStart::PaperGuess, sol);
@@ -281,6 +283,7 @@ class Controller {
       const double budget = !restarting_ ? options_.cold_budget_seconds
                                          : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
       restarting_ = false;
+      continuing_cold_ = true;
       cold_solve(budget, options_.cold_max_iterations, options_.solver.cold_start, sol);
     }
     out.solver_status = sol.status;
@@ -299,7 +302,8 @@ class Controller {
       std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;
       has_plan_ = true;
-      failures_ = early_ = 0;
+      failures_ = early_ = stalled_ = 0;
+      continuing_cold_ = false;
       out.u = plan_.u.front();
       return StepStatus::Optimal;
     }
@@ -312,6 +316,7 @@ class Controller {
       // thrust the wrong way. Otherwise the previous plan, shifted, keeps supplying it.
       ++early_;
       const bool usable = sol.max_violation <= options_.early_termination_max_violation;
+      stalled_ = usable || continuing_cold_ ? 0 : stalled_ + 1;
       if (usable || !has_plan_) {
         plan_ = sol;
       } else {
@@ -320,7 +325,8 @@ class Controller {
       std::swap(warm_, sol);
       has_plan_ = true;
       out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
-      if (early_ >= options_.reinit_after_early_terminations) restart();
+      if (early_ >= options_.reinit_after_early_terminations || (stalled_ > 0 && stalled_ >= options_.reinit_after_stalled_steps))
+        restart();
       return StepStatus::EarlyTerminated;
     }
     ++failures_;
@@ -366,16 +372,6 @@ class Controller {
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  /// The iteration cap of a warm step's solve.
-  int step_iterations() const {
-    return options_.solver.max_iterations;
-  }
-
-  /// The background search is not bound by the step budget, only by the solver's own.
-  static SolverOptions with_budget_for_search(const ControllerOptions<Plant>& o) {
-    return o.solver;
   }
 
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
@@ -439,6 +435,8 @@ class Controller {
   bool held_known_ = false;
   int failures_ = 0;
   int early_ = 0;
+  int stalled_ = 0;               ///< consecutive interrupted warm steps whose iterate was not applied
+  bool continuing_cold_ = false;  ///< the warm start continues an interrupted cold solve
   long steps_ = 0;
   // Real-time iteration (prepare() and feedback()).
   RealTimeIteration<Plant> rti_;

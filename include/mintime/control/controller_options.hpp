@@ -60,6 +60,15 @@ struct ControllerOptions {
   /// Consecutive budget-limited steps before a cold restart (they keep improving the plan,
   /// so they are allowed to run much longer than failures).
   int reinit_after_early_terminations = 200;
+  /// Budget-limited warm steps, with no converged one between them (real-time iterations do
+  /// not count), whose iterate was too infeasible to apply (see
+  /// early_termination_max_violation: the loop runs open on the previous plan) before a cold
+  /// restart. Such a continuation is stuck: each step restarts the interior point at the
+  /// warm start's tiny barrier parameter, from an iterate pinned at bounds that the new
+  /// optimum leaves, and takes fraction-to-boundary steps of 1e-4 (the servo at 10 kHz, past
+  /// a switch under model mismatch: 200 steps, 20 ms without feedback). The continuation of
+  /// a cold solve does not count: its first iterates are infeasible by nature.
+  int reinit_after_stalled_steps = 3;
   /// Largest constraint violation (problem units) of an interrupted iterate whose control is
   /// still applied; otherwise the previous plan, shifted, supplies the control (Fallback).
   double early_termination_max_violation = 1e-3;
@@ -98,13 +107,19 @@ struct ControllerOptions {
   /// instead at a new target, a late or early sample (by more than a quarter period), after
   /// set_plant(), and whenever the last preparation degraded (multi-stage steps are posed and
   /// their grids adopted at full steps only): its solve failed,
-  /// its point violates the constraints by more than early_termination_max_violation, its
+  /// its point violates the constraints by more than real_time_max_violation, its
   /// feedback step was cut below real_time_min_step by a bound, or (every
   /// real_time_verify_every preparations) its verification missed by more than
   /// inaccurate_plan_tolerance.
   bool real_time_iteration = false;
   int preparation_iterations = 0;   ///< warm iterations before the factorisation (0: one Newton step per sample)
   double real_time_min_step = 0.5;  ///< a shorter feedback step (cut at a bound) asks for a full solve next
+  /// Largest constraint violation (problem units) of a prepared point. The feedback's Newton
+  /// step removes a defect to first order, so this may exceed early_termination_max_violation,
+  /// which judges a point applied as it is. Where every interval sits at its floor (near the
+  /// target), each shift leaves a defect of one sample's change of state: 1.6e-3 rad/s for
+  /// the servo at 10 kHz, ten times that at 1 kHz; with 1e-3 each such sample was a full solve.
+  double real_time_max_violation = 1e-2;
   int real_time_verify_every = 10;  ///< re-simulate every k-th prepared point (0: never)
   /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
   std::size_t log_capacity = std::size_t(1) << 15;

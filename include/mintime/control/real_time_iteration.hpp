@@ -14,9 +14,9 @@
 // a fraction-to-the-boundary step and a forward pass, so u is known microseconds after the
 // measurement.
 //
-// The safeguards that keep it honest: a preparation whose point is a failed or too
-// infeasible solve, or whose re-simulation (every real_time_verify_every-th) fails by more
-// than the controller's inaccurate_plan_tolerance, is not used; neither is one for another
+// The safeguards that keep it honest: a preparation whose point is a failed solve or
+// violates the constraints by more than real_time_max_violation, or whose re-simulation
+// (every real_time_verify_every-th) fails by more than inaccurate_plan_tolerance, is not used; neither is one for another
 // target, or for a time more than a quarter period from now; and a feedback step cut below
 // real_time_min_step (the measurement far from the prediction) lets no preparation follow.
 // The controller then runs its full step (a warm solve) and prepares again after it.
@@ -68,7 +68,7 @@ class RealTimeIteration {
     const bool ready = native.prepare_into(problem, &shifted, options.preparation_iterations, prepared_, verify);
     const auto& v = prepared_.verification;
     const double tolerance = options.inaccurate_plan_tolerance;
-    const bool degraded = is_failure(prepared_.status) || !(prepared_.max_violation <= options.early_termination_max_violation) ||
+    const bool degraded = is_failure(prepared_.status) || !(prepared_.max_violation <= options.real_time_max_violation) ||
                           (v.performed && !v.passed &&
                            !(v.target_error <= tolerance && v.bound_violation <= tolerance && v.path_violation <= tolerance));
     ready_ = ready && !degraded;

@@ -12,6 +12,7 @@
 // step only assembles, factorises and solves; with solve_into() and the default LDLᵀ
 // backends a warm solve performs no heap allocation at all.
 
+#include <algorithm>
 #include <chrono>
 #include <exception>
 #include <memory>
@@ -175,6 +176,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     sol.message = "native: one real-time iteration";
     sol.iterations = 1;
     const double alpha = ipm_.feedback(constraint_shift_.data());
+    sol.barrier_parameter = ipm_.mu();
     copy_iterate(sol);
     nlp_->to_trajectory(ipm_.x().data(), sol.s, sol.u, sol.dt);
     sol.s.front() = start;
@@ -239,7 +241,13 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       start.lambda = warm->constraint_multipliers.data();
       start.z_lower = warm->lower_bound_multipliers.data();
       start.z_upper = warm->upper_bound_multipliers.data();
-      start.mu = options_.warm_start_mu_init;
+      // An interrupted solve resumes at its own barrier parameter (at most the cold start's).
+      // Restarted at the warm start's tiny μ, a far-from-optimal iterate (a cold solve's, or
+      // one re-centred off its bounds) is asked for the last digits first and crawls: the
+      // controller's continuations then never converge.
+      const bool interrupted = warm->status == Status::TimeLimit || warm->status == Status::MaxIterations;
+      const double mu_max = std::max(options_.warm_start_mu_init, options_.mu_init);
+      start.mu = interrupted ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max) : options_.warm_start_mu_init;
       start.bound_push = options_.warm_start_bound_push;
     }
     return start;
@@ -264,6 +272,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     sol.status = status_from_native(outcome);
     sol.message = describe_native(outcome);
     sol.iterations = ipm_.iterations();
+    sol.barrier_parameter = ipm_.mu();
     copy_iterate(sol);
     finish_solution(*nlp_, ipm_.x().data(), problem, verification, sol);
   }
