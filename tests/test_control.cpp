@@ -402,7 +402,7 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
 TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its switches", "[native][control][rti]") {
   // Past a switch under model mismatch the plan's first intervals collapse and the state has
   // crossed the model's switching curve. Warm solves from there stay too infeasible to apply
-  // (fraction-to-boundary steps of 1e-4 at the warm start's barrier parameter), and the loop
+  // (fraction-to-boundary steps of 1e-4 from bounds the new optimum leaves), and the loop
   // runs open on its old plan until reinit_after_early_terminations (200 steps) ends it.
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.sample_time = 1e-4;

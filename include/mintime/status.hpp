@@ -83,4 +83,8 @@ inline bool is_failure(Status status) {
          status == Status::SolverError;
 }
 
+/// True where a budget ran out (`MaxIterations`, `TimeLimit`): the point is an iterate on the
+/// way, which a warm start from it continues.
+inline bool is_interrupted(Status status) { return status == Status::MaxIterations || status == Status::TimeLimit; }
+
 }  // namespace mintime

@@ -307,7 +307,7 @@ class Controller {
       out.u = plan_.u.front();
       return StepStatus::Optimal;
     }
-    const bool budget_hit = sol.status == Status::TimeLimit || sol.status == Status::MaxIterations;
+    const bool budget_hit = is_interrupted(sol.status);
     if (budget_hit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
         sol.intervals() == problem_.intervals && (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
       // The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so

@@ -63,9 +63,8 @@ struct ControllerOptions {
   /// Budget-limited warm steps, with no converged one between them (real-time iterations do
   /// not count), whose iterate was too infeasible to apply (see
   /// early_termination_max_violation: the loop runs open on the previous plan) before a cold
-  /// restart. Such a continuation is stuck: each step restarts the interior point at the
-  /// warm start's tiny barrier parameter, from an iterate pinned at bounds that the new
-  /// optimum leaves, and takes fraction-to-boundary steps of 1e-4 (the servo at 10 kHz, past
+  /// restart. Such a continuation is stuck: from an iterate pinned at bounds that the new
+  /// optimum leaves, it takes fraction-to-boundary steps of 1e-4 (the servo at 10 kHz, past
   /// a switch under model mismatch: 200 steps, 20 ms without feedback). The continuation of
   /// a cold solve does not count: its first iterates are infeasible by nature.
   int reinit_after_stalled_steps = 3;

@@ -16,9 +16,10 @@
 //
 // The safeguards that keep it honest: a preparation whose point is a failed solve or
 // violates the constraints by more than real_time_max_violation, or whose re-simulation
-// (every real_time_verify_every-th) fails by more than inaccurate_plan_tolerance, is not used; neither is one for another
-// target, or for a time more than a quarter period from now; and a feedback step cut below
-// real_time_min_step (the measurement far from the prediction) lets no preparation follow.
+// (every real_time_verify_every-th) fails by more than inaccurate_plan_tolerance, is not
+// used; neither is one for another target, or for a time more than a quarter period from
+// now; and a feedback step cut below real_time_min_step (the measurement far from the
+// prediction) lets no preparation follow.
 // The controller then runs its full step (a warm solve) and prepares again after it.
 
 #include <algorithm>

@@ -176,7 +176,6 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     sol.message = "native: one real-time iteration";
     sol.iterations = 1;
     const double alpha = ipm_.feedback(constraint_shift_.data());
-    sol.barrier_parameter = ipm_.mu();
     copy_iterate(sol);
     nlp_->to_trajectory(ipm_.x().data(), sol.s, sol.u, sol.dt);
     sol.s.front() = start;
@@ -245,17 +244,17 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       // Restarted at the warm start's tiny μ, a far-from-optimal iterate (a cold solve's, or
       // one re-centred off its bounds) is asked for the last digits first and crawls: the
       // controller's continuations then never converge.
-      const bool interrupted = warm->status == Status::TimeLimit || warm->status == Status::MaxIterations;
       const double mu_max = std::max(options_.warm_start_mu_init, options_.mu_init);
-      start.mu = interrupted ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max) : options_.warm_start_mu_init;
+      start.mu = is_interrupted(warm->status) ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max) : options_.warm_start_mu_init;
       start.bound_push = options_.warm_start_bound_push;
     }
     return start;
   }
 
-  /// The iterate and its multipliers (in the problem's objective units) into sol.
+  /// The iterate, its multipliers (in the problem's objective units) and μ into sol.
   void copy_iterate(Solution<Plant>& sol) const {
     const int n = nlp_->variables(), m = nlp_->constraints();
+    sol.barrier_parameter = ipm_.mu();
     sol.primal.assign(ipm_.x().begin(), ipm_.x().end());
     sol.constraint_multipliers.resize(static_cast<std::size_t>(m));
     sol.lower_bound_multipliers.resize(static_cast<std::size_t>(n));
@@ -272,7 +271,6 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     sol.status = status_from_native(outcome);
     sol.message = describe_native(outcome);
     sol.iterations = ipm_.iterations();
-    sol.barrier_parameter = ipm_.mu();
     copy_iterate(sol);
     finish_solution(*nlp_, ipm_.x().data(), problem, verification, sol);
   }
