@@ -179,6 +179,7 @@ bench::Json rocket_case(const char* name, SolverBackend solver, double budget, i
   std::vector<bool> reached;
   for (int r = 0; r < runs; ++r) {
     auto problem = mintime::plants::rocket_problem(3);
+    problem.integrator = mintime::Integrator::RK4;
     problem.substeps = 20;
     problem.interval_max = 20.0;
     mintime::ControllerOptions<Rocket> options(solver);

@@ -91,8 +91,12 @@ int main(int argc, char** argv) {
   auto rocket_euler = mintime::plants::rocket_problem(75, mintime::Grid::Uniform);
   rocket_euler.integrator = mintime::Integrator::Euler;
   rocket_euler.substeps = 1;
+  auto rocket_rk4 = mintime::plants::rocket_problem();
+  rocket_rk4.integrator = mintime::Integrator::RK4;
+  rocket_rk4.substeps = 50;
   bench::Json cases;
-  cases["rocket_rk4_50"] = compare("rocket, RK4 x50", mintime::plants::rocket_problem(), repeats);
+  cases["rocket_rk4_50"] = compare("rocket, RK4 x50", rocket_rk4, repeats);
+  cases["rocket_rk5_4"] = compare("rocket, RK5 x4 (the default)", mintime::plants::rocket_problem(), repeats);
   cases["rocket_euler_1"] = compare("rocket, Euler x1", rocket_euler, repeats);
   cases["van_der_pol_rk4_50_checks_9"] = compare("Van der Pol, RK4 x50, 9 checks", vdp, repeats);
   cases["servo_rk5_50"] = compare("servo, RK5 x50", mintime::plants::servo_problem(0, 2), repeats);

@@ -305,16 +305,16 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "Table I (Ipopt / native)\n");
   bench::Json table;
   table["rocket_dynamic_4_nodes"] =
-      compare("rocket, dynamic, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3), repeats);
+      compare("rocket, dynamic, 4 nodes, RK5 x4", mintime::plants::rocket_problem(3), repeats);
   {
-    // The cheapest setting that the verification accepts within 1e-4·T (benchmarks/integrators).
-    auto rk5x2 = mintime::plants::rocket_problem(3);
-    rk5x2.integrator = mintime::Integrator::RK5;
-    rk5x2.substeps = 2;
-    table["rocket_dynamic_4_nodes_rk5x2"] = compare("rocket, dynamic, 4 nodes, RK5 x2", rk5x2, repeats);
+    // The former default's intervals: the same optimum at five times the integration work.
+    auto rk4x50 = mintime::plants::rocket_problem(3);
+    rk4x50.integrator = mintime::Integrator::RK4;
+    rk4x50.substeps = 50;
+    table["rocket_dynamic_4_nodes_rk4x50"] = compare("rocket, dynamic, 4 nodes, RK4 x50", rk4x50, repeats);
   }
   table["rocket_uniform_4_nodes"] =
-      compare("rocket, uniform, 4 nodes, RK4 x50", mintime::plants::rocket_problem(3, Grid::Uniform), repeats);
+      compare("rocket, uniform, 4 nodes, RK5 x4", mintime::plants::rocket_problem(3, Grid::Uniform), repeats);
   table["rocket_uniform_76_nodes"] = compare("rocket, uniform, 76 nodes, Euler", euler_uniform(76), repeats);
   auto vdp20 = mintime::plants::van_der_pol_problem(19, Grid::Uniform);
   vdp20.integrator = mintime::Integrator::Euler;

@@ -2,7 +2,7 @@
 //
 //   build/benchmarks/path_constraints [--repeats N] [--out FILE.json]
 //
-// The rocket of Section III-A on 4 nodes (RK4 x 50) with its velocity bound -0.5 <= v <= 1.7
+// The rocket of Section III-A on 4 nodes (RK5 x 4) with its velocity bound -0.5 <= v <= 1.7
 // once as a state bound and once as the path constraint h = v (plants/constrained_plants.hpp),
 // and Van der Pol on 5 nodes with |x'| <= 0.8 at 9 interior checks both ways. Both solvers,
 // cold solves and warm re-solves, rounds alternating box and path so that the machine's drift

@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
 
   auto rocket = [](std::mt19937& g) {
     auto p = rocket_problem(3);
+    p.integrator = mintime::Integrator::RK4;
     p.substeps = 20;
     p.interval_max = 20.0;
     p.start << draw(g, 0, 2), draw(g, -0.5, 1.7), uniform(g, 0.8, 1.0);
@@ -261,6 +262,7 @@ int main(int argc, char** argv) {
   }, cl_runs, rng);
   cl["rocket"] = closed_loop<Rocket>("rocket", [](std::mt19937& g) {
     ClosedLoopSetup<Rocket> s{rocket_problem(3), {}, Rocket{}, {}, mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
+    s.problem.integrator = mintime::Integrator::RK4;
     s.problem.substeps = 20;
     s.problem.interval_max = 20.0;
     s.options.state_scale << 10.0, 1.7, 1.0;

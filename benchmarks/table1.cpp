@@ -103,9 +103,9 @@ int main(int argc, char** argv) {
   const bool allocator_tuned = tune_allocator && mintime::tune_allocator_for_solver();
 
   bench::Json cases;
-  cases["rocket_dynamic_4_nodes"] = all_modes("rocket, dynamic grid, 4 nodes (RK4 x50)",
+  cases["rocket_dynamic_4_nodes"] = all_modes("rocket, dynamic grid, 4 nodes (RK5 x4)",
                                               mintime::plants::rocket_problem(3, Grid::Dynamic), repeats, 46.0);
-  cases["rocket_uniform_4_nodes"] = all_modes("rocket, uniform grid, 4 nodes (RK4 x50)",
+  cases["rocket_uniform_4_nodes"] = all_modes("rocket, uniform grid, 4 nodes (RK5 x4)",
                                               mintime::plants::rocket_problem(3, Grid::Uniform), repeats, 0.0);
   cases["rocket_uniform_76_nodes"] = all_modes("rocket, uniform grid, 76 nodes (Euler)",
                                                euler(mintime::plants::rocket_problem(75, Grid::Uniform)), repeats, 45.0);

@@ -6,7 +6,7 @@
 // brake) already give the time-optimal sequence; the paper's uniform-grid reference needs
 // 76 nodes of 0.1 s with forward Euler.
 //
-//   build/examples/rocket                       # dynamic grid, 4 nodes, RK4 x 50
+//   build/examples/rocket                       # dynamic grid, 4 nodes, RK5 x 4
 //   build/examples/rocket --grid uniform        # 76 nodes, Euler, 1 substep
 //   build/examples/rocket --multi-stage --nodes 20   # the multi-stage procedure: 20 -> 4 nodes
 //   build/examples/rocket --single-stage --nodes 20  # merge redundant intervals at once
@@ -41,6 +41,7 @@ const examples::ExampleInfo info{"rocket",
 /// s = 10. The mass is free and not scheduled: the controller sees it as part of the state.
 int closed_loop(const examples::Flags& flags) {
   mintime::Problem<Rocket> problem = mintime::plants::rocket_problem(3);  // the paper's bounds, start and target
+  problem.integrator = Integrator::RK4;
   problem.substeps = 20;        // 20 RK4 steps per interval: enough for a 0.1 s loop
   problem.interval_max = 20.0;  // keeps dT bounded if a shifted plan cannot reach the target
 
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
   examples::add_problem_flags(app, flags, "4 nodes, RK4 x 20, 10 Hz, 9 s, to s = 10, v = 0");
   app.footer(
       "--nodes, --integrator, --substeps and --checks default to the grid's:\n"
-      "  dynamic: 4 nodes, rk4, 50 substeps, 0 checks\n"
+      "  dynamic: 4 nodes, rk5, 4 substeps (rounded up to a multiple of checks + 1), 0 checks\n"
       "  uniform: 76 nodes, euler, 1 substep, 0 checks (the paper's reference)\n\n"
       "exit status: 0 solved (closed loop: target reached), 1 not solved or a file could not be\n"
       "written, 2 bad arguments");
@@ -92,9 +93,11 @@ int main(int argc, char** argv) {
   mintime::Problem<Rocket> problem = mintime::plants::rocket_problem();
   problem.grid = flags.grid;
   problem.intervals = flags.nodes.value_or(uniform ? 76 : 4) - 1;
-  problem.integrator = flags.integrator.value_or(uniform ? Integrator::Euler : Integrator::RK4);
-  problem.substeps = flags.substeps.value_or(uniform ? 1 : 50);
+  problem.integrator = flags.integrator.value_or(uniform ? Integrator::Euler : problem.integrator);
+  problem.substeps = flags.substeps.value_or(uniform ? 1 : problem.substeps);
   problem.interior_checks = flags.checks.value_or(0);
+  const int segments = problem.interior_checks + 1;  // sub-steps must be a multiple of it
+  if (!flags.substeps && segments > 1) problem.substeps = (problem.substeps + segments - 1) / segments * segments;
 
   if (flags.mode == examples::Mode::Solve) {
     // An invalid combination (e.g. --substeps 7 --checks 2) comes back as

@@ -198,6 +198,7 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
 TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within the velocity bound",
           "[control][rocket]") {
   auto problem = mintime::plants::rocket_problem(3);
+  problem.integrator = mintime::Integrator::RK4;
   problem.substeps = 20;
   problem.interval_max = 20.0;
   mintime::ControllerOptions<Rocket> options;

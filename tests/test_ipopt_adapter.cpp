@@ -30,7 +30,7 @@ mintime::Solution<Plant> solve(const mintime::Problem<Plant>& p, mintime::Solver
 }  // namespace
 
 TEST_CASE("the Ipopt adapter on the 4-node rocket: warm starts and every derivative mode", "[solve][rocket]") {
-  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);  // RK4, 50 sub-steps
+  const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);  // RK5, 4 sub-steps
   const auto sol = solve(p);
   REQUIRE(sol.status == Status::Solved);
   SECTION("a primal-dual warm start converges at once to the same plan") {

@@ -91,6 +91,7 @@ TEST_CASE("the assembled KKT matrix and every backend agree with dense linear al
   for (Grid grid : {Grid::Dynamic, Grid::Uniform}) {
     auto problem = mintime::plants::rocket_problem(5, grid);
     problem.interior_checks = 4;  // inequality rows too
+    problem.substeps = 5;         // a multiple of interior_checks + 1
     mintime::ShootingNlp<Rocket> nlp(problem, mintime::Derivatives::Exact);
     const int n = nlp.variables(), m = nlp.constraints();
     std::vector<double> x(static_cast<std::size_t>(n)), lambda(static_cast<std::size_t>(m));
@@ -205,8 +206,8 @@ TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisat
   INFO(mintime::to_string(s.status) << ", " << s.iterations << " iterations, T = " << s.T);
   CHECK(mintime::is_success(s.status));
   CHECK(s.iterations < 80);
-  // Independent truth: the continuous optimum, which RK4 x 50 on the dynamic grid reaches
-  // to 1e-8 (7.554110); Euler's first-order error at ΔT = 3.8 ms is of order 1e-4.
+  // Independent truth: the continuous optimum, which RK5 x 4 (as RK4 x 50) on the dynamic grid
+  // reaches to 1e-8 (7.554110); Euler's first-order error at ΔT = 3.8 ms is of order 1e-4.
   CHECK(std::abs(s.T - 7.55411) < 5e-4);
 }
 

@@ -69,7 +69,7 @@ TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
-    const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);  // RK4, 50 sub-steps
+    const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);  // RK5, 4 sub-steps
     const auto sol = solve(p, options);
     REQUIRE(sol.status == Status::Solved);
     CHECK(sol.nodes() == 4);

@@ -6,9 +6,11 @@
 //   problem.intervals = 75;  problem.grid = mintime::Grid::Uniform;  // the 76-node reference
 //   auto sol = mintime::IpoptSolver<mintime::plants::Rocket>().solve(problem);
 //
-// Defaults are the paper's bounds, start and target; the integration defaults to RK4 with
-// 50 sub-steps per interval (accurate on the dynamic grid's long intervals). Set
-// `integrator = Integrator::Euler, substeps = 1` for the paper's forward-Euler setting.
+// Defaults are the paper's bounds, start and target. The integration is each problem's
+// cheapest setting that passes the independent re-simulation with margin on its grids
+// (benchmarks/integrators, docs/performance.md); the paper integrated the rocket and Van der
+// Pol with forward Euler at 0.1 s (set `integrator = Integrator::Euler, substeps = 1` on the
+// 76-node uniform grid) and the servo with RK5 at 0.1 s.
 
 #include <cmath>
 
@@ -67,8 +69,10 @@ inline Problem<Rocket> rocket_problem(int intervals = 3, Grid grid = Grid::Dynam
   p.state_upper << infinity, 1.7, infinity;
   p.intervals = intervals;
   p.grid = grid;
-  p.integrator = Integrator::RK4;
-  p.substeps = 50;
+  // RK5 with 4 sub-steps: T as with RK4 x 50 to 4e-8 relative on 2 to 19 intervals, at a
+  // fifth of its cost; RK5 x 2 is cheaper, but 5e-6 s off on 2 intervals (the n_crit grid).
+  p.integrator = Integrator::RK5;
+  p.substeps = 4;
   p.time_guess = 10.0;
   return p;
 }
