@@ -147,4 +147,67 @@ TEST_CASE("validate refuses finite bounds that the solvers would read as no boun
   CHECK(mintime::validate(infinite).empty());
 }
 
+TEST_CASE("a controller with a bad option names it and steps safely without solving", "[options][validation][control]") {
+  using Plant = mintime::plants::DoubleIntegrator;
+  using Options = mintime::ControllerOptions<Plant>;
+  const auto problem = mintime::plants::double_integrator_problem(1.0, 2.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  for (SolverBackend backend : tests::backends()) CHECK(mintime::validate(Options(backend)).empty());
+  struct Case {
+    const char* field;
+    void (*spoil)(Options&);
+  };
+  const Case cases[] = {
+      {"solver.threads", [](Options& o) { o.solver.threads = 0; }},
+      {"step_budget_seconds", [](Options& o) { o.step_budget_seconds = 0.0; }},
+      {"cold_budget_seconds", [](Options& o) { o.cold_budget_seconds = std::nan(""); }},
+      {"cold_max_iterations", [](Options& o) { o.cold_max_iterations = 0; }},
+      {"restart_budget_seconds", [](Options& o) { o.restart_budget_seconds = -1.0; }},
+      {"multi_stage_every", [](Options& o) { o.multi_stage_every = -1; }},
+      {"sample_time", [](Options& o) { o.sample_time = -0.001; }},
+      {"reinit_after_failures", [](Options& o) { o.reinit_after_failures = 0; }},
+      {"reinit_after_early_terminations", [](Options& o) { o.reinit_after_early_terminations = 0; }},
+      {"reinit_after_stalled_steps", [](Options& o) { o.reinit_after_stalled_steps = -3; }},
+      {"early_termination_max_violation", [](Options& o) { o.early_termination_max_violation = std::nan(""); }},
+      {"regulation_weight", [](Options& o) { o.regulation_weight(0) = -0.1; }},
+      {"target_control", [](Options& o) { o.target_control(0) = std::numeric_limits<double>::infinity(); }},
+      {"state_scale", [](Options& o) { o.state_scale(1) = 0.0; }},
+      {"regulation_radius", [](Options& o) { o.regulation_radius = 0.0; }},
+      {"regulation_min_interval", [](Options& o) { o.regulation_min_interval = std::numeric_limits<double>::infinity(); }},
+      {"inaccurate_plan_tolerance", [](Options& o) { o.inaccurate_plan_tolerance = -1.0; }},
+      {"preparation_iterations", [](Options& o) { o.preparation_iterations = -1; }},
+      {"real_time_min_step", [](Options& o) { o.real_time_min_step = 1.5; }},
+      {"real_time_max_violation", [](Options& o) { o.real_time_max_violation = std::nan(""); }},
+      {"real_time_verify_every", [](Options& o) { o.real_time_verify_every = -1; }},
+  };
+  for (const Case& c : cases) {
+    INFO("field " << c.field);
+    Options o(SolverBackend::Native);
+    c.spoil(o);
+    const std::string message = mintime::validate(o);
+    INFO("message: " << message);
+    CHECK(message.rfind(c.field, 0) == 0);  // the message starts with the field's name
+    mintime::Controller<Plant> controller(problem, o);
+    CHECK(controller.options_error() == message);
+    for (double now : {0.0, 0.01}) {
+      const auto step = controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), now);
+      CHECK(step.status == mintime::StepStatus::InvalidOptions);
+      CHECK(std::string(mintime::to_string(step.status)) == "invalid_options");
+      CHECK(step.iterations == 0);
+      CHECK(step.u.allFinite());
+      CHECK((step.u.array() >= problem.control_lower.array()).all());
+      CHECK((step.u.array() <= problem.control_upper.array()).all());
+    }
+  }
+  // Infinity where it means "no limit", and NaN in every component of target_control, are valid.
+  Options o(SolverBackend::Native);
+  o.step_budget_seconds = inf;
+  o.early_termination_max_violation = inf;
+  o.target_control(0) = nan;
+  CHECK(mintime::validate(o).empty());
+  mintime::Controller<Plant> controller(problem, o);
+  CHECK(controller.options_error().empty());
+  CHECK(controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), 0.0).status == mintime::StepStatus::Optimal);
+}
+
 }  // namespace test_options

@@ -78,7 +78,21 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   const auto targets_reached = std::count(reached.begin(), reached.end(), true);
   const bool all_reached = !reached.empty() && targets_reached == static_cast<std::ptrdiff_t>(reached.size());
 
-  const mintime::StepTiming all = controller.timing(), warm = controller.timing(1);  // warm: after the cold first step
+  // Over every step of the run: the controller's own log keeps only the last log_capacity.
+  const auto timing = [&](std::size_t skip) {
+    mintime::StepTiming t;
+    if (log.size() <= skip) return t;
+    std::vector<double> ms;
+    for (std::size_t k = skip; k < log.size(); ++k) ms.push_back(log[k].step.step_ms);
+    std::sort(ms.begin(), ms.end());
+    const auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
+    t.steps = static_cast<int>(ms.size());
+    t.median_ms = at(0.5);
+    t.p99_ms = at(0.99);
+    t.max_ms = ms.back();
+    return t;
+  };
+  const mintime::StepTiming all = timing(0), warm = timing(1);  // warm: after the cold first step
   const double warm_max_ms = warm.steps > 0 ? warm.max_ms : nan;
   const double sample_ms = simulation.sample_time * 1e3;
   // The time until u was known (with real-time iteration the feedback alone), after the first step.
@@ -94,7 +108,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   Json status_counts = Json::object();
   using mintime::StepStatus;
   for (const StepStatus status : {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback, StepStatus::NoPlan,
-                                  StepStatus::InvalidInput, StepStatus::RealTimeIteration})
+                                  StepStatus::InvalidInput, StepStatus::InvalidOptions, StepStatus::RealTimeIteration})
     status_counts[mintime::to_string(status)] =
         std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.status == status; });
   // The grid over the run (it changes with multi-stage steps): fewest and most nodes, grids adopted.

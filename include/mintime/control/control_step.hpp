@@ -21,6 +21,7 @@ enum class StepStatus {
   Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
+  InvalidOptions,   ///< the ControllerOptions were rejected (Controller::options_error() names the field): nothing is solved, u is the target control
   RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system prepared at the previous step
 };
 
@@ -31,6 +32,7 @@ inline const char* to_string(StepStatus s) {
     case StepStatus::Fallback: return "fallback";
     case StepStatus::NoPlan: return "no_plan";
     case StepStatus::InvalidInput: return "invalid_input";
+    case StepStatus::InvalidOptions: return "invalid_options";
     case StepStatus::RealTimeIteration: return "real_time_iteration";
   }
   return "unknown";

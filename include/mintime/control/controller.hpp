@@ -24,9 +24,8 @@
 // the scaled distance to the target falls below `regulation_radius`, so the plant settles
 // at the target control instead of chattering.
 //
-// Cold retry: a warm solve that fails outright (infeasible, numerical failure; not a budget
-// limit) is retried from the paper's guess with what is left of the step's budget; if that
-// runs out, the next steps continue it. Multi-stage steps are not retried.
+// Cold retry: a warm solve that fails outright (not a budget limit) is retried from the
+// paper's guess within the step's budget, continued by the next steps if it runs out.
 //
 // Re-initialisation policy: after `reinit_after_failures` consecutive failed steps (or
 // reinit_after_stalled_steps interrupted ones whose iterate could not be applied) the plan is
@@ -35,18 +34,18 @@
 // runs out, continues over the following steps; only the first step and steps after an
 // explicit reset() get cold_budget_seconds.
 //
-// Real-time hygiene: after the first warm step, a fixed-grid step allocates nothing in the
-// library's code (the plan buffers are reused and swapped, the log is a preallocated ring).
-// Ipopt allocates internally on every solve; tests/test_realtime.cpp counts both. Adopting a
-// multi-stage grid of a new size allocates; the search allocates on its own thread.
+// Real-time hygiene: after the first warm step a fixed-grid step allocates nothing in the
+// library's code (buffers reused and swapped, the log a preallocated ring); Ipopt allocates
+// on every solve (tests/test_realtime.cpp counts both). A multi-stage grid allocates.
 //
-// Common mistake: calling step() with `now` going backwards; the step is then refused
-// (StepStatus::InvalidInput) and the previous control is returned.
+// Common mistakes: `now` going backwards (StepStatus::InvalidInput: the previous control is
+// repeated); a bad option (every step InvalidOptions, options_error() says which).
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "../grids/resize.hpp"
@@ -72,7 +71,8 @@ class Controller {
   explicit Controller(Problem<Plant> problem, ControllerOptions<Plant> options = {})
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
-        base_interval_min_(problem_.interval_min), log_(options_.log_capacity) {
+        base_interval_min_(problem_.interval_min), log_(options_.log_capacity), options_error_(validate(options_)) {
+    if (!options_error_.empty()) return;  // every step reports StepStatus::InvalidOptions
     if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
     // The background search is bound by the solver's own budget only, not by the step's.
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
@@ -82,6 +82,7 @@ class Controller {
 
   const Solution<Plant>& plan() const { return plan_; }
   const Problem<Plant>& problem() const { return problem_; }
+  const std::string& options_error() const { return options_error_; }  ///< empty, or why the options were rejected
 
   /// Run-time parameters: the model of the next steps (a payload mass, a friction estimate),
   /// without rebuilding the NLP or allocating; the plan is kept as the warm start. A
@@ -123,9 +124,9 @@ class Controller {
     ControlStep<Plant> out;
     out.u = last_u_;
     prepare_pending_ = false;
-    if (!input_valid(measured, target, now)) {
+    if (!options_error_.empty() || !input_valid(measured, target, now)) {
       if (!started_) out.u = safe_target_control();
-      return finish(out, StepStatus::InvalidInput, t0);
+      return finish(out, options_error_.empty() ? StepStatus::InvalidInput : StepStatus::InvalidOptions, t0);
     }
     const double elapsed = started_ ? now - last_time_ : 0.0;
     started_ = true;
@@ -443,6 +444,7 @@ class Controller {
   State last_measured_ = State::Zero(), last_target_ = State::Zero();
   bool prepare_pending_ = false;  ///< a feedback() ran and prepare() has not
   StepLog<Plant> log_;
+  std::string options_error_;  ///< validate(options_): non-empty makes every step InvalidOptions
 };
 
 }  // namespace mintime

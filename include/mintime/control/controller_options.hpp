@@ -5,10 +5,14 @@
 //   options.step_budget_seconds = 0.8e-3;      // a 1 kHz loop
 //   options.solver.max_iterations = 8;         // or an iteration budget: deterministic steps
 //   mintime::Controller<Servo> controller(problem, options);
+//   // a bad field: every step returns StepStatus::InvalidOptions, controller.options_error() names it
+//   if (std::string e = mintime::validate(options); !e.empty()) std::cerr << e << "\n";
 
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "../model.hpp"
 #include "../multistage/multi_stage.hpp"
@@ -135,5 +139,50 @@ struct ControllerOptions {
     return o;
   }
 };
+
+/// Empty if `o` is usable, otherwise one message naming the first bad field (the solver's
+/// options included). NaN fails every rule; infinity passes where it means "no limit".
+template <class Plant>
+std::string validate(const ControllerOptions<Plant>& o) {
+  using detail::option_error;
+  if (std::string e = validate(o.solver); !e.empty()) return "solver." + e;
+  auto finite_at_least = [](double v, double low) { return std::isfinite(v) && v >= low; };
+  if (!(o.step_budget_seconds > 0.0)) return option_error("step_budget_seconds", "must be positive", o.step_budget_seconds);
+  if (!(o.cold_budget_seconds > 0.0)) return option_error("cold_budget_seconds", "must be positive", o.cold_budget_seconds);
+  if (o.cold_max_iterations < 1) return option_error("cold_max_iterations", "must be >= 1", o.cold_max_iterations);
+  if (o.restart_budget_seconds && !(*o.restart_budget_seconds > 0.0))
+    return option_error("restart_budget_seconds", "must be positive when set", *o.restart_budget_seconds);
+  if (o.multi_stage_every < 0) return option_error("multi_stage_every", "must be >= 0", o.multi_stage_every);
+  if (!finite_at_least(o.sample_time, 0.0)) return option_error("sample_time", "must be finite and >= 0", o.sample_time);
+  if (o.reinit_after_failures < 1) return option_error("reinit_after_failures", "must be >= 1", o.reinit_after_failures);
+  if (o.reinit_after_early_terminations < 1)
+    return option_error("reinit_after_early_terminations", "must be >= 1", o.reinit_after_early_terminations);
+  if (o.reinit_after_stalled_steps < 1)
+    return option_error("reinit_after_stalled_steps", "must be >= 1", o.reinit_after_stalled_steps);
+  if (!(o.early_termination_max_violation >= 0.0))
+    return option_error("early_termination_max_violation", "must be >= 0", o.early_termination_max_violation);
+  for (int c = 0; c < Plant::nu; ++c) {
+    if (!finite_at_least(o.regulation_weight[c], 0.0))
+      return option_error("regulation_weight", "must be finite and >= 0 in every component", o.regulation_weight[c]);
+    if (!o.target_control.hasNaN() ? !std::isfinite(o.target_control[c]) : !o.target_control.array().isNaN().all())
+      return "target_control must be finite in every component, or NaN in all (the holding control)";
+  }
+  for (int i = 0; i < Plant::nx; ++i)
+    if (!(std::isfinite(o.state_scale[i]) && o.state_scale[i] > 0.0))
+      return option_error("state_scale", "must be positive and finite in every component", o.state_scale[i]);
+  if (!(std::isfinite(o.regulation_radius) && o.regulation_radius > 0.0))
+    return option_error("regulation_radius", "must be positive and finite", o.regulation_radius);
+  if (!finite_at_least(o.regulation_min_interval, 0.0))
+    return option_error("regulation_min_interval", "must be finite and >= 0", o.regulation_min_interval);
+  if (!(o.inaccurate_plan_tolerance >= 0.0))
+    return option_error("inaccurate_plan_tolerance", "must be >= 0", o.inaccurate_plan_tolerance);
+  if (o.preparation_iterations < 0) return option_error("preparation_iterations", "must be >= 0", o.preparation_iterations);
+  if (!(o.real_time_min_step >= 0.0 && o.real_time_min_step <= 1.0))
+    return option_error("real_time_min_step", "must lie in [0, 1]", o.real_time_min_step);
+  if (!(o.real_time_max_violation >= 0.0))
+    return option_error("real_time_max_violation", "must be >= 0", o.real_time_max_violation);
+  if (o.real_time_verify_every < 0) return option_error("real_time_verify_every", "must be >= 0", o.real_time_verify_every);
+  return {};
+}
 
 }  // namespace mintime
