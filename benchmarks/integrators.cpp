@@ -48,6 +48,10 @@ bench::Json sweep(const char* name, const mintime::Problem<Plant>& base, int rep
   for (Integrator method : {Integrator::Euler, Integrator::RK4, Integrator::RK5})
     for (int substeps : {1, 2, 5, 10, 20, 50, 100, 200})
       if (substeps % step == 0 && (method != Integrator::Euler || substeps >= 10)) settings.push_back({method, substeps});
+  // The default is swept even where its sub-step count is not one of the above (rocket: RK5 x 4).
+  if (std::none_of(settings.begin(), settings.end(),
+                   [&](const Setting& s) { return s.integrator == base.integrator && s.substeps == base.substeps; }))
+    settings.push_back({base.integrator, base.substeps});
   bench::Json rows = bench::Json::array();
   double cheapest_ms = mintime::infinity, default_ms = 0.0;
   std::string cheapest = "none";
