@@ -171,7 +171,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
                           reached[j] ? "reached" : "NOT REACHED", final_error[j], checked_at[j])
                 << (reached[j] ? format(", within %g after %.3f s", tolerance, settle_time[j]) : "") << "\n";
     std::cout << "\ntargets reached     " << targets_reached << " of " << targets.size() << "\n"
-              << format("step time [ms]      median %.2f, p99 %.2f, max %.2f over %d steps\n", all.median_ms, all.p99_ms,
+              << format("step time [ms]      median %.3f, p99 %.3f, max %.3f over %d steps\n", all.median_ms, all.p99_ms,
                         all.max_ms, all.steps)
               << format("                    first (cold) step %.2f, max after it %.2f; steps longer than the %.4g ms "
                         "sample time: %d\n",
