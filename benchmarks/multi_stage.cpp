@@ -118,6 +118,7 @@ int main(int argc, char** argv) {
   };
 
   auto rocket = mintime::plants::rocket_problem(19);
+  rocket.integrator = mintime::Integrator::RK4;
   rocket.substeps = 20;
   rocket.interval_max = 20.0;
   run_all("rocket", rocket, 4, 7.5541095765, 1e-4);

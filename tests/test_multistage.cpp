@@ -19,6 +19,7 @@ namespace {
 #ifdef MINTIME_WITH_IPOPT
 mintime::Problem<Rocket> rocket(int intervals) {
   auto p = mintime::plants::rocket_problem(intervals, Grid::Dynamic);
+  p.integrator = mintime::Integrator::RK4;
   p.substeps = 20;        // RK4 x20 per interval: T agrees with x50 to 1e-7 on these grids
   p.interval_max = 20.0;  // finite ΔT_max so an unreachable target cannot diverge
   return p;
@@ -175,6 +176,36 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
 }
 #endif
 
+TEST_CASE("multi-stage refuses bad options with a message naming the field, before any solve", "[multistage][validation]") {
+  CHECK(mintime::validate(mintime::MultiStageOptions{}).empty());
+  struct Case {
+    const char* field;
+    void (*spoil)(mintime::MultiStageOptions&);
+  };
+  const Case cases[] = {
+      {"arc_detection.bound_tolerance", [](mintime::MultiStageOptions& o) { o.arc_detection.bound_tolerance = -1.0; }},
+      {"certificate_max_iterations", [](mintime::MultiStageOptions& o) { o.certificate_max_iterations = -1; }},
+      {"detection_starts", [](mintime::MultiStageOptions& o) { o.detection_starts = 3; }},
+      {"max_stages", [](mintime::MultiStageOptions& o) { o.max_stages = 0; }},
+      {"max_wall_seconds", [](mintime::MultiStageOptions& o) { o.max_wall_seconds = std::nan(""); }},
+      {"max_intervals", [](mintime::MultiStageOptions& o) { o.max_intervals = 0; }},
+      {"value_tolerance", [](mintime::MultiStageOptions& o) { o.value_tolerance = mintime::infinity; }},
+  };
+  for (const Case& c : cases) {
+    INFO("field " << c.field);
+    mintime::MultiStageOptions o;
+    c.spoil(o);
+    CHECK(mintime::validate(o).rfind(c.field, 0) == 0);
+    mintime::MultiStageSolver<Rocket> solver(mintime::SolverOptions(mintime::SolverBackend::Native), o);
+    const auto problem = mintime::plants::rocket_problem(3);
+    for (const auto& r : {solver.solve(problem), solver.reduce_at_once(problem)}) {
+      CHECK(r.solution.status == Status::InvalidOptions);
+      CHECK(r.nlp_solves() == 0);
+      CHECK(r.message.find(c.field) != std::string::npos);
+    }
+  }
+}
+
 TEST_CASE("Van der Pol: from 20 nodes on the native solver, RK4 x 10, the multi-stage step reaches 5 nodes",
           "[multistage][vdp][native]") {
   // The same setting as the Ipopt case above. The resized solves start from the resized plan
@@ -301,6 +332,7 @@ TEST_CASE("arc detection reaches n* and T* from 20 nodes in a handful of solves,
     // The paper's plants; the servo's optimum from 0 to 1 is bang-bang (2 arcs, 3 nodes, the
     // same T as the paper's 4), Van der Pol's boundary arc needs the paper's 0.5 % tolerance.
     auto rocket = mintime::plants::rocket_problem(19);
+    rocket.integrator = mintime::Integrator::RK4;
     rocket.substeps = 20;
     rocket.interval_max = 20.0;
     check_reaches_minimal_grid("rocket", rocket, 4, 7.5541095765, backend);

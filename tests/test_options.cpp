@@ -164,6 +164,7 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
       {"cold_max_iterations", [](Options& o) { o.cold_max_iterations = 0; }},
       {"restart_budget_seconds", [](Options& o) { o.restart_budget_seconds = -1.0; }},
       {"multi_stage_every", [](Options& o) { o.multi_stage_every = -1; }},
+      {"multi_stage.detection_starts", [](Options& o) { o.multi_stage_every = 10; o.multi_stage.detection_starts = 0; }},
       {"sample_time", [](Options& o) { o.sample_time = -0.001; }},
       {"reinit_after_failures", [](Options& o) { o.reinit_after_failures = 0; }},
       {"reinit_after_early_terminations", [](Options& o) { o.reinit_after_early_terminations = 0; }},

@@ -80,17 +80,9 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
 
   // Over every step of the run: the controller's own log keeps only the last log_capacity.
   const auto timing = [&](std::size_t skip) {
-    mintime::StepTiming t;
-    if (log.size() <= skip) return t;
     std::vector<double> ms;
     for (std::size_t k = skip; k < log.size(); ++k) ms.push_back(log[k].step.step_ms);
-    std::sort(ms.begin(), ms.end());
-    const auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
-    t.steps = static_cast<int>(ms.size());
-    t.median_ms = at(0.5);
-    t.p99_ms = at(0.99);
-    t.max_ms = ms.back();
-    return t;
+    return mintime::step_timing(std::move(ms));
   };
   const mintime::StepTiming all = timing(0), warm = timing(1);  // warm: after the cold first step
   const double warm_max_ms = warm.steps > 0 ? warm.max_ms : nan;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "../model.hpp"
@@ -58,6 +59,19 @@ struct StepTiming {
   double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;
 };
 
+/// Median, p99 (nearest rank) and max of step times in milliseconds, given in any order.
+inline StepTiming step_timing(std::vector<double> ms) {
+  StepTiming t;
+  if (ms.empty()) return t;
+  std::sort(ms.begin(), ms.end());
+  auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
+  t.steps = static_cast<int>(ms.size());
+  t.median_ms = at(0.5);
+  t.p99_ms = at(0.99);
+  t.max_ms = ms.back();
+  return t;
+}
+
 /// The last `capacity` steps in a ring sized once, so recording a step never allocates.
 template <class Plant>
 class StepLog {
@@ -85,18 +99,10 @@ class StepLog {
 
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
   StepTiming timing(std::size_t skip = 0) const {
-    StepTiming t;
-    if (ring_.size() <= skip) return t;
     std::vector<double> ms;
-    ms.reserve(ring_.size() - skip);
+    ms.reserve(ring_.size() > skip ? ring_.size() - skip : 0);
     for (std::size_t i = skip; i < ring_.size(); ++i) ms.push_back(ring_[(next_ + i) % ring_.size()].step_ms);  // oldest first
-    std::sort(ms.begin(), ms.end());
-    auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
-    t.steps = static_cast<int>(ms.size());
-    t.median_ms = at(0.5);
-    t.p99_ms = at(0.99);
-    t.max_ms = ms.back();
-    return t;
+    return step_timing(std::move(ms));
   }
 
  private:

@@ -153,6 +153,7 @@ std::string validate(const ControllerOptions<Plant>& o) {
   if (o.restart_budget_seconds && !(*o.restart_budget_seconds > 0.0))
     return option_error("restart_budget_seconds", "must be positive when set", *o.restart_budget_seconds);
   if (o.multi_stage_every < 0) return option_error("multi_stage_every", "must be >= 0", o.multi_stage_every);
+  if (std::string e = validate(o.multi_stage); o.multi_stage_every > 0 && !e.empty()) return "multi_stage." + e;
   if (!finite_at_least(o.sample_time, 0.0)) return option_error("sample_time", "must be finite and >= 0", o.sample_time);
   if (o.reinit_after_failures < 1) return option_error("reinit_after_failures", "must be >= 1", o.reinit_after_failures);
   if (o.reinit_after_early_terminations < 1)

@@ -41,6 +41,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <thread>
@@ -93,6 +94,31 @@ struct MultiStageOptions {
   double length_tolerance = 1e-4;
   double control_tolerance = 1e-3;
 };
+
+/// Empty if `o` is usable, otherwise one message naming the first bad field; solve() and
+/// reduce_at_once() report it as Status::InvalidOptions.
+inline std::string validate(const MultiStageOptions& o) {
+  using detail::option_error;
+  auto tolerance = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (o.method != MultiStageMethod::ArcDetection && o.method != MultiStageMethod::PaperWalk)
+    return "method is not a MultiStageMethod value";
+  const ArcDetectionOptions& a = o.arc_detection;
+  if (!tolerance(a.bound_tolerance)) return option_error("arc_detection.bound_tolerance", "must be finite and >= 0", a.bound_tolerance);
+  if (!tolerance(a.control_tolerance))
+    return option_error("arc_detection.control_tolerance", "must be finite and >= 0", a.control_tolerance);
+  if (!tolerance(a.length_tolerance)) return option_error("arc_detection.length_tolerance", "must be finite and >= 0", a.length_tolerance);
+  if (o.certificate_max_iterations < 0)
+    return option_error("certificate_max_iterations", "must be >= 0", o.certificate_max_iterations);
+  if (o.detection_substeps < 0) return option_error("detection_substeps", "must be >= 0", o.detection_substeps);
+  if (o.detection_starts != 1 && o.detection_starts != 2) return option_error("detection_starts", "must be 1 or 2", o.detection_starts);
+  if (o.max_stages < 1) return option_error("max_stages", "must be >= 1", o.max_stages);
+  if (!(o.max_wall_seconds > 0.0)) return option_error("max_wall_seconds", "must be positive", o.max_wall_seconds);
+  if (o.max_intervals < 1) return option_error("max_intervals", "must be >= 1", o.max_intervals);
+  if (!tolerance(o.value_tolerance)) return option_error("value_tolerance", "must be finite and >= 0", o.value_tolerance);
+  if (!tolerance(o.length_tolerance)) return option_error("length_tolerance", "must be finite and >= 0", o.length_tolerance);
+  if (!tolerance(o.control_tolerance)) return option_error("control_tolerance", "must be finite and >= 0", o.control_tolerance);
+  return {};
+}
 
 /// One NLP solve inside the multi-stage procedure.
 struct StageSolve {
@@ -178,11 +204,7 @@ class MultiStageSolver {
   MultiStageResult<Plant> reduce_at_once(const Problem<Plant>& problem) {
     const auto t0 = std::chrono::steady_clock::now();
     MultiStageResult<Plant> r;
-    if (std::string error = validate(problem); !error.empty()) {
-      r.solution.status = Status::InvalidProblem;
-      r.solution.message = r.message = "invalid problem: " + error;
-      return r;
-    }
+    if (refused(problem, r)) return r;
     Solution<Plant> first = record(&r.solves, "n", center_.solve(problem, uniform_start(problem, r.solves)));
     r.solution = first;
     r.nodes_per_stage.push_back(first.nodes());
@@ -227,6 +249,19 @@ class MultiStageSolver {
     return value <= reference + options_.value_tolerance * std::abs(reference);
   }
 
+  /// Bad options (InvalidOptions) or a bad problem (InvalidProblem) end the search before it
+  /// starts, with the reason in the solution's message and the result's.
+  bool refused(const Problem<Plant>& problem, MultiStageResult<Plant>& r) const {
+    if (std::string error = validate(options_); !error.empty()) {
+      r.solution.status = Status::InvalidOptions;
+      r.solution.message = r.message = "invalid multi-stage options: " + error;
+    } else if (std::string error = validate(problem); !error.empty()) {
+      r.solution.status = Status::InvalidProblem;
+      r.solution.message = r.message = "invalid problem: " + error;
+    }
+    return !r.message.empty();
+  }
+
   static Solution<Plant> record(std::vector<StageSolve>* log, const char* role, Solution<Plant> s) {
     if (log) log->push_back(StageSolve{s.nodes() > 0 ? s.nodes() : 0, s.T, s.status, s.iterations, s.solve_ms, role});
     return s;
@@ -236,11 +271,7 @@ class MultiStageSolver {
     const auto t0 = std::chrono::steady_clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     MultiStageResult<Plant> r;
-    if (std::string error = validate(problem); !error.empty()) {
-      r.solution.status = Status::InvalidProblem;
-      r.solution.message = r.message = "invalid problem: " + error;
-      return r;
-    }
+    if (refused(problem, r)) return r;
     Problem<Plant> p = problem;
     Solution<Plant> plan;
     if (initial && initial->intervals() > 0) {
