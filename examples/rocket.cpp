@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
   problem.substeps = flags.substeps.value_or(uniform ? 1 : problem.substeps);
   problem.interior_checks = flags.checks.value_or(0);
   const int segments = problem.interior_checks + 1;  // sub-steps must be a multiple of it
-  if (!flags.substeps && segments > 1) problem.substeps = (problem.substeps + segments - 1) / segments * segments;
+  if (!uniform && !flags.substeps && segments > 1) problem.substeps = (problem.substeps + segments - 1) / segments * segments;
 
   if (flags.mode == examples::Mode::Solve) {
     // An invalid combination (e.g. --substeps 7 --checks 2) comes back as

@@ -330,6 +330,7 @@ TEST_CASE("native failures end with the documented statuses", "[native][status]"
 
 TEST_CASE("the elastic restoration problem: its start and derivatives against finite differences", "[native][restoration]") {
   auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
+  p.integrator = Integrator::RK4;
   p.substeps = 10;
   mintime::ShootingNlp<Rocket> nlp(p, mintime::Derivatives::Exact);
   mintime::RestorationNlp<mintime::ShootingNlp<Rocket>> resto;

@@ -184,6 +184,8 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   for (const Case& c : cases) {
     INFO("field " << c.field);
     Options o(SolverBackend::Native);
+    const bool spoils_target_control = std::string(c.field) == "target_control";
+    if (!spoils_target_control) o.target_control(0) = 0.25;  // what a refused controller applies
     c.spoil(o);
     const std::string message = mintime::validate(o);
     INFO("message: " << message);
@@ -198,12 +200,15 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
       CHECK(step.u.allFinite());
       CHECK((step.u.array() >= problem.control_lower.array()).all());
       CHECK((step.u.array() <= problem.control_upper.array()).all());
+      if (!spoils_target_control) CHECK(step.u(0) == 0.25);
     }
   }
-  // Infinity where it means "no limit", and NaN in every component of target_control, are valid.
+  // Infinity where it means "no limit" (or, for state_scale, "not counted"), and NaN in every
+  // component of target_control, are valid.
   Options o(SolverBackend::Native);
   o.step_budget_seconds = inf;
   o.early_termination_max_violation = inf;
+  o.state_scale(1) = inf;
   o.target_control(0) = nan;
   CHECK(mintime::validate(o).empty());
   mintime::Controller<Plant> controller(problem, o);

@@ -123,6 +123,7 @@ TEST_CASE("accurate integration: returned controls survive an independent fine r
     const mintime::SolverOptions options(backend);
     DYNAMIC_SECTION("rocket, uniform grid with 21 nodes, RK4 (" << mintime::to_string(backend) << ")") {
       auto p = mintime::plants::rocket_problem(20, Grid::Uniform);
+      p.integrator = mintime::Integrator::RK4;
       p.substeps = 10;
       const auto sol = solve(p, options);
       REQUIRE(sol.status == Status::Solved);

@@ -90,11 +90,10 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   // The time until u was known (with real-time iteration the feedback alone), after the first step.
   std::vector<double> latency;
   for (std::size_t k = 1; k < log.size(); ++k) latency.push_back(log[k].step.feedback_ms);
-  std::sort(latency.begin(), latency.end());
-  const auto quantile = [&](double q) {
-    return latency.empty() ? nan : latency[static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1) + 0.5)];
-  };
-  const double latency_median = quantile(0.5), latency_p99 = quantile(0.99), latency_max = latency.empty() ? nan : latency.back();
+  const mintime::StepTiming feedback = mintime::step_timing(std::move(latency));
+  const bool any_feedback = feedback.steps > 0;
+  const double latency_median = any_feedback ? feedback.median_ms : nan, latency_p99 = any_feedback ? feedback.p99_ms : nan,
+               latency_max = any_feedback ? feedback.max_ms : nan;
   const auto over_sample_time =
       std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.step_ms > sample_ms; });
   Json status_counts = Json::object();
@@ -151,12 +150,15 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               {"state_min", to_vector(state_min)}, {"state_max", to_vector(state_max)},
               {"max_bound_violation", bound_violation}, {"measurement_noise", to_vector(simulation.measurement_noise)},
               {"controller", controller_setup}, {"solver", mintime::to_string(options.solver.backend)},
-              {"threads", mintime::effective_threads(options.solver.threads)}, {"plant", plant_setup}};
+              {"threads", mintime::effective_threads(options.solver.threads)}, {"plant", plant_setup},
+              {"options_error", controller.options_error()}};
     for (const Extra& e : extras) json[e.key] = e.value;
     std::cout << json.dump(2) << "\n";
   } else {
     std::cout << info.title << ", closed loop\n" << description << "\ncontroller  " << controller_setup
               << "\nplant       " << plant_setup << "\n\n";
+    if (!controller.options_error().empty())
+      std::cout << "options refused     " << controller.options_error() << " (every step: invalid_options)\n\n";
     for (std::size_t j = 0; j < targets.size(); ++j)
       std::cout << "target " << j + 1 << "  " << describe(targets[j])
                 << format("  (from t = %.3f s): %s, error %.2e at t = %.3f s", commanded_at[j],
@@ -165,7 +167,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
     std::cout << "\ntargets reached     " << targets_reached << " of " << targets.size() << "\n"
               << format("step time [ms]      median %.3f, p99 %.3f, max %.3f over %d steps\n", all.median_ms, all.p99_ms,
                         all.max_ms, all.steps)
-              << format("                    first (cold) step %.2f, max after it %.2f; steps longer than the %.4g ms "
+              << format("                    first (cold) step %.3f, max after it %.3f; steps longer than the %.4g ms "
                         "sample time: %d\n",
                         log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
               << format("feedback latency    median %.4f, p99 %.4f, max %.4f ms (until u is known%s)\n", latency_median,

@@ -35,7 +35,7 @@ Json rows(const std::vector<Vector>& vectors) {
   return out;
 }
 
-/// "dynamic grid, 4 nodes / 3 intervals, rk4 x 50 substeps, 0 interior checks, exact derivatives, ipopt"
+/// "dynamic grid, 4 nodes / 3 intervals, rk5 x 4 substeps, 0 interior checks, exact derivatives, ipopt"
 template <class Plant>
 std::string describe_setup(const mintime::Problem<Plant>& problem, const mintime::SolverOptions& solver) {
   return format("%s grid, %d nodes / %d intervals, %s x %d substeps, %d interior checks, %s derivatives, %s",

@@ -22,7 +22,7 @@ enum class StepStatus {
   Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
   NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
-  InvalidOptions,   ///< the ControllerOptions were rejected (Controller::options_error() names the field): nothing is solved, u is the target control
+  InvalidOptions,   ///< the ControllerOptions were rejected (Controller::options_error() names the field): nothing is solved; u is options.target_control if finite, else 0, clamped to the control bounds
   RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system prepared at the previous step
 };
 

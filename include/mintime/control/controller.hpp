@@ -72,8 +72,8 @@ class Controller {
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
         base_interval_min_(problem_.interval_min), log_(options_.log_capacity), options_error_(validate(options_)) {
+    if (options_.target_control.allFinite()) target_control_ = options_.target_control;
     if (!options_error_.empty()) return;  // every step reports StepStatus::InvalidOptions
-    if (!options_.target_control.hasNaN()) target_control_ = options_.target_control;
     // The background search is bound by the solver's own budget only, not by the step's.
     if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
       background_ = std::make_unique<BackgroundSearch<Plant>>(options_.solver, options_.multi_stage);

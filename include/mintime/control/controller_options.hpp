@@ -168,11 +168,9 @@ std::string validate(const ControllerOptions<Plant>& o) {
     if (!o.target_control.hasNaN() ? !std::isfinite(o.target_control[c]) : !o.target_control.array().isNaN().all())
       return "target_control must be finite in every component, or NaN in all (the holding control)";
   }
-  for (int i = 0; i < Plant::nx; ++i)
-    if (!(std::isfinite(o.state_scale[i]) && o.state_scale[i] > 0.0))
-      return option_error("state_scale", "must be positive and finite in every component", o.state_scale[i]);
-  if (!(std::isfinite(o.regulation_radius) && o.regulation_radius > 0.0))
-    return option_error("regulation_radius", "must be positive and finite", o.regulation_radius);
+  for (int i = 0; i < Plant::nx; ++i)  // infinity: the component does not count in the distance
+    if (!(o.state_scale[i] > 0.0)) return option_error("state_scale", "must be positive in every component", o.state_scale[i]);
+  if (!(o.regulation_radius > 0.0)) return option_error("regulation_radius", "must be positive", o.regulation_radius);
   if (!finite_at_least(o.regulation_min_interval, 0.0))
     return option_error("regulation_min_interval", "must be finite and >= 0", o.regulation_min_interval);
   if (!(o.inaccurate_plan_tolerance >= 0.0))

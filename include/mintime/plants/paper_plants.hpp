@@ -6,11 +6,13 @@
 //   problem.intervals = 75;  problem.grid = mintime::Grid::Uniform;  // the 76-node reference
 //   auto sol = mintime::IpoptSolver<mintime::plants::Rocket>().solve(problem);
 //
-// Defaults are the paper's bounds, start and target. The integration is each problem's
-// cheapest setting that passes the independent re-simulation with margin on its grids
-// (benchmarks/integrators, docs/performance.md); the paper integrated the rocket and Van der
-// Pol with forward Euler at 0.1 s (set `integrator = Integrator::Euler, substeps = 1` on the
-// 76-node uniform grid) and the servo with RK5 at 0.1 s.
+// Defaults are the paper's bounds, start and target. The rocket's integration is the cheapest
+// that passes the independent re-simulation with margin on all its grids; Van der Pol's
+// (RK4 x 50) and the servo's (RK5 x 50) pass it at more cost than needed, and the servo
+// controller's model trades some accuracy for speed (benchmarks/integrators,
+// docs/performance.md). The paper integrated the rocket and Van
+// der Pol with forward Euler at 0.1 s (`integrator = Integrator::Euler, substeps = 1` on the
+// rocket's 76-node uniform grid) and the servo with RK5 at 0.1 s.
 
 #include <cmath>
 
@@ -69,7 +71,7 @@ inline Problem<Rocket> rocket_problem(int intervals = 3, Grid grid = Grid::Dynam
   p.state_upper << infinity, 1.7, infinity;
   p.intervals = intervals;
   p.grid = grid;
-  // RK5 with 4 sub-steps: T as with RK4 x 50 to 4e-8 relative on 2 to 19 intervals, at a
+  // RK5 with 4 sub-steps: T as with RK4 x 50 to 3e-8 relative on 2 to 19 intervals, at a
   // fifth of its cost; RK5 x 2 is cheaper, but 5e-6 s off on 2 intervals (the n_crit grid).
   p.integrator = Integrator::RK5;
   p.substeps = 4;
