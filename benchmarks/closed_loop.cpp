@@ -178,10 +178,7 @@ bench::Json rocket_case(const char* name, SolverBackend solver, double budget, i
   std::vector<mintime::ClosedLoopLog<Rocket>> logs;
   std::vector<bool> reached;
   for (int r = 0; r < runs; ++r) {
-    auto problem = mintime::plants::rocket_problem(3);
-    problem.integrator = mintime::Integrator::RK4;
-    problem.substeps = 20;
-    problem.interval_max = 20.0;
+    const auto problem = mintime::plants::rocket_controller_problem();
     mintime::ControllerOptions<Rocket> options(solver);
     options.state_scale << 10.0, 1.7, 1.0;
     options.sample_time = 0.1;

@@ -117,10 +117,7 @@ int main(int argc, char** argv) {
     problems.push_back(o);
   };
 
-  auto rocket = mintime::plants::rocket_problem(19);
-  rocket.integrator = mintime::Integrator::RK4;
-  rocket.substeps = 20;
-  rocket.interval_max = 20.0;
+  const auto rocket = mintime::plants::rocket_controller_problem(19);
   run_all("rocket", rocket, 4, 7.5541095765, 1e-4);
   auto vdp = mintime::plants::van_der_pol_problem(19);
   vdp.interior_checks = 9;

@@ -179,10 +179,7 @@ int main(int argc, char** argv) {
   using namespace mintime::plants;
 
   auto rocket = [](std::mt19937& g) {
-    auto p = rocket_problem(3);
-    p.integrator = mintime::Integrator::RK4;
-    p.substeps = 20;
-    p.interval_max = 20.0;
+    auto p = rocket_controller_problem();
     p.start << draw(g, 0, 2), draw(g, -0.5, 1.7), uniform(g, 0.8, 1.0);
     p.target << uniform(g, 3, 15), draw(g, -0.5, 1.7), 0.0;
     return p;
@@ -261,10 +258,7 @@ int main(int argc, char** argv) {
     return s;
   }, cl_runs, rng);
   cl["rocket"] = closed_loop<Rocket>("rocket", [](std::mt19937& g) {
-    ClosedLoopSetup<Rocket> s{rocket_problem(3), {}, Rocket{}, {}, mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
-    s.problem.integrator = mintime::Integrator::RK4;
-    s.problem.substeps = 20;
-    s.problem.interval_max = 20.0;
+    ClosedLoopSetup<Rocket> s{rocket_controller_problem(), {}, Rocket{}, {}, mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
     s.options.state_scale << 10.0, 1.7, 1.0;
     s.options.sample_time = 0.1;
     s.options.step_budget_seconds = 0.05;

@@ -40,10 +40,9 @@ const examples::ExampleInfo info{"rocket",
 /// integrated more finely (RK5, 20 steps per 0.1 s sample), from rest at s = 0 to rest at
 /// s = 10. The mass is free and not scheduled: the controller sees it as part of the state.
 int closed_loop(const examples::Flags& flags) {
-  mintime::Problem<Rocket> problem = mintime::plants::rocket_problem(3);  // the paper's bounds, start and target
-  problem.integrator = Integrator::RK4;
-  problem.substeps = 20;        // 20 RK4 steps per interval: enough for a 0.1 s loop
-  problem.interval_max = 20.0;  // keeps dT bounded if a shifted plan cannot reach the target
+  // The paper's bounds, start and target; 20 RK4 steps per interval (enough for a 0.1 s loop)
+  // and a bounded dT for a shifted plan that cannot reach the target.
+  const mintime::Problem<Rocket> problem = mintime::plants::rocket_controller_problem();
 
   mintime::ControllerOptions<Rocket> options(flags.solver.backend);
   options.solver.derivatives = flags.solver.derivatives;

@@ -197,10 +197,7 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
 #ifdef MINTIME_WITH_IPOPT
 TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within the velocity bound",
           "[control][rocket]") {
-  auto problem = mintime::plants::rocket_problem(3);
-  problem.integrator = mintime::Integrator::RK4;
-  problem.substeps = 20;
-  problem.interval_max = 20.0;
+  const auto problem = mintime::plants::rocket_controller_problem();
   mintime::ControllerOptions<Rocket> options;
   options.state_scale << 10.0, 1.7, 1.0;
   mintime::Controller<Rocket> controller(problem, deterministic(options, 40));  // 0.1 s leaves room

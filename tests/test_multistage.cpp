@@ -18,11 +18,7 @@ namespace {
 
 #ifdef MINTIME_WITH_IPOPT
 mintime::Problem<Rocket> rocket(int intervals) {
-  auto p = mintime::plants::rocket_problem(intervals, Grid::Dynamic);
-  p.integrator = mintime::Integrator::RK4;
-  p.substeps = 20;        // RK4 x20 per interval: T agrees with x50 to 1e-7 on these grids
-  p.interval_max = 20.0;  // finite ΔT_max so an unreachable target cannot diverge
-  return p;
+  return mintime::plants::rocket_controller_problem(intervals);  // RK4 x20: T agrees with x50 to 1e-7 here
 }
 #endif
 
@@ -331,10 +327,7 @@ TEST_CASE("arc detection reaches n* and T* from 20 nodes in a handful of solves,
   for (mintime::SolverBackend backend : tests::backends()) {
     // The paper's plants; the servo's optimum from 0 to 1 is bang-bang (2 arcs, 3 nodes, the
     // same T as the paper's 4), Van der Pol's boundary arc needs the paper's 0.5 % tolerance.
-    auto rocket = mintime::plants::rocket_problem(19);
-    rocket.integrator = mintime::Integrator::RK4;
-    rocket.substeps = 20;
-    rocket.interval_max = 20.0;
+    const auto rocket = mintime::plants::rocket_controller_problem(19);
     check_reaches_minimal_grid("rocket", rocket, 4, 7.5541095765, backend);
     auto vdp = mintime::plants::van_der_pol_problem(19);
     vdp.interior_checks = 9;

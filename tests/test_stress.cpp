@@ -34,9 +34,7 @@ void check_random_rockets(const mintime::SolverOptions& options) {
   mintime::Solver<mintime::plants::Rocket> solver(options);
   int successes = 0, refused = 0;
   for (int i = 0; i < 12; ++i) {
-    auto p = mintime::plants::rocket_problem(3);
-    p.integrator = mintime::Integrator::RK4;
-    p.substeps = 20;
+    auto p = mintime::plants::rocket_controller_problem();
     p.interval_max = i % 4 == 3 ? 0.05 : 20.0;  // every fourth: 3 intervals of 0.05 s cannot reach the target
     p.start << 2 * unit(rng), -0.5 + 2.2 * unit(rng), 0.8 + 0.2 * unit(rng);
     p.target << 3 + 12 * unit(rng), i % 3 == 0 ? 1.7 : 0.0, 0.0;  // some targets on the velocity bound

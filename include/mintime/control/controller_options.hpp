@@ -153,7 +153,8 @@ std::string validate(const ControllerOptions<Plant>& o) {
   if (o.restart_budget_seconds && !(*o.restart_budget_seconds > 0.0))
     return option_error("restart_budget_seconds", "must be positive when set", *o.restart_budget_seconds);
   if (o.multi_stage_every < 0) return option_error("multi_stage_every", "must be >= 0", o.multi_stage_every);
-  if (std::string e = validate(o.multi_stage); o.multi_stage_every > 0 && !e.empty()) return "multi_stage." + e;
+  if (o.multi_stage_every > 0)
+    if (std::string e = validate(o.multi_stage); !e.empty()) return "multi_stage." + e;
   if (!finite_at_least(o.sample_time, 0.0)) return option_error("sample_time", "must be finite and >= 0", o.sample_time);
   if (o.reinit_after_failures < 1) return option_error("reinit_after_failures", "must be >= 1", o.reinit_after_failures);
   if (o.reinit_after_early_terminations < 1)
@@ -162,12 +163,11 @@ std::string validate(const ControllerOptions<Plant>& o) {
     return option_error("reinit_after_stalled_steps", "must be >= 1", o.reinit_after_stalled_steps);
   if (!(o.early_termination_max_violation >= 0.0))
     return option_error("early_termination_max_violation", "must be >= 0", o.early_termination_max_violation);
-  for (int c = 0; c < Plant::nu; ++c) {
+  for (int c = 0; c < Plant::nu; ++c)
     if (!finite_at_least(o.regulation_weight[c], 0.0))
       return option_error("regulation_weight", "must be finite and >= 0 in every component", o.regulation_weight[c]);
-    if (!o.target_control.hasNaN() ? !std::isfinite(o.target_control[c]) : !o.target_control.array().isNaN().all())
-      return "target_control must be finite in every component, or NaN in all (the holding control)";
-  }
+  if (!o.target_control.allFinite() && !o.target_control.array().isNaN().all())
+    return "target_control must be finite in every component, or NaN in all (the holding control)";
   for (int i = 0; i < Plant::nx; ++i)  // infinity: the component does not count in the distance
     if (!(o.state_scale[i] > 0.0)) return option_error("state_scale", "must be positive in every component", o.state_scale[i]);
   if (!(o.regulation_radius > 0.0)) return option_error("regulation_radius", "must be positive", o.regulation_radius);

@@ -79,6 +79,17 @@ inline Problem<Rocket> rocket_problem(int intervals = 3, Grid grid = Grid::Dynam
   return p;
 }
 
+/// The rocket as its closed loops (and the multi-stage tests and benchmark) model it: RK4 with
+/// 20 sub-steps per interval, and ΔT_max = 20 s so a shifted plan that cannot reach the
+/// target keeps bounded intervals.
+inline Problem<Rocket> rocket_controller_problem(int intervals = 3) {
+  Problem<Rocket> p = rocket_problem(intervals);
+  p.integrator = Integrator::RK4;
+  p.substeps = 20;
+  p.interval_max = 20.0;
+  return p;
+}
+
 /// Section III-B: from [0, 0] to [1, 0]; |u| ≤ 1, |x'| ≤ 0.8.
 inline Problem<VanDerPol> van_der_pol_problem(int intervals = 4, Grid grid = Grid::Dynamic) {
   Problem<VanDerPol> p;
