@@ -532,7 +532,10 @@ TEST_CASE("near a target held by a non-zero control the loop settles at the targ
 
 TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are still reached", "[native][control][multistage]") {
   // The servo starts on 8 nodes; bang-bang moves need 3. Every 20th step hands a multi-stage
-  // step to the background worker, whose grid a later step adopts.
+  // step to the background worker, whose grid the next step adopts: the simulation waits for
+  // the search after each step, so the run does not depend on the machine's speed (under
+  // ThreadSanitizer, without the wait, the wall clock picked the adopting step and the first
+  // move ended at 0.078 rad/s in one run of two).
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 15;
   options.multi_stage_every = 20;
@@ -540,7 +543,6 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
   problem.intervals = 7;
   options.state_scale << 1.0, 5.0;
   options.step_budget_seconds = 10.0;
-  mintime::Controller<Servo> controller(problem, options);
   Servo truth;
   truth.J *= 1.15;
   truth.Fc *= 0.85;
@@ -548,9 +550,22 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
   sim.sample_time = 0.005;
   sim.duration = 5.0;
   sim.substeps = 5;
+  sim.wait_for_search = true;
   const auto targets = mintime::plants::servo_set_points();
-  const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0),
-                                                 {{0.0, Eigen::Vector2d(targets[0], 0.0)}, {2.5, Eigen::Vector2d(targets[1], 0.0)}}, sim);
+  auto run = [&] {
+    mintime::Controller<Servo> controller(problem, options);
+    return mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0),
+                                         {{0.0, Eigen::Vector2d(targets[0], 0.0)}, {2.5, Eigen::Vector2d(targets[1], 0.0)}}, sim);
+  };
+  const auto log = run();
+  const auto again = run();
+  REQUIRE(again.size() == log.size());
+  for (std::size_t k = 0; k < log.size(); ++k) {
+    INFO("step " << k);
+    REQUIRE(again[k].step.nodes == log[k].step.nodes);
+    REQUIRE(again[k].step.adopted_search == log[k].step.adopted_search);
+    REQUIRE(again[k].u == log[k].u);
+  }
   int adopted = 0, fewest_nodes = 100;
   for (const auto& s : log) {
     REQUIRE(s.u.allFinite());

@@ -62,6 +62,12 @@ class BackgroundSearch {
     return true;
   }
 
+  /// Blocks until no search is running (a finished one still waits to be collected).
+  void wait() const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    finished_.wait(lock, [this] { return !pending_; });
+  }
+
   /// Moves a finished search's plan into `out` (its status says whether it succeeded) and
   /// the time it was posed at into `posed_at`; false while none is finished.
   bool collect(Solution<Plant>& out, double& posed_at) {
@@ -90,12 +96,14 @@ class BackgroundSearch {
       result_ = std::move(result);
       pending_ = false;
       done_ = true;
+      finished_.notify_all();
     }
   }
 
   MultiStageSolver<Plant> search_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  mutable std::condition_variable finished_;
   std::thread worker_;
   bool stop_ = false, pending_ = false, done_ = false;
   Problem<Plant> problem_;

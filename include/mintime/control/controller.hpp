@@ -92,6 +92,9 @@ class Controller {
     held_known_ = false;  // the holding control depends on the model
     rti_.discard();  // prepared on the old model
   }
+  /// Blocks until the background multi-stage step, if one runs, is done: an offline simulation
+  /// that waits after every step repeats exactly (ClosedLoopOptions::wait_for_search).
+  void wait_for_search() const { if (background_) background_->wait(); }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const { return log_.steps(); }
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
@@ -426,17 +429,14 @@ class Controller {
   Solution<Plant> warm_;  ///< the next warm start: the plan, or an interrupted iterate
   Solution<Plant> shifted_;  ///< the previous plan shifted to now (the fallback)
   Solution<Plant> result_;   ///< this step's solve
-  bool has_plan_ = false;
+  bool has_plan_ = false, started_ = false;
   bool restarting_ = false;  ///< the next cold solve is a restart inside the loop
-  bool started_ = false;
   double last_time_ = 0.0;
   Control last_u_ = Control::Zero();
   Control target_control_ = Control::Zero();  ///< the regulation's reference (see update_target_control)
   State held_target_ = State::Zero();          ///< the target target_control_ was computed for
   bool held_known_ = false;
-  int failures_ = 0;
-  int early_ = 0;
-  int stalled_ = 0;               ///< consecutive interrupted warm steps whose iterate was not applied
+  int failures_ = 0, early_ = 0, stalled_ = 0;  ///< consecutive failed, early-stopped, stalled (iterate not applied) steps
   bool continuing_cold_ = false;  ///< the warm start continues an interrupted cold solve
   long steps_ = 0;
   // Real-time iteration (prepare() and feedback()).

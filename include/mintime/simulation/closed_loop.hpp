@@ -30,6 +30,10 @@ struct ClosedLoopOptions {
   StateOf<Plant> measurement_noise = StateOf<Plant>::Zero();  ///< standard deviation per state
   ControlOf<Plant> input_disturbance = ControlOf<Plant>::Zero();  ///< added to the applied control
   unsigned seed = 1;
+  /// After every step, wait for the controller's background multi-stage step to finish
+  /// (Controller::wait_for_search): the run then repeats exactly, whatever the machine's
+  /// speed. A real loop does not wait; leave it off to see the search's real latency.
+  bool wait_for_search = false;
 };
 
 /// A target commanded from `time` on.
@@ -70,6 +74,7 @@ ClosedLoopLog<ModelPlant> simulate_closed_loop(const TruePlant& plant, Controlle
     StateOf<ModelPlant> measured = x;
     for (int i = 0; i < ModelPlant::nx; ++i) measured[i] += options.measurement_noise[i] * gauss(rng);
     const ControlStep<ModelPlant> step = controller.step(measured, target, t);
+    if (options.wait_for_search) controller.wait_for_search();
     const ControlOf<ModelPlant> applied = step.u + options.input_disturbance;
     log.push_back({t, x, target, applied, step});
     x = integrate_interval(plant, options.integrator, x, applied, options.sample_time, options.substeps);
