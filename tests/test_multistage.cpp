@@ -199,6 +199,11 @@ TEST_CASE("multi-stage refuses bad options with a message naming the field, befo
       CHECK(r.nlp_solves() == 0);
       CHECK(r.message.find(c.field) != std::string::npos);
     }
+    std::vector<mintime::StageSolve> solves;
+    const auto stepped = solver.step(problem, mintime::Solution<Rocket>{}, &solves);
+    CHECK(stepped.status == Status::InvalidOptions);
+    CHECK(stepped.message.find(c.field) != std::string::npos);
+    CHECK(solves.empty());
   }
 }
 

@@ -180,6 +180,8 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
       {"real_time_min_step", [](Options& o) { o.real_time_min_step = 1.5; }},
       {"real_time_max_violation", [](Options& o) { o.real_time_max_violation = std::nan(""); }},
       {"real_time_verify_every", [](Options& o) { o.real_time_verify_every = -1; }},
+      // Refused before the log's memory is reserved (reserving it threw std::length_error).
+      {"log_capacity", [](Options& o) { o.log_capacity = std::numeric_limits<std::size_t>::max(); }},
   };
   for (const Case& c : cases) {
     INFO("field " << c.field);
@@ -210,10 +212,12 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   o.early_termination_max_violation = inf;
   o.state_scale(1) = inf;
   o.target_control(0) = nan;
+  o.log_capacity = 0;  // keeps the newest step
   CHECK(mintime::validate(o).empty());
   mintime::Controller<Plant> controller(problem, o);
   CHECK(controller.options_error().empty());
   CHECK(controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), 0.0).status == mintime::StepStatus::Optimal);
+  CHECK(controller.log().size() == 1);
 }
 
 }  // namespace test_options

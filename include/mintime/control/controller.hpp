@@ -71,7 +71,7 @@ class Controller {
   explicit Controller(Problem<Plant> problem, ControllerOptions<Plant> options = {})
       : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
-        base_interval_min_(problem_.interval_min), log_(options_.log_capacity), options_error_(validate(options_)) {
+        base_interval_min_(problem_.interval_min), options_error_(validate(options_)), log_(options_error_.empty() ? options_.log_capacity : 1) {
     if (options_.target_control.allFinite()) target_control_ = options_.target_control;
     if (!options_error_.empty()) return;  // every step reports StepStatus::InvalidOptions
     // The background search is bound by the solver's own budget only, not by the step's.
@@ -443,8 +443,8 @@ class Controller {
   RealTimeIteration<Plant> rti_;
   State last_measured_ = State::Zero(), last_target_ = State::Zero();
   bool prepare_pending_ = false;  ///< a feedback() ran and prepare() has not
-  StepLog<Plant> log_;
   std::string options_error_;  ///< validate(options_): non-empty makes every step InvalidOptions
+  StepLog<Plant> log_;         ///< sized after validation: a refused log_capacity reserves nothing
 };
 
 }  // namespace mintime

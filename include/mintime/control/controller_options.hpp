@@ -125,7 +125,10 @@ struct ControllerOptions {
   double real_time_max_violation = 1e-2;
   int real_time_verify_every = 10;  ///< re-simulate every k-th prepared point (0: never)
   /// Steps kept in log(); older ones are overwritten (the log never grows after set-up).
+  /// 0 keeps one; at most max_log_capacity (about 7 minutes at 10 kHz), which bounds the
+  /// memory the constructor reserves.
   std::size_t log_capacity = std::size_t(1) << 15;
+  static constexpr std::size_t max_log_capacity = std::size_t(1) << 22;
 
   /// Looser tolerances and a short iteration cap: each step refines the previous plan.
   static SolverOptions realtime_solver(SolverBackend backend) {
@@ -181,6 +184,8 @@ std::string validate(const ControllerOptions<Plant>& o) {
   if (!(o.real_time_max_violation >= 0.0))
     return option_error("real_time_max_violation", "must be >= 0", o.real_time_max_violation);
   if (o.real_time_verify_every < 0) return option_error("real_time_verify_every", "must be >= 0", o.real_time_verify_every);
+  if (o.log_capacity > o.max_log_capacity)
+    return option_error("log_capacity", "must be at most max_log_capacity = 4194304", static_cast<double>(o.log_capacity));
   return {};
 }
 

@@ -159,9 +159,16 @@ class MultiStageSolver {
   }
 
   /// One MULTISTAGESTEP. `plan` with status success and matching size is taken as V(n)
-  /// without re-solving; otherwise n is solved first (warm-started from the plan).
+  /// without re-solving; otherwise n is solved first (warm-started from the plan). Bad
+  /// options give Status::InvalidOptions before any solve; the solves refuse a bad problem.
   Solution<Plant> step(const Problem<Plant>& problem, const Solution<Plant>& plan, std::vector<StageSolve>* log = nullptr,
                        double best_value = std::numeric_limits<double>::infinity()) {
+    if (std::string error = validate(options_); !error.empty()) {
+      Solution<Plant> refusal;
+      refusal.status = Status::InvalidOptions;
+      refusal.message = "invalid multi-stage options: " + error;
+      return refusal;
+    }
     Problem<Plant> p = problem;
     p.intervals = plan.intervals() > 0 ? plan.intervals() : problem.intervals;
     Solution<Plant> current = plan;
