@@ -542,7 +542,8 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
   auto problem = mintime::plants::servo_controller_problem();
   problem.intervals = 7;
   options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
+  options.step_budget_seconds = options.cold_budget_seconds = 10.0;  // no wall-clock budget binds
+  options.restart_budget_seconds = 10.0;
   Servo truth;
   truth.J *= 1.15;
   truth.Fc *= 0.85;

@@ -172,6 +172,19 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
 }
 #endif
 
+TEST_CASE("a multi-stage step refuses an invalid problem even with a solved plan", "[native][multistage][validation]") {
+  mintime::MultiStageSolver<Rocket> solver{mintime::SolverOptions(mintime::SolverBackend::Native)};
+  auto p = mintime::plants::rocket_problem(3);
+  const auto plan = mintime::NativeSolver<Rocket>().solve(p);
+  REQUIRE(mintime::is_success(plan.status));
+  p.interval_max = -1.0;
+  std::vector<mintime::StageSolve> solves;
+  const auto stepped = solver.step(p, plan, &solves);
+  CHECK(stepped.status == Status::InvalidProblem);
+  CHECK(stepped.message.find("interval_max") != std::string::npos);
+  CHECK(solves.empty());
+}
+
 TEST_CASE("multi-stage refuses bad options with a message naming the field, before any solve", "[multistage][validation]") {
   CHECK(mintime::validate(mintime::MultiStageOptions{}).empty());
   struct Case {

@@ -212,6 +212,10 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   o.early_termination_max_violation = inf;
   o.state_scale(1) = inf;
   o.target_control(0) = nan;
+  o.log_capacity = Options::max_log_capacity + 1;
+  CHECK(mintime::validate(o).rfind("log_capacity", 0) == 0);
+  o.log_capacity = Options::max_log_capacity;
+  CHECK(mintime::validate(o).empty());
   o.log_capacity = 0;  // keeps the newest step
   CHECK(mintime::validate(o).empty());
   mintime::Controller<Plant> controller(problem, o);

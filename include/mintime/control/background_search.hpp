@@ -49,6 +49,8 @@ class BackgroundSearch {
   /// Starts one MULTISTAGESTEP on copies of `problem` and `plan` (posed at time `now`);
   /// false, and nothing happens, if the worker is busy or its result not yet collected.
   bool start(const Problem<Plant>& problem, const Solution<Plant>& plan, double now) {
+    // The worker first: if creating it throws, nothing is pending that wait() would wait for.
+    if (!worker_.joinable()) worker_ = std::thread([this] { work(); });
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (pending_ || done_) return false;
@@ -57,7 +59,6 @@ class BackgroundSearch {
       posed_at_ = now;
       pending_ = true;
     }
-    if (!worker_.joinable()) worker_ = std::thread([this] { work(); });
     wake_.notify_one();
     return true;
   }

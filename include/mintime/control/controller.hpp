@@ -93,7 +93,7 @@ class Controller {
     rti_.discard();  // prepared on the old model
   }
   /// Blocks until the background multi-stage step, if one runs, is done: an offline simulation
-  /// that waits after every step repeats exactly (ClosedLoopOptions::wait_for_search).
+  /// that waits after every step does not depend on its speed (ClosedLoopOptions::wait_for_search).
   void wait_for_search() const { if (background_) background_->wait(); }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const { return log_.steps(); }

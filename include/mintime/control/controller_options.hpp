@@ -185,7 +185,8 @@ std::string validate(const ControllerOptions<Plant>& o) {
     return option_error("real_time_max_violation", "must be >= 0", o.real_time_max_violation);
   if (o.real_time_verify_every < 0) return option_error("real_time_verify_every", "must be >= 0", o.real_time_verify_every);
   if (o.log_capacity > o.max_log_capacity)
-    return option_error("log_capacity", "must be at most max_log_capacity = 4194304", static_cast<double>(o.log_capacity));
+    return "log_capacity must be at most max_log_capacity = " + std::to_string(o.max_log_capacity) + " (got " +
+           std::to_string(o.log_capacity) + ")";
   return {};
 }
 

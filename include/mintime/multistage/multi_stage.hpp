@@ -160,15 +160,10 @@ class MultiStageSolver {
 
   /// One MULTISTAGESTEP. `plan` with status success and matching size is taken as V(n)
   /// without re-solving; otherwise n is solved first (warm-started from the plan). Bad
-  /// options give Status::InvalidOptions before any solve; the solves refuse a bad problem.
+  /// options (InvalidOptions) or a bad problem (InvalidProblem) end it before any solve.
   Solution<Plant> step(const Problem<Plant>& problem, const Solution<Plant>& plan, std::vector<StageSolve>* log = nullptr,
                        double best_value = std::numeric_limits<double>::infinity()) {
-    if (std::string error = validate(options_); !error.empty()) {
-      Solution<Plant> refusal;
-      refusal.status = Status::InvalidOptions;
-      refusal.message = "invalid multi-stage options: " + error;
-      return refusal;
-    }
+    if (MultiStageResult<Plant> refusal; refused(problem, refusal)) return refusal.solution;
     Problem<Plant> p = problem;
     p.intervals = plan.intervals() > 0 ? plan.intervals() : problem.intervals;
     Solution<Plant> current = plan;

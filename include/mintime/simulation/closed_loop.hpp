@@ -31,8 +31,9 @@ struct ClosedLoopOptions {
   ControlOf<Plant> input_disturbance = ControlOf<Plant>::Zero();  ///< added to the applied control
   unsigned seed = 1;
   /// After every step, wait for the controller's background multi-stage step to finish
-  /// (Controller::wait_for_search): the run then repeats exactly, whatever the machine's
-  /// speed. A real loop does not wait; leave it off to see the search's real latency.
+  /// (Controller::wait_for_search): the step that adopts it is then the next one, whatever the
+  /// machine's speed, and a run whose wall-clock budgets never bind (step, cold and restart
+  /// budgets well above the solves' times) repeats exactly. A real loop does not wait.
   bool wait_for_search = false;
 };
 
