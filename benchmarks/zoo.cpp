@@ -121,6 +121,7 @@ bench::Json closed_loop(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
     options.regulation_weight.setConstant(z.regulation.weight);
     options.regulation_radius = z.regulation.radius;
     options.regulation_min_interval = z.regulation.min_interval;
+    options.state_scale = z.regulation.state_scale;
   }
   mintime::Controller<Plant> controller(p, options);
   mintime::ClosedLoopOptions<Plant> sim;

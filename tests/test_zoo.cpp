@@ -4,6 +4,7 @@
 // The full grid sweep, the multi-stage search and the closed loops are in benchmarks/zoo.
 #include "backends.hpp"
 #include "catch.hpp"
+#include <algorithm>
 #include <cmath>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/zoo.hpp>
@@ -93,6 +94,47 @@ TEST_CASE("zoo: the paper's guess alone is one solve", "[zoo][cold_start]") {
   CHECK_FALSE(mintime::is_success(single.status));
   CHECK(mintime::is_success(cascade.status));
   CHECK(cascade.iterations > single.iterations);
+}
+
+TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo's regulation", "[zoo][control][native]") {
+  // The real lag 1.3 and 1.5 times the model's. With the acceleration counted like the other
+  // states (state_scale 1), its swings near the target left the regulation zone and 11 of 16
+  // such moves ended in a bang-bang limit cycle (|a| ~ 0.8); the zoo counts it a fifth.
+  // Budgets far above the solves' times: the run does not depend on the machine's speed.
+  using Plant = mintime::plants::LaggedDoubleIntegrator;
+  const auto z = mintime::plants::zoo_stiff_lag();
+  auto problem = z.problem;
+  problem.intervals = z.arcs + 1;
+  problem.substeps = 50;
+  problem.interval_max = 2.0;
+  mintime::ControllerOptions<Plant> options(SolverBackend::Native);
+  options.sample_time = 0.01;
+  options.step_budget_seconds = options.cold_budget_seconds = 0.1;
+  options.regulation_weight.setConstant(z.regulation.weight);
+  options.regulation_radius = z.regulation.radius;
+  options.regulation_min_interval = z.regulation.min_interval;
+  options.state_scale = z.regulation.state_scale;
+  mintime::ClosedLoopOptions<Plant> sim;
+  sim.sample_time = 0.01;
+  sim.duration = 8.0;
+  sim.substeps = 4;
+  sim.measurement_noise << 1e-4, 1e-4, 1e-4;
+  for (double lag : {1.3, 1.5})
+    for (double second : {0.1, 1.9}) {
+      INFO("real lag x" << lag << ", second target " << second);
+      Plant truth;
+      truth.lag *= lag;
+      mintime::Controller<Plant> controller(problem, options);
+      const auto log = mintime::simulate_closed_loop(truth, controller, mintime::StateOf<Plant>::Zero(),
+                                                     {{0.0, mintime::StateOf<Plant>(1.0, 0, 0)}, {4.0, mintime::StateOf<Plant>(second, 0, 0)}}, sim);
+      REQUIRE(log.size() == 800);
+      for (std::size_t end : {400, 800}) {  // the last 0.5 s before each new target, and of the run
+        double worst = 0.0;
+        for (std::size_t k = end - 50; k < end; ++k) worst = std::max(worst, (log[k].x - log[k].target).lpNorm<Eigen::Infinity>());
+        INFO("until t = " << 0.01 * static_cast<double>(end) << " s");
+        CHECK(worst < 0.02);
+      }
+    }
 }
 
 }  // namespace test_zoo

@@ -36,9 +36,10 @@ struct ZooProblem {
   std::string features;       ///< what makes it hard, for reports
   /// The controller's regulation near the target where its defaults do not settle the plant
   /// under noise (ControllerOptions::regulation_weight, regulation_radius,
-  /// regulation_min_interval); all three zero: the defaults.
+  /// regulation_min_interval, state_scale); radius zero: the defaults.
   struct Regulation {
     double weight = 0.0, radius = 0.0, min_interval = 0.0;
+    StateOf<Plant> state_scale = StateOf<Plant>::Ones();
   } regulation;
 };
 
@@ -156,8 +157,12 @@ inline ZooProblem<LaggedDoubleIntegrator> zoo_stiff_lag() {
   p.time_guess = 2.0;
   auto z = zoo_detail::entry("stiff_lag", p, 2.02791805919545, 3, "stiff (actuator lag 0.02 s), a 14 ms arc");
   // With the default 0.05 s floor the last pulses are shorter than the lag lets the
-  // acceleration follow; the loop then settles in some runs only.
+  // acceleration follow; the loop then settles in some runs only. The lagged acceleration
+  // counts a fifth in the distance to the target: with a real lag up to 1.5 times the
+  // model's, its swings near the target (up to ±0.8) left the regulation zone, and the
+  // time-optimal steps outside it kept a bang-bang limit cycle going (docs/zoo.md).
   z.regulation = {0.1, 0.2, 0.1};
+  z.regulation.state_scale << 1.0, 1.0, 5.0;
   return z;
 }
 
