@@ -298,10 +298,7 @@ int main(int argc, char** argv) {
     s.problem.substeps = 50;
     s.problem.interval_max = 2.0;
     s.options.sample_time = 0.01;
-    s.options.regulation_weight.setConstant(z.regulation.weight);
-    s.options.regulation_radius = z.regulation.radius;
-    s.options.regulation_min_interval = z.regulation.min_interval;
-    s.options.state_scale = z.regulation.state_scale;
+    z.regulation.apply_to(s.options);
     s.truth.lag *= uniform(g, 0.8, 1.5);
     s.sim.sample_time = 0.01;
     s.sim.duration = 8.0;

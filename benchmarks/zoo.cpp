@@ -117,12 +117,7 @@ bench::Json closed_loop(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
   const double period = z.optimal_time / 200.0;
   options.sample_time = period;
   options.step_budget_seconds = std::min(0.8 * period, 5e-3);
-  if (z.regulation.radius > 0.0) {
-    options.regulation_weight.setConstant(z.regulation.weight);
-    options.regulation_radius = z.regulation.radius;
-    options.regulation_min_interval = z.regulation.min_interval;
-    options.state_scale = z.regulation.state_scale;
-  }
+  z.regulation.apply_to(options);
   mintime::Controller<Plant> controller(p, options);
   mintime::ClosedLoopOptions<Plant> sim;
   sim.sample_time = period;

@@ -110,10 +110,7 @@ TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo'
   mintime::ControllerOptions<Plant> options(SolverBackend::Native);
   options.sample_time = 0.01;
   options.step_budget_seconds = options.cold_budget_seconds = 0.1;
-  options.regulation_weight.setConstant(z.regulation.weight);
-  options.regulation_radius = z.regulation.radius;
-  options.regulation_min_interval = z.regulation.min_interval;
-  options.state_scale = z.regulation.state_scale;
+  z.regulation.apply_to(options);
   mintime::ClosedLoopOptions<Plant> sim;
   sim.sample_time = 0.01;
   sim.duration = 8.0;

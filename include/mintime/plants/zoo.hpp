@@ -40,6 +40,15 @@ struct ZooProblem {
   struct Regulation {
     double weight = 0.0, radius = 0.0, min_interval = 0.0;
     StateOf<Plant> state_scale = StateOf<Plant>::Ones();
+    /// Writes these fields into a ControllerOptions<Plant>; with radius zero it keeps its defaults.
+    template <class ControllerOptions>
+    void apply_to(ControllerOptions& o) const {
+      if (!(radius > 0.0)) return;
+      o.regulation_weight.setConstant(weight);
+      o.regulation_radius = radius;
+      o.regulation_min_interval = min_interval;
+      o.state_scale = state_scale;
+    }
   } regulation;
 };
 
