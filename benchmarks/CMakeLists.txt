@@ -23,3 +23,4 @@ set_tests_properties(bench_stress_native PROPERTIES LABELS benchmark TIMEOUT 180
 mintime_add_benchmark(zoo)
 mintime_add_benchmark(path_constraints)
 mintime_add_benchmark(integrators)
+mintime_add_benchmark(digest)

@@ -24,8 +24,8 @@
 #include <sstream>
 #include <string>
 
-#include "grids/grid_kind.hpp"
-#include "integrators/integrator.hpp"
+#include "grid_kind.hpp"
+#include "integrator_kind.hpp"
 #include "model.hpp"
 
 namespace mintime {

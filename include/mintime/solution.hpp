@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "grids/grid_kind.hpp"
+#include "grid_kind.hpp"
 #include "model.hpp"
 #include "status.hpp"
-#include "simulation/verification_result.hpp"
+#include "verification_result.hpp"
 
 namespace mintime {
 

@@ -21,27 +21,12 @@
 #include <string>
 #include <type_traits>
 
+#include "../integrator_kind.hpp"
 #include "../model.hpp"
 #include "../support/inlining.hpp"
 #include "butcher_tableau.hpp"
 
 namespace mintime {
-
-/// Explicit fixed-step integration schemes.
-enum class Integrator {
-  Euler,  ///< forward Euler, order 1, one plant evaluation per sub-step (the paper's choice)
-  RK4,    ///< classic Runge-Kutta, order 4, four evaluations per sub-step
-  RK5,    ///< Dormand-Prince 5th-order weights, fixed step, six evaluations per sub-step
-};
-
-inline const char* to_string(Integrator method) {
-  switch (method) {
-    case Integrator::Euler: return "euler";
-    case Integrator::RK4: return "rk4";
-    case Integrator::RK5: return "rk5";
-  }
-  return "unknown";
-}
 
 /// Calls `f` with the tableau of `method` as a value (`f(tableau::RK4{})`) and returns its
 /// result: the one place where the run-time choice becomes a compile-time type.
@@ -59,15 +44,6 @@ decltype(auto) with_tableau(Integrator method, F&& f) {
 /// Plant evaluations per sub-step of `method`.
 inline int stages_of(Integrator method) {
   return with_tableau(method, [](auto t) { return decltype(t)::stages; });
-}
-
-/// Parses "euler", "rk4" or "rk5"; returns false (leaving `out` untouched) otherwise.
-inline bool parse_integrator(const std::string& name, Integrator& out) {
-  if (name == "euler") out = Integrator::Euler;
-  else if (name == "rk4") out = Integrator::RK4;
-  else if (name == "rk5") out = Integrator::RK5;
-  else return false;
-  return true;
 }
 
 /// The factor the stages multiply by h. Number types with a cheaper product by a sub-step

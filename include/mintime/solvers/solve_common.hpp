@@ -23,7 +23,7 @@
 #include <string>
 
 #include "../grids/shooting_nlp.hpp"
-#include "../simulation/verification.hpp"
+#include "../verification/verification.hpp"
 #include "../solution.hpp"
 #include "solver_options.hpp"
 

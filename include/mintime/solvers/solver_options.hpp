@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "../derivatives/derivative_mode.hpp"
-#include "../simulation/verification.hpp"
+#include "../verification/verification.hpp"
 #include "native/linear/kkt_backend.hpp"
 
 namespace mintime {

@@ -1,5 +1,5 @@
 #pragma once
-// mintime/grids/grid_kind.hpp — the two shooting grids of the paper.
+// mintime/grid_kind.hpp — the two shooting grids of the paper.
 //
 //   problem.grid = mintime::Grid::Dynamic;   // one free ΔT_k per interval, minimise Σ ΔT_k
 //   problem.grid = mintime::Grid::Uniform;   // one free ΔT shared by all intervals, minimise K·ΔT

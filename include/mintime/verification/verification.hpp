@@ -1,5 +1,5 @@
 #pragma once
-// mintime/simulation/verification.hpp — the independent check every solve passes before success.
+// mintime/verification/verification.hpp — the independent check every solve passes before success.
 //
 //   mintime::VerificationOptions check;           // defaults: RK4, 4x the NLP's sub-steps
 //   mintime::Verification v = mintime::verify(problem, solution, check);
@@ -16,7 +16,7 @@
 #include <algorithm>
 
 #include "resimulate.hpp"
-#include "verification_result.hpp"
+#include "../verification_result.hpp"
 
 namespace mintime {
 

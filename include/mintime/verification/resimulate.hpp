@@ -1,5 +1,5 @@
 #pragma once
-// mintime/simulation/resimulate.hpp — independent check of a returned plan.
+// mintime/verification/resimulate.hpp — independent check of a returned plan.
 //
 //   auto report = mintime::resimulate(problem, solution);   // fine RK4, 1000 steps/interval
 //   if (report.target_error > 1e-3 || report.bound_violation > 1e-6) reject(solution);

@@ -1,5 +1,5 @@
 #pragma once
-// mintime/simulation/verification_result.hpp — what the independent check of a plan measured.
+// mintime/verification_result.hpp — what the independent check of a plan measured.
 //
 //   if (!solution.verification.passed) std::cerr << solution.verification.describe() << "\n";
 
