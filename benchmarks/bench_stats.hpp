@@ -31,7 +31,11 @@ class Samples {
   double min() const { return quantile(0.0); }
   double max() const { return quantile(1.0); }
   Json json() const {
-    return {{"median", median()}, {"min", min()}, {"max", max()}, {"p99", quantile(0.99)}, {"count", values_.size()}};
+    return {{"median", median()},
+            {"min", min()},
+            {"max", max()},
+            {"p99", quantile(0.99)},
+            {"count", values_.size()}};
   }
 
  private:

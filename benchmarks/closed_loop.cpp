@@ -49,7 +49,9 @@ bench::Json machine_probe(double seconds) {
     max_gap_ms = std::max(max_gap_ms, gap_ms);
     if (std::chrono::duration<double>(now - start).count() >= seconds) break;
   }
-  std::fprintf(stderr, "machine probe, %.0f s of back-to-back clock reads: gaps > 0.2 ms %lld, > 0.5 ms %lld, > 1 ms %lld, longest %.2f ms\n",
+  std::fprintf(stderr,
+               "machine probe, %.0f s of back-to-back clock reads: gaps > 0.2 ms %lld, > 0.5 ms %lld, > 1 ms "
+               "%lld, longest %.2f ms\n",
                seconds, over_200us, over_500us, over_1ms, max_gap_ms);
   bench::Json o;
   o["seconds"] = seconds;
@@ -104,10 +106,14 @@ bench::Json summarize(const char* name, const std::vector<mintime::ClosedLoopLog
   slow["solver_status"] = mintime::to_string(slowest.solver_status);
   slow["iterations"] = slowest.iterations;
   o["slowest_step"] = slow;
-  std::fprintf(stderr, "%-28s step ms: median %.4f, p99 %.4f, max %.2f (%s, %d it), %lld over 1 ms | feedback ms: median %.4f, p99 %.4f | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs reached all targets\n",
-               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(), mintime::to_string(slowest.status),
-               slowest.iterations, over_1ms, feedback_ms.median(), feedback_ms.quantile(0.99), iterations.median(),
-               iterations.max(), first_ms.median(), ok, runs.size());
+  std::fprintf(stderr,
+               "%-28s step ms: median %.4f, p99 %.4f, max %.2f (%s, %d it), %lld over 1 ms | feedback ms: "
+               "median %.4f, p99 %.4f | iterations median %.0f max %.0f | first step %.1f ms | %d/%zu runs "
+               "reached all targets\n",
+               name, step_ms.median(), step_ms.quantile(0.99), step_ms.max(),
+               mintime::to_string(slowest.status), slowest.iterations, over_1ms, feedback_ms.median(),
+               feedback_ms.quantile(0.99), iterations.median(), iterations.max(), first_ms.median(), ok,
+               runs.size());
   return o;
 }
 
@@ -141,7 +147,8 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
     sim.duration = 10.0;
     sim.substeps = std::max(1, static_cast<int>(std::lround(period / 1e-3)));
     std::vector<mintime::TargetCommand<Servo>> commands;
-    for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
+    for (std::size_t i = 0; i < targets.size(); ++i)
+      commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
     logs.push_back(mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim));
     bool all = true;
     for (std::size_t i = 0; i < targets.size(); ++i) {
@@ -165,8 +172,8 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
     o["adopted_grids"] = adopted;
     o["nodes_min"] = fewest_nodes;
     o["nodes_max"] = most_nodes;
-    std::fprintf(stderr, "  multi-stage every %d steps beside the loop: %d grids adopted, nodes %d to %d\n", multi_stage_every,
-                 adopted, fewest_nodes, most_nodes);
+    std::fprintf(stderr, "  multi-stage every %d steps beside the loop: %d grids adopted, nodes %d to %d\n",
+                 multi_stage_every, adopted, fewest_nodes, most_nodes);
   }
   o["step_budget_ms"] = budget * 1e3;
   o["real_time_iteration"] = real_time_iteration;
@@ -208,7 +215,9 @@ int main(int argc, char** argv) {
   double budget_ms = 3.0, probe_seconds = 10.0;
   std::string out;
   if (!bench::parse(argc, argv,
-                    {{"--runs", &runs}, {"--servo-budget-ms", nullptr, &budget_ms}, {"--probe-seconds", nullptr, &probe_seconds}},
+                    {{"--runs", &runs},
+                     {"--servo-budget-ms", nullptr, &budget_ms},
+                     {"--probe-seconds", nullptr, &probe_seconds}},
                     out))
     return 2;
   runs = std::max(1, runs);
@@ -219,29 +228,35 @@ int main(int argc, char** argv) {
   root["runs"] = runs;
   root["servo_step_budget_ms"] = budget_ms;
   root["machine_probe"] = machine_probe(probe_seconds);
-  root["servo_200hz_4_nodes"] = servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs);
-  root["servo_200hz_4_nodes_native"] = servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs);
-  root["servo_1khz_4_nodes_native"] = servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs);
+  root["servo_200hz_4_nodes"] =
+      servo_case("servo, 200 Hz, ipopt", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs);
+  root["servo_200hz_4_nodes_native"] =
+      servo_case("servo, 200 Hz, native", SolverBackend::Native, 200.0, 0.8e-3, runs);
+  root["servo_1khz_4_nodes_native"] =
+      servo_case("servo, 1 kHz, native", SolverBackend::Native, 1000.0, 0.8e-3, runs);
   // The same loops with a multi-stage step every 0.2 s run beside them (its own time is not
   // the step's): the step times must stay within the same budgets.
-  root["servo_200hz_multi_stage"] =
-      servo_case("servo, 200 Hz, ipopt, multi-stage every 40 steps", SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs, 40);
-  root["servo_1khz_multi_stage_native"] =
-      servo_case("servo, 1 kHz, native, multi-stage every 200 steps", SolverBackend::Native, 1000.0, 0.8e-3, runs, 200);
+  root["servo_200hz_multi_stage"] = servo_case("servo, 200 Hz, ipopt, multi-stage every 40 steps",
+                                               SolverBackend::Ipopt, 200.0, budget_ms * 1e-3, runs, 40);
+  root["servo_1khz_multi_stage_native"] = servo_case("servo, 1 kHz, native, multi-stage every 200 steps",
+                                                     SolverBackend::Native, 1000.0, 0.8e-3, runs, 200);
   // 10 kHz: a full warm solve per sample against the real-time iteration (one Newton step
   // per sample, prepared after the previous one), both within 80 % of the 0.1 ms period.
-  root["servo_10khz_4_nodes_native"] = servo_case("servo, 10 kHz, native", SolverBackend::Native, 1e4, 0.8e-4, runs);
-  root["servo_10khz_real_time_iteration"] =
-      servo_case("servo, 10 kHz, native, real-time iteration", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true);
+  root["servo_10khz_4_nodes_native"] =
+      servo_case("servo, 10 kHz, native", SolverBackend::Native, 1e4, 0.8e-4, runs);
+  root["servo_10khz_real_time_iteration"] = servo_case("servo, 10 kHz, native, real-time iteration",
+                                                       SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true);
   // RK5 x 5 instead of x 10 in the model: half the cost; verified on the 0 -> 1 rad move, not on
   // this loop's longer ones, whose plans miss the target by up to 5e-3 rad (benchmarks/integrators;
   // the loop applies them within inaccurate_plan_tolerance).
-  root["servo_10khz_real_time_iteration_rk5x5"] = servo_case(
-      "servo, 10 kHz, native, real-time iteration, RK5 x 5", SolverBackend::Native, 1e4, 0.8e-4, runs, 0, true, 5);
-  root["servo_1khz_real_time_iteration"] =
-      servo_case("servo, 1 kHz, native, real-time iteration", SolverBackend::Native, 1000.0, 0.8e-3, runs, 0, true);
+  root["servo_10khz_real_time_iteration_rk5x5"] =
+      servo_case("servo, 10 kHz, native, real-time iteration, RK5 x 5", SolverBackend::Native, 1e4, 0.8e-4,
+                 runs, 0, true, 5);
+  root["servo_1khz_real_time_iteration"] = servo_case("servo, 1 kHz, native, real-time iteration",
+                                                      SolverBackend::Native, 1000.0, 0.8e-3, runs, 0, true);
   root["rocket_10hz_4_nodes"] = rocket_case("rocket, 10 Hz, ipopt", SolverBackend::Ipopt, 0.05, runs);
-  root["rocket_10hz_4_nodes_native"] = rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs);
+  root["rocket_10hz_4_nodes_native"] =
+      rocket_case("rocket, 10 Hz, native", SolverBackend::Native, 0.8e-3, runs);
   bench::emit(root, out);
   return 0;
 }

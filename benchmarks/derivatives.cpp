@@ -45,11 +45,21 @@ bench::Json compare(const char* name, const mintime::Problem<Plant>& p, int repe
   auto run = [&](auto&& f) { return time_us([&] { ok = f() && ok; }, repeats); };
   using mintime::DerivativeOrder;
   using mintime::Derivatives;
-  const auto values = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Values, Derivatives::Exact, eval); });
-  const auto first = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::First, Derivatives::Exact, eval); });
+  const auto values = run([&] {
+    return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Values,
+                                      Derivatives::Exact, eval);
+  });
+  const auto first = run([&] {
+    return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::First,
+                                      Derivatives::Exact, eval);
+  });
   const auto jet = run([&] { return mintime::second_order_jet(p.plant, p.integrator, p.substeps, z, eval); });
-  const auto eigen = run([&] { return mintime::second_order_eigen_autodiff(p.plant, p.integrator, p.substeps, z, eval); });
-  const auto fd = run([&] { return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Second, Derivatives::FiniteDifference, eval); });
+  const auto eigen =
+      run([&] { return mintime::second_order_eigen_autodiff(p.plant, p.integrator, p.substeps, z, eval); });
+  const auto fd = run([&] {
+    return mintime::evaluate_interval(p.plant, p.integrator, p.substeps, z, DerivativeOrder::Second,
+                                      Derivatives::FiniteDifference, eval);
+  });
   // The second-order adjoint: tangents and tape forward, then the weighted backward sweep.
   mintime::IntervalAdjoint<Plant> adjoint;
   using State = typename Eval::State;
@@ -61,8 +71,11 @@ bench::Json compare(const char* name, const mintime::Problem<Plant>& p, int repe
     adjoint.hessian(weights, check_weights.empty() ? nullptr : check_weights.data(), H);
     return finite && std::isfinite(H(0, 0));  // H used: the sweep cannot be optimised away
   });
-  std::fprintf(stderr, "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, adjoint %7.2f, Eigen nested %7.2f (x%.1f), FD %7.2f\n",
-               name, values.median(), first.median(), jet.median(), adj.median(), eigen.median(), eigen.median() / jet.median(), fd.median());
+  std::fprintf(stderr,
+               "%-40s values %7.2f us | first (Eigen AutoDiff) %7.2f | second: Jet2 %7.2f, adjoint %7.2f, "
+               "Eigen nested %7.2f (x%.1f), FD %7.2f\n",
+               name, values.median(), first.median(), jet.median(), adj.median(), eigen.median(),
+               eigen.median() / jet.median(), fd.median());
   bench::Json o;
   o["all_finite"] = ok;
   o["integrator"] = mintime::to_string(p.integrator);

@@ -127,7 +127,9 @@ std::string zoo() {
   return d.hex();
 }
 
-double draw(std::mt19937& g, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(g); }
+double draw(std::mt19937& g, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(g);
+}
 
 template <class Plant, class Make>
 void stress_plant(Digest& d, Make make, std::mt19937& rng, int cases) {

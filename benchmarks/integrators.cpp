@@ -47,10 +47,12 @@ bench::Json sweep(const char* name, const mintime::Problem<Plant>& base, int rep
   std::vector<Setting> settings;
   for (Integrator method : {Integrator::Euler, Integrator::RK4, Integrator::RK5})
     for (int substeps : {1, 2, 5, 10, 20, 50, 100, 200})
-      if (substeps % step == 0 && (method != Integrator::Euler || substeps >= 10)) settings.push_back({method, substeps});
+      if (substeps % step == 0 && (method != Integrator::Euler || substeps >= 10))
+        settings.push_back({method, substeps});
   // The default is swept even where its sub-step count is not one of the above (rocket: RK5 x 4).
-  if (std::none_of(settings.begin(), settings.end(),
-                   [&](const Setting& s) { return s.integrator == base.integrator && s.substeps == base.substeps; }))
+  if (std::none_of(settings.begin(), settings.end(), [&](const Setting& s) {
+        return s.integrator == base.integrator && s.substeps == base.substeps;
+      }))
     settings.push_back({base.integrator, base.substeps});
   bench::Json rows = bench::Json::array();
   double cheapest_ms = mintime::infinity, default_ms = 0.0;
@@ -73,20 +75,33 @@ bench::Json sweep(const char* name, const mintime::Problem<Plant>& base, int rep
       cheapest_ms = ms.median();
       cheapest = std::string(mintime::to_string(s.integrator)) + " x " + std::to_string(s.substeps);
     }
-    std::fprintf(stderr, "  %-5s x %3d  %-17s %3d it  %8.3f ms  T %.8f  |T - T_ref| %.2e  verification %s%s\n",
-                 mintime::to_string(s.integrator), s.substeps, mintime::to_string(sol.status), sol.iterations, ms.median(),
-                 sol.T, error, sol.verification.passed ? "passed" : "FAILED", is_default ? "  (default)" : "");
-    rows.push_back({{"integrator", mintime::to_string(s.integrator)}, {"substeps", s.substeps},
-                    {"status", mintime::to_string(sol.status)}, {"iterations", sol.iterations}, {"solve_ms", ms.json()},
-                    {"T", sol.T}, {"T_error", error}, {"verified", sol.verification.passed},
-                    {"target_error", sol.verification.target_error}, {"bound_violation", sol.verification.bound_violation},
-                    {"accurate", accurate}, {"default", is_default}});
+    std::fprintf(stderr,
+                 "  %-5s x %3d  %-17s %3d it  %8.3f ms  T %.8f  |T - T_ref| %.2e  verification %s%s\n",
+                 mintime::to_string(s.integrator), s.substeps, mintime::to_string(sol.status), sol.iterations,
+                 ms.median(), sol.T, error, sol.verification.passed ? "passed" : "FAILED",
+                 is_default ? "  (default)" : "");
+    rows.push_back({{"integrator", mintime::to_string(s.integrator)},
+                    {"substeps", s.substeps},
+                    {"status", mintime::to_string(sol.status)},
+                    {"iterations", sol.iterations},
+                    {"solve_ms", ms.json()},
+                    {"T", sol.T},
+                    {"T_error", error},
+                    {"verified", sol.verification.passed},
+                    {"target_error", sol.verification.target_error},
+                    {"bound_violation", sol.verification.bound_violation},
+                    {"accurate", accurate},
+                    {"default", is_default}});
   }
-  std::fprintf(stderr, "  cheapest within 1e-4 of T_ref and verified: %s, %.3f ms (default %.3f ms)\n", cheapest.c_str(),
-               cheapest_ms, default_ms);
-  return {{"default", std::string(mintime::to_string(base.integrator)) + " x " + std::to_string(base.substeps)},
-          {"T_reference", t_ref}, {"cheapest_accurate", cheapest}, {"cheapest_accurate_ms", cheapest_ms},
-          {"default_ms", default_ms}, {"settings", rows}};
+  std::fprintf(stderr, "  cheapest within 1e-4 of T_ref and verified: %s, %.3f ms (default %.3f ms)\n",
+               cheapest.c_str(), cheapest_ms, default_ms);
+  return {
+      {"default", std::string(mintime::to_string(base.integrator)) + " x " + std::to_string(base.substeps)},
+      {"T_reference", t_ref},
+      {"cheapest_accurate", cheapest},
+      {"cheapest_accurate_ms", cheapest_ms},
+      {"default_ms", default_ms},
+      {"settings", rows}};
 }
 
 /// The cheapest setting accurate (verified, within 1e-4·T) in every one of `sweeps`, by the
@@ -105,11 +120,14 @@ bench::Json cheapest_in_all(const std::vector<bench::Json>& sweeps) {
     }
     if (accurate && ms < best_ms) {
       best_ms = ms;
-      best = first[k]["integrator"].get<std::string>() + " x " + std::to_string(first[k]["substeps"].get<int>());
+      best =
+          first[k]["integrator"].get<std::string>() + " x " + std::to_string(first[k]["substeps"].get<int>());
     }
   }
-  std::fprintf(stderr, "servo model, every move of the loop: cheapest accurate and verified on all: %s (%.3f ms summed)\n",
-               best.c_str(), best_ms);
+  std::fprintf(
+      stderr,
+      "servo model, every move of the loop: cheapest accurate and verified on all: %s (%.3f ms summed)\n",
+      best.c_str(), best_ms);
   return {{"cheapest_accurate_on_every_move", best}, {"summed_ms", best_ms}};
 }
 
@@ -124,9 +142,12 @@ int main(int argc, char** argv) {
   bench::Json root;
   root["benchmark"] = "integrators";
   root["repeats"] = repeats;
-  root["rocket_dynamic_4_nodes"] = sweep("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats);
-  root["van_der_pol_dynamic_5_nodes"] = sweep("Van der Pol, dynamic, 5 nodes, 9 checks", mintime::plants::van_der_pol_problem(4), repeats);
-  root["servo_dynamic_4_nodes"] = sweep("servo, dynamic, 4 nodes (controller model)", mintime::plants::servo_controller_problem(), repeats);
+  root["rocket_dynamic_4_nodes"] =
+      sweep("rocket, dynamic, 4 nodes", mintime::plants::rocket_problem(3), repeats);
+  root["van_der_pol_dynamic_5_nodes"] =
+      sweep("Van der Pol, dynamic, 5 nodes, 9 checks", mintime::plants::van_der_pol_problem(4), repeats);
+  root["servo_dynamic_4_nodes"] = sweep("servo, dynamic, 4 nodes (controller model)",
+                                        mintime::plants::servo_controller_problem(), repeats);
   std::vector<bench::Json> moves;
   bench::Json loop = bench::Json::object();
   double from = 0.0;  // the loop starts at rest at 0 rad
@@ -143,7 +164,8 @@ int main(int argc, char** argv) {
   }
   loop["summary"] = cheapest_in_all(moves);
   root["servo_loop_moves"] = loop;
-  root["dc_motor_dynamic_13_nodes"] = sweep("DC motor, dynamic, 13 nodes, 4 checks", mintime::plants::dc_motor_problem(12), repeats);
+  root["dc_motor_dynamic_13_nodes"] =
+      sweep("DC motor, dynamic, 13 nodes, 4 checks", mintime::plants::dc_motor_problem(12), repeats);
   bench::emit(root, out);
   return 0;
 }

@@ -31,14 +31,19 @@ using mintime::SolverBackend;
 
 enum class Procedure { ArcDetection, PaperWalk, SingleStage };
 const char* name_of(Procedure p) {
-  return p == Procedure::ArcDetection ? "arc_detection" : p == Procedure::PaperWalk ? "paper_walk" : "single_stage";
+  return p == Procedure::ArcDetection ? "arc_detection"
+         : p == Procedure::PaperWalk  ? "paper_walk"
+                                      : "single_stage";
 }
 
 struct Tally {
   int problems = 0, at_optimum = 0;
   bench::Samples wall_ms, solves;
   bench::Json json() const {
-    return {{"problems", problems}, {"at_n_star_and_T_star", at_optimum}, {"wall_ms", wall_ms.json()}, {"solves", solves.json()}};
+    return {{"problems", problems},
+            {"at_n_star_and_T_star", at_optimum},
+            {"wall_ms", wall_ms.json()},
+            {"solves", solves.json()}};
   }
 };
 std::map<std::string, Tally> tallies;  // "solver procedure"
@@ -48,7 +53,8 @@ bench::Json search(const std::string& name, mintime::Problem<Plant> p, int minim
                    double value_tolerance, SolverBackend backend, Procedure procedure, int repeats) {
   mintime::MultiStageOptions options;
   options.value_tolerance = value_tolerance;
-  options.method = procedure == Procedure::PaperWalk ? MultiStageMethod::PaperWalk : MultiStageMethod::ArcDetection;
+  options.method =
+      procedure == Procedure::PaperWalk ? MultiStageMethod::PaperWalk : MultiStageMethod::ArcDetection;
   p.intervals = 19;
   bench::Samples wall;
   mintime::MultiStageResult<Plant> r;
@@ -65,13 +71,18 @@ bench::Json search(const std::string& name, mintime::Problem<Plant> p, int minim
   t.at_optimum += at_optimum;
   t.wall_ms.add(wall.median());
   t.solves.add(r.nlp_solves());
-  std::fprintf(stderr, "%-30s %-6s %-13s %-9s nodes %2d (n* %d)  T %+.1e  solves %3d  wall %8.1f ms%s\n", name.c_str(),
-               mintime::to_string(backend), name_of(procedure), mintime::to_string(r.solution.status), r.solution.nodes(),
-               minimal_nodes, rel, r.nlp_solves(), wall.median(), at_optimum ? "" : "  <- not at n*, T*");
+  std::fprintf(stderr, "%-30s %-6s %-13s %-9s nodes %2d (n* %d)  T %+.1e  solves %3d  wall %8.1f ms%s\n",
+               name.c_str(), mintime::to_string(backend), name_of(procedure),
+               mintime::to_string(r.solution.status), r.solution.nodes(), minimal_nodes, rel, r.nlp_solves(),
+               wall.median(), at_optimum ? "" : "  <- not at n*, T*");
   bench::Json solves = bench::Json::array();
   for (const auto& s : r.solves)
-    solves.push_back({{"role", s.role}, {"nodes", s.nodes}, {"status", mintime::to_string(s.status)}, {"T", s.T},
-                      {"iterations", s.iterations}, {"ms", s.solve_ms}});
+    solves.push_back({{"role", s.role},
+                      {"nodes", s.nodes},
+                      {"status", mintime::to_string(s.status)},
+                      {"T", s.T},
+                      {"iterations", s.iterations},
+                      {"ms", s.solve_ms}});
   return {{"status", mintime::to_string(r.solution.status)},
           {"nodes", r.solution.nodes()},
           {"minimal_nodes", minimal_nodes},
@@ -94,8 +105,8 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--only" && i + 1 < argc) only = argv[++i];
     else rest.push_back(argv[i]);
   }
-  if (!bench::parse(static_cast<int>(rest.size()), rest.data(), {{"--repeats", &repeats}, {"--no-walk", nullptr, nullptr, &no_walk}},
-                    out))
+  if (!bench::parse(static_cast<int>(rest.size()), rest.data(),
+                    {{"--repeats", &repeats}, {"--no-walk", nullptr, nullptr, &no_walk}}, out))
     return 2;
   repeats = std::max(1, repeats);
   mintime::tune_allocator_for_solver();
@@ -104,13 +115,16 @@ int main(int argc, char** argv) {
   auto run_all = [&](const std::string& name, const auto& problem, int minimal_nodes, double optimal_time,
                      double value_tolerance) {
     if (!only.empty() && name.find(only) == std::string::npos) return;
-    bench::Json o{{"name", name}, {"minimal_nodes", minimal_nodes}, {"optimal_time", optimal_time},
+    bench::Json o{{"name", name},
+                  {"minimal_nodes", minimal_nodes},
+                  {"optimal_time", optimal_time},
                   {"value_tolerance", value_tolerance}};
     for (SolverBackend b : {SolverBackend::Native, SolverBackend::Ipopt}) {
       bench::Json per;
       for (Procedure proc : {Procedure::ArcDetection, Procedure::PaperWalk, Procedure::SingleStage}) {
         if (no_walk && proc == Procedure::PaperWalk) continue;
-        per[name_of(proc)] = search(name, problem, minimal_nodes, optimal_time, value_tolerance, b, proc, repeats);
+        per[name_of(proc)] =
+            search(name, problem, minimal_nodes, optimal_time, value_tolerance, b, proc, repeats);
       }
       o[mintime::to_string(b)] = per;
     }
@@ -126,7 +140,10 @@ int main(int argc, char** argv) {
   // (tests/test_multistage.cpp), at T = 1.79585 s for RK4 x 10 with 9 checks.
   run_all("van_der_pol", vdp, 5, 1.79585, 5e-3);
   const auto servo_minimal = mintime::plants::servo_problem(0.0, 1.0, 2);
-  const double servo_T = mintime::Solver<mintime::plants::Servo>(mintime::SolverOptions(SolverBackend::Native)).solve(servo_minimal).T;
+  const double servo_T =
+      mintime::Solver<mintime::plants::Servo>(mintime::SolverOptions(SolverBackend::Native))
+          .solve(servo_minimal)
+          .T;
   run_all("servo", servo_minimal, 3, servo_T, 1e-4);
   mintime::plants::for_each_zoo_problem(
       [&](const auto& z) { run_all(z.name, z.problem, z.arcs + 1, z.optimal_time, 1e-4); });
@@ -134,9 +151,14 @@ int main(int argc, char** argv) {
   bench::Json summary;
   for (const auto& [key, t] : tallies) {
     summary[key] = t.json();
-    std::fprintf(stderr, "%-26s at n* and T*: %2d of %2d, wall median %7.1f ms, max %7.1f ms, solves median %.0f, max %.0f\n",
-                 key.c_str(), t.at_optimum, t.problems, t.wall_ms.median(), t.wall_ms.max(), t.solves.median(), t.solves.max());
+    std::fprintf(
+        stderr,
+        "%-26s at n* and T*: %2d of %2d, wall median %7.1f ms, max %7.1f ms, solves median %.0f, max %.0f\n",
+        key.c_str(), t.at_optimum, t.problems, t.wall_ms.median(), t.wall_ms.max(), t.solves.median(),
+        t.solves.max());
   }
-  bench::emit({{"benchmark", "multi_stage"}, {"repeats", repeats}, {"summary", summary}, {"problems", problems}}, out);
+  bench::emit(
+      {{"benchmark", "multi_stage"}, {"repeats", repeats}, {"summary", summary}, {"problems", problems}},
+      out);
   return 0;
 }

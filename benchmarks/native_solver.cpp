@@ -36,11 +36,13 @@ using mintime::plants::Rocket;
 #ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
 const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Klu};
 #else
-const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+const KktBackend backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu,
+                               KktBackend::Umfpack};
 #endif
 
 template <class Solver, class Plant>
-bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int repeats, mintime::Solution<Plant>& first) {
+bench::Samples cold_solves(Solver& solver, const mintime::Problem<Plant>& p, int repeats,
+                           mintime::Solution<Plant>& first) {
   bench::Samples s;
   first = solver.solve(p);  // set-up of the solver object, like a long-running process
   // One repeat once a solve takes seconds (KLU on the large uniform grid took 170 s).
@@ -101,14 +103,17 @@ bench::Json compare(const char* name, const mintime::Problem<Plant>& p, int repe
   const double relative_T = std::abs(native_first.T - ipopt_first.T) / ipopt_first.T;
   const double best_ipopt_cold = std::min(ipopt_cold.median(), ipopt2_cold.median());
   std::fprintf(stderr,
-               "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f, paired x%5.1f (%d / %d it) | warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
+               "%-44s T %.6f / %.6f (rel %.1e) | cold %7.2f / %6.3f ms = x%5.1f, paired x%5.1f (%d / %d it) "
+               "| warm %5.2f / %5.3f ms = x%4.1f (%d / %d it)\n",
                name, ipopt_first.T, native_first.T, relative_T, ipopt_cold.median(), native_cold.median(),
-               ipopt_cold.median() / native_cold.median(), paired.median(), ipopt_first.iterations, native_first.iterations,
-               ipopt_warm.median(), native_warm.median(), ipopt_warm.median() / native_warm.median(), ipopt_warm_it,
-               native_warm_it);
-  std::fprintf(stderr, "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms), paired x%5.1f | warm %.3f ms (%d it)\n",
-               "", ipopt2_cold.median(), native2_cold.median(), best_ipopt_cold / native2_cold.median(), best_ipopt_cold,
-               paired2.median(), native2_warm.median(), native2_warm_it);
+               ipopt_cold.median() / native_cold.median(), paired.median(), ipopt_first.iterations,
+               native_first.iterations, ipopt_warm.median(), native_warm.median(),
+               ipopt_warm.median() / native_warm.median(), ipopt_warm_it, native_warm_it);
+  std::fprintf(stderr,
+               "%-44s two threads: cold Ipopt %.2f, native %.3f ms = x%5.1f (vs Ipopt's best %.2f ms), "
+               "paired x%5.1f | warm %.3f ms (%d it)\n",
+               "", ipopt2_cold.median(), native2_cold.median(), best_ipopt_cold / native2_cold.median(),
+               best_ipopt_cold, paired2.median(), native2_warm.median(), native2_warm_it);
   bench::Json o;
   o["grid"] = mintime::to_string(p.grid);
   o["nodes"] = p.nodes();
@@ -166,7 +171,8 @@ bench::Json kkt_systems(const mintime::Problem<Rocket>& p, int repeats) {
     mintime::KktSolver kkt(backend);
     const auto t0 = std::chrono::steady_clock::now();
     const bool built = kkt.build(n, m, nlp.hessian_pattern(), nlp.jacobian_pattern());
-    const double analyse_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double analyse_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     bench::Samples numeric;
     bool ok = built;
     for (int r = 0; r < repeats && ok; ++r) {
@@ -226,8 +232,8 @@ mintime::Problem<mintime::plants::Servo> servo_euler_uniform(int nodes) {
 /// statuses, iterations, optima, cost per iteration and time relative to the first size;
 /// `extra(row, native, ipopt, nodes)` adds a table's own figures.
 template <class Plant, class MakeProblem, class RepeatsAt, class Extra>
-bench::Json scaling_table(std::initializer_list<int> sizes, int max_nodes, MakeProblem make, RepeatsAt repeats_at,
-                          Extra extra) {
+bench::Json scaling_table(std::initializer_list<int> sizes, int max_nodes, MakeProblem make,
+                          RepeatsAt repeats_at, Extra extra) {
   bench::Json table = bench::Json::object();
   const int base_nodes = *sizes.begin();
   const std::string ratio = "_ratio_to_" + std::to_string(base_nodes) + "_nodes";
@@ -261,10 +267,13 @@ bench::Json scaling_table(std::initializer_list<int> sizes, int max_nodes, MakeP
     o["native" + ratio] = native_ms / native_base;
     o["ipopt" + ratio] = ipopt_ms / ipopt_base;
     table["nodes_" + std::to_string(nodes)] = o;
-    std::fprintf(stderr, "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs %d nodes) | ipopt %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
-                 nodes, native_ms, mintime::to_string(a.status), a.iterations, native_ms / std::max(1, a.iterations), a.T,
-                 native_ms / native_base, base_nodes, ipopt_ms, mintime::to_string(b.status), b.iterations,
-                 ipopt_ms / std::max(1, b.iterations), b.T, ipopt_ms / ipopt_base, ipopt_ms / native_ms);
+    std::fprintf(stderr,
+                 "  %5d nodes: native %9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f vs %d nodes) | ipopt "
+                 "%9.2f ms (%s, %3d it, %.3f ms/it, T %.6f, x%.1f) | ipopt/native x%.1f\n",
+                 nodes, native_ms, mintime::to_string(a.status), a.iterations,
+                 native_ms / std::max(1, a.iterations), a.T, native_ms / native_base, base_nodes, ipopt_ms,
+                 mintime::to_string(b.status), b.iterations, ipopt_ms / std::max(1, b.iterations), b.T,
+                 ipopt_ms / ipopt_base, ipopt_ms / native_ms);
   }
   return table;
 }
@@ -274,7 +283,8 @@ bench::Json servo_scaling(int repeats, int max_nodes) {
   std::fprintf(stderr, "scaling: servo 0 -> 2 rad, uniform grid, Euler (native / Ipopt)\n");
   return scaling_table<mintime::plants::Servo>(
       {1000, 10000}, max_nodes, servo_euler_uniform,
-      [&](int nodes) { return nodes <= 1000 ? std::max(3, repeats / 4) : 3; }, [](bench::Json&, const auto&, const auto&, int) {});
+      [&](int nodes) { return nodes <= 1000 ? std::max(3, repeats / 4) : 3; },
+      [](bench::Json&, const auto&, const auto&, int) {});
 }
 
 mintime::Problem<Rocket> euler_uniform(int nodes) {
@@ -289,7 +299,11 @@ mintime::Problem<Rocket> euler_uniform(int nodes) {
 int main(int argc, char** argv) {
   int repeats = 20, max_nodes = 10000, servo_scaling_only = 0;
   std::string out;
-  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--max-nodes", &max_nodes}, {"--servo-scaling-only", &servo_scaling_only}}, out))
+  if (!bench::parse(argc, argv,
+                    {{"--repeats", &repeats},
+                     {"--max-nodes", &max_nodes},
+                     {"--servo-scaling-only", &servo_scaling_only}},
+                    out))
     return 2;
   repeats = std::max(1, repeats);
   mintime::tune_allocator_for_solver();  // Ipopt's best setting; the native solver does not allocate
@@ -322,7 +336,8 @@ int main(int argc, char** argv) {
   table["van_der_pol_uniform_20_nodes"] = compare("Van der Pol, uniform, 20 nodes, Euler", vdp20, repeats);
   auto vdp5 = mintime::plants::van_der_pol_problem(4);
   vdp5.interior_checks = 9;
-  table["van_der_pol_dynamic_5_nodes"] = compare("Van der Pol, dynamic, 5 nodes, RK4 x50, 9 checks", vdp5, repeats);
+  table["van_der_pol_dynamic_5_nodes"] =
+      compare("Van der Pol, dynamic, 5 nodes, RK4 x50, 9 checks", vdp5, repeats);
   table["servo_dynamic_4_nodes"] =
       compare("servo, dynamic, 4 nodes, RK5 x50", mintime::plants::servo_problem(0, 1, 3), repeats);
 
@@ -348,7 +363,9 @@ int main(int argc, char** argv) {
   // more than forward Euler's error on these grids (the re-simulation bounds it).
   const bench::Json scaling = scaling_table<Rocket>(
       {100, 1000, 2000, 5000, 10000}, max_nodes, euler_uniform,
-      [&](int nodes) { return nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1; },
+      [&](int nodes) {
+        return nodes <= 100 ? repeats : nodes <= 1000 ? std::max(3, repeats / 4) : nodes < 10000 ? 3 : 1;
+      },
       [](bench::Json& o, const mintime::Solution<Rocket>& a, const mintime::Solution<Rocket>& b, int nodes) {
         constexpr double relaxed_optimum = 7.518886, euler_margin = 1e-3;
         o["native_above_relaxed_optimum"] = a.T >= relaxed_optimum - euler_margin;

@@ -41,10 +41,12 @@ bench::Json compare(const char* name, const mintime::Problem<Box>& box, const mi
     warm_ratio.add(bw.solve_ms / aw.solve_ms);
   }
   std::fprintf(stderr,
-               "%-28s %-6s box T %.8f (%d it) path T %.8f (%d it) | cold %.3f / %.3f ms, ratio %.2f | warm %.3f / %.3f ms, "
+               "%-28s %-6s box T %.8f (%d it) path T %.8f (%d it) | cold %.3f / %.3f ms, ratio %.2f | warm "
+               "%.3f / %.3f ms, "
                "ratio %.2f\n",
-               name, mintime::to_string(backend), a.T, a.iterations, b.T, b.iterations, box_cold.median(), path_cold.median(),
-               cold_ratio.median(), box_warm.median(), path_warm.median(), warm_ratio.median());
+               name, mintime::to_string(backend), a.T, a.iterations, b.T, b.iterations, box_cold.median(),
+               path_cold.median(), cold_ratio.median(), box_warm.median(), path_warm.median(),
+               warm_ratio.median());
   return {{"solver", mintime::to_string(backend)},
           {"box", {{"status", mintime::to_string(a.status)}, {"T", a.T}, {"iterations", a.iterations}}},
           {"path", {{"status", mintime::to_string(b.status)}, {"T", b.T}, {"iterations", b.iterations}}},
@@ -71,7 +73,8 @@ int main(int argc, char** argv) {
   const auto vdp_path = mintime::plants::state_bound_as_path<1>(vdp_box);
   bench::Json cases = bench::Json::array();
   for (SolverBackend b : {SolverBackend::Native, SolverBackend::Ipopt}) {
-    cases.push_back({{"case", "rocket, 4 nodes"}, {"result", compare("rocket, 4 nodes", rocket_box, rocket_path, b, repeats)}});
+    cases.push_back({{"case", "rocket, 4 nodes"},
+                     {"result", compare("rocket, 4 nodes", rocket_box, rocket_path, b, repeats)}});
     cases.push_back({{"case", "van der pol, 5 nodes, 9 checks"},
                      {"result", compare("van der pol, 5 nodes, 9 checks", vdp_box, vdp_path, b, repeats)}});
   }

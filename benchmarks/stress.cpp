@@ -63,7 +63,9 @@ void record(Tally& t, const mintime::Problem<Plant>& p, const mintime::Solution<
   good ? ++t.verified : ++t.wrong;
 }
 
-double uniform(std::mt19937& rng, double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+double uniform(std::mt19937& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
 
 /// A random point inside [lo, hi], pushed onto a bound one time in five.
 double draw(std::mt19937& rng, double lo, double hi) {
@@ -112,7 +114,8 @@ bench::Json closed_loop(const char* name, Make make, int runs, std::mt19937& rng
       if (solver_options.backend == mintime::SolverBackend::Native)  // the native real-time budgets
         setup.options.step_budget_seconds = setup.options.cold_budget_seconds = 0.8e-3;
       mintime::Controller<Plant> controller(setup.problem, setup.options);
-      const auto log = mintime::simulate_closed_loop(setup.truth, controller, setup.x0, setup.commands, setup.sim);
+      const auto log =
+          mintime::simulate_closed_loop(setup.truth, controller, setup.x0, setup.commands, setup.sim);
       for (std::size_t i = 1; i < log.size(); ++i) {
         latency.add(log[i].step.step_ms);
         ++counts[mintime::to_string(log[i].step.status)];
@@ -137,8 +140,11 @@ bench::Json closed_loop(const char* name, Make make, int runs, std::mt19937& rng
   o["step_ms_median"] = latency.median();
   o["step_ms_p99"] = latency.quantile(0.99);
   o["step_ms_max"] = latency.max();
-  std::fprintf(stderr, "%-18s closed loop: %d runs, final target reached in %d, crashes %d, non-finite controls %d, step ms median %.2f p99 %.2f max %.2f\n",
-               name, runs, reached, crashes, non_finite, latency.median(), latency.quantile(0.99), latency.max());
+  std::fprintf(stderr,
+               "%-18s closed loop: %d runs, final target reached in %d, crashes %d, non-finite controls %d, "
+               "step ms median %.2f p99 %.2f max %.2f\n",
+               name, runs, reached, crashes, non_finite, latency.median(), latency.quantile(0.99),
+               latency.max());
   return o;
 }
 
@@ -154,8 +160,10 @@ struct ClosedLoopSetup {
 };
 
 void print(const char* name, const Tally& t) {
-  std::fprintf(stderr, "%-28s %4d cases: %4d verified successes, %d wrong successes, %d crashes, solve ms p99 %.1f max %.1f |",
-               name, t.cases, t.verified, t.wrong, t.crashes, t.solve_ms.quantile(0.99), t.solve_ms.max());
+  std::fprintf(
+      stderr,
+      "%-28s %4d cases: %4d verified successes, %d wrong successes, %d crashes, solve ms p99 %.1f max %.1f |",
+      name, t.cases, t.verified, t.wrong, t.crashes, t.solve_ms.quantile(0.99), t.solve_ms.max());
   for (const auto& [k, v] : t.status) std::fprintf(stderr, " %s %lld", k.c_str(), v);
   std::fprintf(stderr, "\n");
 }
@@ -167,7 +175,10 @@ int main(int argc, char** argv) {
   bool native = false;
   std::string out;
   if (!bench::parse(argc, argv,
-                    {{"--cases", &cases}, {"--multi-stage-cases", &ms_cases}, {"--closed-loop-runs", &cl_runs}, {"--seed", &seed_option},
+                    {{"--cases", &cases},
+                     {"--multi-stage-cases", &ms_cases},
+                     {"--closed-loop-runs", &cl_runs},
+                     {"--seed", &seed_option},
                      {"--native", nullptr, nullptr, &native}},
                     out))
     return 2;
@@ -227,10 +238,12 @@ int main(int argc, char** argv) {
     const auto p = double_integrator_problem(d, vmax);
     const auto s = di_solver.solve(p);
     record(di, p, s, s.solve_ms);
-    if (mintime::is_success(s.status) && std::abs(s.T - double_integrator_optimal_time(d, vmax)) > 1e-5) ++di.known_optimum_misses;
+    if (mintime::is_success(s.status) && std::abs(s.T - double_integrator_optimal_time(d, vmax)) > 1e-5)
+      ++di.known_optimum_misses;
   }
   print("double integrator (held out)", di);
-  std::fprintf(stderr, "double integrator: %d successes differ from the closed-form optimum by > 1e-5 s\n", di.known_optimum_misses);
+  std::fprintf(stderr, "double integrator: %d successes differ from the closed-form optimum by > 1e-5 s\n",
+               di.known_optimum_misses);
 
   open["rocket_dynamic"] = r1.json();
   open["rocket_multi_stage"] = r2.json();
@@ -242,74 +255,92 @@ int main(int argc, char** argv) {
   root["open_loop"] = open;
 
   bench::Json cl;
-  cl["servo"] = closed_loop<Servo>("servo", [](std::mt19937& g) {
-    ClosedLoopSetup<Servo> s{servo_controller_problem(), {}, Servo{}, {}, mintime::StateOf<Servo>::Zero(), {}, 0.01};
-    s.options.state_scale << 1.0, 5.0;
-    s.options.sample_time = 0.005;
-    s.truth.J *= uniform(g, 0.9, 1.2);
-    s.truth.Fc *= uniform(g, 0.8, 1.1);
-    s.sim.sample_time = 0.005;
-    s.sim.duration = 4.5;
-    s.sim.substeps = 5;
-    s.sim.measurement_noise << 1e-4, 1e-3;
-    s.sim.seed = static_cast<unsigned>(g());
-    s.x0 << uniform(g, -1, 1), 0.0;
-    s.commands = {{0.0, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)}, {1.5, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)}};
-    return s;
-  }, cl_runs, rng);
-  cl["rocket"] = closed_loop<Rocket>("rocket", [](std::mt19937& g) {
-    ClosedLoopSetup<Rocket> s{rocket_controller_problem(), {}, Rocket{}, {}, mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
-    s.options.state_scale << 10.0, 1.7, 1.0;
-    s.options.sample_time = 0.1;
-    s.options.step_budget_seconds = 0.05;
-    s.sim.sample_time = 0.1;
-    s.sim.duration = 14.0;
-    s.sim.substeps = 20;
-    s.sim.measurement_noise << 1e-4, 1e-4, 0.0;
-    s.sim.seed = static_cast<unsigned>(g());
-    const double first = uniform(g, 3, 6);
-    s.commands = {{0.0, mintime::StateOf<Rocket>(first, 0, 0)}, {2.0, mintime::StateOf<Rocket>(first + uniform(g, 1, 4), 0, 0)}};
-    return s;
-  }, cl_runs, rng);
+  cl["servo"] = closed_loop<Servo>(
+      "servo",
+      [](std::mt19937& g) {
+        ClosedLoopSetup<Servo> s{servo_controller_problem(),      {}, Servo{}, {},
+                                 mintime::StateOf<Servo>::Zero(), {}, 0.01};
+        s.options.state_scale << 1.0, 5.0;
+        s.options.sample_time = 0.005;
+        s.truth.J *= uniform(g, 0.9, 1.2);
+        s.truth.Fc *= uniform(g, 0.8, 1.1);
+        s.sim.sample_time = 0.005;
+        s.sim.duration = 4.5;
+        s.sim.substeps = 5;
+        s.sim.measurement_noise << 1e-4, 1e-3;
+        s.sim.seed = static_cast<unsigned>(g());
+        s.x0 << uniform(g, -1, 1), 0.0;
+        s.commands = {{0.0, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)},
+                      {1.5, mintime::StateOf<Servo>(uniform(g, -3, 3), 0.0)}};
+        return s;
+      },
+      cl_runs, rng);
+  cl["rocket"] = closed_loop<Rocket>(
+      "rocket",
+      [](std::mt19937& g) {
+        ClosedLoopSetup<Rocket> s{rocket_controller_problem(),       {}, Rocket{}, {},
+                                  mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
+        s.options.state_scale << 10.0, 1.7, 1.0;
+        s.options.sample_time = 0.1;
+        s.options.step_budget_seconds = 0.05;
+        s.sim.sample_time = 0.1;
+        s.sim.duration = 14.0;
+        s.sim.substeps = 20;
+        s.sim.measurement_noise << 1e-4, 1e-4, 0.0;
+        s.sim.seed = static_cast<unsigned>(g());
+        const double first = uniform(g, 3, 6);
+        s.commands = {{0.0, mintime::StateOf<Rocket>(first, 0, 0)},
+                      {2.0, mintime::StateOf<Rocket>(first + uniform(g, 1, 4), 0, 0)}};
+        return s;
+      },
+      cl_runs, rng);
   // Zoo plants beyond the paper (plants/zoo.hpp): a swing-up with a pumping optimum and a
   // stiff actuator lag, with a mismatched model and noise.
   const int zoo_runs = std::max(1, cl_runs / 5);
-  cl["pendulum_swing_up"] = closed_loop<Pendulum>("pendulum swing-up", [](std::mt19937& g) {
-    const auto z = zoo_pendulum_swing_up();
-    ClosedLoopSetup<Pendulum> s{z.problem, {}, Pendulum{}, {}, mintime::StateOf<Pendulum>::Zero(), {}, 0.02};
-    s.problem.intervals = z.arcs + 1;
-    s.problem.interval_max = 10.0;
-    s.options.sample_time = 0.04;
-    s.truth.gravity = uniform(g, 0.95, 1.05);
-    s.sim.sample_time = 0.04;
-    s.sim.duration = 25.0;
-    s.sim.substeps = 8;
-    s.sim.measurement_noise << 1e-4, 1e-4;
-    s.sim.seed = static_cast<unsigned>(g());
-    s.x0 << uniform(g, -0.1, 0.1), 0.0;
-    s.commands = {{0.0, z.problem.target}};
-    return s;
-  }, zoo_runs, rng);
-  cl["stiff_lag"] = closed_loop<LaggedDoubleIntegrator>("stiff lag", [](std::mt19937& g) {
-    const auto z = zoo_stiff_lag();
-    ClosedLoopSetup<LaggedDoubleIntegrator> s{z.problem, {}, LaggedDoubleIntegrator{}, {},
-                                              mintime::StateOf<LaggedDoubleIntegrator>::Zero(), {}, 0.02};
-    s.problem.intervals = z.arcs + 1;
-    s.problem.substeps = 50;
-    s.problem.interval_max = 2.0;
-    s.options.sample_time = 0.01;
-    z.regulation.apply_to(s.options);
-    s.truth.lag *= uniform(g, 0.8, 1.5);
-    s.sim.sample_time = 0.01;
-    s.sim.duration = 8.0;
-    s.sim.substeps = 4;
-    s.sim.measurement_noise << 1e-4, 1e-4, 1e-4;
-    s.sim.seed = static_cast<unsigned>(g());
-    const double first = uniform(g, 0.5, 1.5);
-    s.commands = {{0.0, mintime::StateOf<LaggedDoubleIntegrator>(first, 0, 0)},
-                  {4.0, mintime::StateOf<LaggedDoubleIntegrator>(first + uniform(g, -1, 1), 0, 0)}};
-    return s;
-  }, zoo_runs, rng);
+  cl["pendulum_swing_up"] = closed_loop<Pendulum>(
+      "pendulum swing-up",
+      [](std::mt19937& g) {
+        const auto z = zoo_pendulum_swing_up();
+        ClosedLoopSetup<Pendulum> s{z.problem, {},  Pendulum{}, {}, mintime::StateOf<Pendulum>::Zero(),
+                                    {},        0.02};
+        s.problem.intervals = z.arcs + 1;
+        s.problem.interval_max = 10.0;
+        s.options.sample_time = 0.04;
+        s.truth.gravity = uniform(g, 0.95, 1.05);
+        s.sim.sample_time = 0.04;
+        s.sim.duration = 25.0;
+        s.sim.substeps = 8;
+        s.sim.measurement_noise << 1e-4, 1e-4;
+        s.sim.seed = static_cast<unsigned>(g());
+        s.x0 << uniform(g, -0.1, 0.1), 0.0;
+        s.commands = {{0.0, z.problem.target}};
+        return s;
+      },
+      zoo_runs, rng);
+  cl["stiff_lag"] = closed_loop<LaggedDoubleIntegrator>(
+      "stiff lag",
+      [](std::mt19937& g) {
+        const auto z = zoo_stiff_lag();
+        ClosedLoopSetup<LaggedDoubleIntegrator> s{
+            z.problem, {},  LaggedDoubleIntegrator{}, {}, mintime::StateOf<LaggedDoubleIntegrator>::Zero(),
+            {},        0.02};
+        s.problem.intervals = z.arcs + 1;
+        s.problem.substeps = 50;
+        s.problem.interval_max = 2.0;
+        s.options.sample_time = 0.01;
+        z.regulation.apply_to(s.options);
+        s.truth.lag *= uniform(g, 0.8, 1.5);
+        s.sim.sample_time = 0.01;
+        s.sim.duration = 8.0;
+        s.sim.substeps = 4;
+        s.sim.measurement_noise << 1e-4, 1e-4, 1e-4;
+        s.sim.seed = static_cast<unsigned>(g());
+        const double first = uniform(g, 0.5, 1.5);
+        s.commands = {{0.0, mintime::StateOf<LaggedDoubleIntegrator>(first, 0, 0)},
+                      {4.0, mintime::StateOf<LaggedDoubleIntegrator>(first + uniform(g, -1, 1), 0, 0)}};
+        return s;
+      },
+      zoo_runs, rng);
   root["closed_loop"] = cl;
 
   bench::emit(root, out);

@@ -24,8 +24,8 @@ using mintime::Grid;
 using mintime::Integrator;
 
 template <class Plant>
-bench::Json run_case(const mintime::Problem<Plant>& problem, Derivatives mode, int repeats,
-                     bool with_warm, double reference_cold_ms) {
+bench::Json run_case(const mintime::Problem<Plant>& problem, Derivatives mode, int repeats, bool with_warm,
+                     double reference_cold_ms) {
   mintime::SolverOptions options(mintime::SolverBackend::Ipopt);
   options.derivatives = mode;
   mintime::IpoptSolver<Plant> solver(options);
@@ -68,19 +68,21 @@ bench::Json run_case(const mintime::Problem<Plant>& problem, Derivatives mode, i
     o["reference_cold_ms"] = reference_cold_ms;
     o["speedup_vs_reference"] = reference_cold_ms / cold.median();
   }
-  std::fprintf(stderr, "%-34s %-17s T=%.5f it=%3d cold median %7.2f ms (min %.2f, max %.2f)", "", mintime::to_string(mode),
-               first.T, first.iterations, cold.median(), cold.min(), cold.max());
+  std::fprintf(stderr, "%-34s %-17s T=%.5f it=%3d cold median %7.2f ms (min %.2f, max %.2f)", "",
+               mintime::to_string(mode), first.T, first.iterations, cold.median(), cold.min(), cold.max());
   if (!warm.empty()) std::fprintf(stderr, "  warm %5.2f ms (%d it)", warm.median(), warm_iterations);
   std::fprintf(stderr, "\n");
   return o;
 }
 
 template <class Plant>
-bench::Json all_modes(const char* name, const mintime::Problem<Plant>& problem, int repeats, double reference) {
+bench::Json all_modes(const char* name, const mintime::Problem<Plant>& problem, int repeats,
+                      double reference) {
   std::fprintf(stderr, "%s\n", name);
   bench::Json o;
   for (auto mode : {Derivatives::Exact, Derivatives::FiniteDifference, Derivatives::LimitedMemory})
-    o[mintime::to_string(mode)] = run_case(problem, mode, repeats, true, mode == Derivatives::Exact ? reference : 0.0);
+    o[mintime::to_string(mode)] =
+        run_case(problem, mode, repeats, true, mode == Derivatives::Exact ? reference : 0.0);
   return o;
 }
 
@@ -97,20 +99,27 @@ int main(int argc, char** argv) {
   int repeats = 20;
   bool tune_allocator = true;
   std::string out;
-  if (!bench::parse(argc, argv, {{"--repeats", &repeats}, {"--no-allocator-tuning", nullptr, nullptr, &tune_allocator, false}}, out))
+  if (!bench::parse(
+          argc, argv,
+          {{"--repeats", &repeats}, {"--no-allocator-tuning", nullptr, nullptr, &tune_allocator, false}},
+          out))
     return 2;
   if (repeats < 1) repeats = 1;
   const bool allocator_tuned = tune_allocator && mintime::tune_allocator_for_solver();
 
   bench::Json cases;
-  cases["rocket_dynamic_4_nodes"] = all_modes("rocket, dynamic grid, 4 nodes (RK5 x4)",
-                                              mintime::plants::rocket_problem(3, Grid::Dynamic), repeats, 46.0);
-  cases["rocket_uniform_4_nodes"] = all_modes("rocket, uniform grid, 4 nodes (RK5 x4)",
-                                              mintime::plants::rocket_problem(3, Grid::Uniform), repeats, 0.0);
-  cases["rocket_uniform_76_nodes"] = all_modes("rocket, uniform grid, 76 nodes (Euler)",
-                                               euler(mintime::plants::rocket_problem(75, Grid::Uniform)), repeats, 45.0);
-  cases["van_der_pol_uniform_20_nodes"] = all_modes("Van der Pol, uniform grid, 20 nodes (Euler)",
-                                                    euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)), repeats, 0.0);
+  cases["rocket_dynamic_4_nodes"] =
+      all_modes("rocket, dynamic grid, 4 nodes (RK5 x4)", mintime::plants::rocket_problem(3, Grid::Dynamic),
+                repeats, 46.0);
+  cases["rocket_uniform_4_nodes"] =
+      all_modes("rocket, uniform grid, 4 nodes (RK5 x4)", mintime::plants::rocket_problem(3, Grid::Uniform),
+                repeats, 0.0);
+  cases["rocket_uniform_76_nodes"] =
+      all_modes("rocket, uniform grid, 76 nodes (Euler)",
+                euler(mintime::plants::rocket_problem(75, Grid::Uniform)), repeats, 45.0);
+  cases["van_der_pol_uniform_20_nodes"] =
+      all_modes("Van der Pol, uniform grid, 20 nodes (Euler)",
+                euler(mintime::plants::van_der_pol_problem(19, Grid::Uniform)), repeats, 0.0);
   auto vdp5 = mintime::plants::van_der_pol_problem(4, Grid::Dynamic);
   vdp5.interior_checks = 9;
   cases["van_der_pol_dynamic_5_nodes"] =
@@ -120,8 +129,9 @@ int main(int argc, char** argv) {
   bench::Json scaling;
   for (int nodes : {76, 200, 500, 1000}) {
     const int reps = nodes <= 200 ? repeats : std::max(3, repeats / 4);
-    scaling["nodes_" + std::to_string(nodes)] = run_case(euler(mintime::plants::rocket_problem(nodes - 1, Grid::Uniform)),
-                                                         Derivatives::Exact, reps, false, 0.0);
+    scaling["nodes_" + std::to_string(nodes)] =
+        run_case(euler(mintime::plants::rocket_problem(nodes - 1, Grid::Uniform)), Derivatives::Exact, reps,
+                 false, 0.0);
   }
   bench::Json root;
   root["benchmark"] = "table1";

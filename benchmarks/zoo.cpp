@@ -36,7 +36,8 @@ struct WeakerActuator {
   Plant plant;
   double gain = 0.95;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     const Eigen::Matrix<T, nu, 1> weaker = u * gain;
     plant(x, weaker, dx);
   }
@@ -76,15 +77,17 @@ bench::Json cold_solves(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
     ++t.cases;
     ++t.verdicts[v];
     t.ms.add(s.solve_ms);
-    std::fprintf(stderr, "  %-7s %2d intervals: %-16s T = %-12.8g (T* %.8g) %3d it %8.2f ms\n", mintime::to_string(backend),
-                 intervals, v.c_str(), s.T, z.optimal_time, s.iterations, s.solve_ms);
-    grids.push_back({{"intervals", intervals},
-                     {"verdict", v},
-                     {"status", mintime::to_string(s.status)},
-                     {"T", std::isfinite(s.T) ? s.T : -1.0},
-                     {"relative_error", std::isfinite(s.T) ? std::abs(s.T - z.optimal_time) / z.optimal_time : -1.0},
-                     {"iterations", s.iterations},
-                     {"solve_ms", s.solve_ms}});
+    std::fprintf(stderr, "  %-7s %2d intervals: %-16s T = %-12.8g (T* %.8g) %3d it %8.2f ms\n",
+                 mintime::to_string(backend), intervals, v.c_str(), s.T, z.optimal_time, s.iterations,
+                 s.solve_ms);
+    grids.push_back(
+        {{"intervals", intervals},
+         {"verdict", v},
+         {"status", mintime::to_string(s.status)},
+         {"T", std::isfinite(s.T) ? s.T : -1.0},
+         {"relative_error", std::isfinite(s.T) ? std::abs(s.T - z.optimal_time) / z.optimal_time : -1.0},
+         {"iterations", s.iterations},
+         {"solve_ms", s.solve_ms}});
   }
   return grids;
 }
@@ -97,9 +100,10 @@ bench::Json multi_stage(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
   const auto r = search.solve(p);
   const bool ok = mintime::is_success(r.solution.status);
   const double rel = ok ? std::abs(r.solution.T - z.optimal_time) / z.optimal_time : -1.0;
-  std::fprintf(stderr, "  %-7s multi-stage from 20 nodes: %s, %d nodes (n* = %d), T = %.8g, %d solves, %.0f ms\n",
-               mintime::to_string(backend), mintime::to_string(r.solution.status), r.solution.nodes(), z.arcs + 1,
-               r.solution.T, r.nlp_solves(), r.wall_ms);
+  std::fprintf(stderr,
+               "  %-7s multi-stage from 20 nodes: %s, %d nodes (n* = %d), T = %.8g, %d solves, %.0f ms\n",
+               mintime::to_string(backend), mintime::to_string(r.solution.status), r.solution.nodes(),
+               z.arcs + 1, r.solution.T, r.nlp_solves(), r.wall_ms);
   return {{"status", mintime::to_string(r.solution.status)},
           {"nodes", r.solution.nodes()},
           {"minimal_nodes", z.arcs + 1},
@@ -136,11 +140,13 @@ bench::Json closed_loop(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
   const double final_error = (log.back().x - p.target).template lpNorm<Eigen::Infinity>();
   const bool settled = final_error <= 0.02;
   const int no_plan = counts.count("no_plan") ? counts["no_plan"] : 0;
-  std::fprintf(stderr, "  %-7s closed loop: %s (final error %.2e, within 0.02 from t = %.3g, T* %.4g), no_plan %d of %zu steps\n",
-               mintime::to_string(backend), settled ? "settled" : "NOT settled", final_error, settle_time, z.optimal_time,
-               no_plan, log.size());
-  return {{"settled", settled}, {"final_error", final_error}, {"settle_time", settle_time},
-          {"steps", log.size()}, {"no_plan_steps", no_plan}, {"step_status_counts", counts}};
+  std::fprintf(stderr,
+               "  %-7s closed loop: %s (final error %.2e, within 0.02 from t = %.3g, T* %.4g), no_plan %d of "
+               "%zu steps\n",
+               mintime::to_string(backend), settled ? "settled" : "NOT settled", final_error, settle_time,
+               z.optimal_time, no_plan, log.size());
+  return {{"settled", settled},  {"final_error", final_error}, {"settle_time", settle_time},
+          {"steps", log.size()}, {"no_plan_steps", no_plan},   {"step_status_counts", counts}};
 }
 
 }  // namespace
@@ -154,15 +160,18 @@ int main(int argc, char** argv) {
     else rest.push_back(argv[i]);
   }
   if (!bench::parse(static_cast<int>(rest.size()), rest.data(),
-                    {{"--no-closed-loop", nullptr, nullptr, &no_closed_loop}, {"--no-multi-stage", nullptr, nullptr, &no_multi_stage}},
+                    {{"--no-closed-loop", nullptr, nullptr, &no_closed_loop},
+                     {"--no-multi-stage", nullptr, nullptr, &no_multi_stage}},
                     out))
     return 2;
   mintime::tune_allocator_for_solver();
   bench::Json problems = bench::Json::array();
   mintime::plants::for_each_zoo_problem([&](const auto& z) {
     if (!only.empty() && z.name.find(only) == std::string::npos) return;
-    std::fprintf(stderr, "%s (T* = %.10g, %d arcs; %s)\n", z.name.c_str(), z.optimal_time, z.arcs, z.features.c_str());
-    bench::Json o{{"name", z.name}, {"optimal_time", z.optimal_time}, {"arcs", z.arcs}, {"features", z.features}};
+    std::fprintf(stderr, "%s (T* = %.10g, %d arcs; %s)\n", z.name.c_str(), z.optimal_time, z.arcs,
+                 z.features.c_str());
+    bench::Json o{
+        {"name", z.name}, {"optimal_time", z.optimal_time}, {"arcs", z.arcs}, {"features", z.features}};
     for (SolverBackend b : {SolverBackend::Ipopt, SolverBackend::Native}) {
       bench::Json per;
       per["cold"] = cold_solves(z, b);

@@ -54,7 +54,8 @@ double optimal_time() {
 /// model from 0 to 10 and back to 4, at 50 Hz; the voltage limit is a path constraint of every
 /// step's plan. Reported: the largest voltage the real motor saw.
 int closed_loop(const examples::Flags& flags) {
-  mintime::Problem<DcMotor> problem = mintime::plants::dc_motor_problem(6);  // 7 nodes: the voltage arc needs several
+  mintime::Problem<DcMotor> problem =
+      mintime::plants::dc_motor_problem(6);  // 7 nodes: the voltage arc needs several
   mintime::ControllerOptions<DcMotor> options(flags.solver.backend);
   options.solver.threads = flags.solver.threads;
   options.state_scale << 10.0, 3.0;
@@ -68,12 +69,13 @@ int closed_loop(const examples::Flags& flags) {
   motor.inertia = 1.1;
   mintime::Controller<DcMotor> controller(problem, options);
   const mintime::ClosedLoopLog<DcMotor> log = mintime::simulate_closed_loop(
-      motor, controller, problem.start, {{0.0, mintime::StateOf<DcMotor>(10.0, 0.0)}, {10.0, mintime::StateOf<DcMotor>(4.0, 0.0)}},
-      simulation);
+      motor, controller, problem.start,
+      {{0.0, mintime::StateOf<DcMotor>(10.0, 0.0)}, {10.0, mintime::StateOf<DcMotor>(4.0, 0.0)}}, simulation);
   double voltage = 0.0;
   for (const auto& s : log) voltage = std::max(voltage, std::abs(s.step.u[0] + motor.back_emf * s.x[1]));
-  return examples::report_closed_loop(info, flags, "0 to 10 and back to 4 rad, 50 Hz, motor inertia x1.1", controller,
-                                      options, simulation, log, {{"max_voltage", "max voltage", voltage, "(limit 1.5)"}});
+  return examples::report_closed_loop(info, flags, "0 to 10 and back to 4 rad, 50 Hz, motor inertia x1.1",
+                                      controller, options, simulation, log,
+                                      {{"max_voltage", "max voltage", voltage, "(limit 1.5)"}});
 }
 
 }  // namespace
@@ -83,9 +85,11 @@ int main(int argc, char** argv) {
   examples::Flags flags;
   examples::add_solver_and_output_flags(app, flags);
   int nodes = 13;
-  app.add_option("--nodes", nodes, "shooting nodes of the reported plan (default 13)")->check(CLI::Range(2, 200));
+  app.add_option("--nodes", nodes, "shooting nodes of the reported plan (default 13)")
+      ->check(CLI::Range(2, 200));
   bool feedback = false;
-  app.add_flag("--closed-loop", feedback, "time-optimal feedback at 50 Hz on a motor 10 % heavier than the model");
+  app.add_flag("--closed-loop", feedback,
+               "time-optimal feedback at 50 Hz on a motor 10 % heavier than the model");
   app.footer("exit status: 0 solved, 1 not solved or a file could not be written, 2 bad arguments");
   examples::parse(app, argc, argv);
   mintime::tune_allocator_for_solver();
@@ -106,9 +110,12 @@ int main(int argc, char** argv) {
     plan = plan.intervals() == 0 ? solver.solve(p) : solver.solve(p, mintime::grow(plan));
     if (!mintime::is_success(plan.status) || plan.T > previous) {
       mintime::Solution<DcMotor> cold = solver.solve(p);
-      if (mintime::is_success(cold.status) && (!mintime::is_success(plan.status) || cold.T < plan.T)) plan = cold;
+      if (mintime::is_success(cold.status) && (!mintime::is_success(plan.status) || cold.T < plan.T))
+        plan = cold;
     }
-    convergence.push_back({{"nodes", n}, {"status", mintime::to_string(plan.status)}, {"T", plan.T},
+    convergence.push_back({{"nodes", n},
+                           {"status", mintime::to_string(plan.status)},
+                           {"T", plan.T},
                            {"T_minus_T_star", plan.T - t_star}});
     if (n == nodes) reported = plan;
   }
@@ -117,7 +124,8 @@ int main(int argc, char** argv) {
 
   if (!flags.json) {
     std::cout << info.title << "\nT* = " << examples::format("%.10f", t_star)
-              << " s (bang to x2 = 1, voltage-limited arc, bang braking)\n\nconvergence (each grid from the previous):\n"
+              << " s (bang to x2 = 1, voltage-limited arc, bang braking)\n\nconvergence (each grid from the "
+                 "previous):\n"
               << examples::format("  %5s  %-10s %12s %12s\n", "nodes", "status", "T [s]", "T - T* [s]");
     for (const auto& c : convergence)
       std::cout << examples::format("  %5d  %-10s %12.6f %12.3e\n", c["nodes"].get<int>(),
@@ -125,8 +133,8 @@ int main(int argc, char** argv) {
                                     c["T_minus_T_star"].get<double>());
     std::cout << "\nthe plan on " << nodes << " nodes:\n";
   }
-  const examples::Json extra{{"T_star", t_star},
-                             {"T_relative_error", (reported.T - t_star) / t_star},
-                             {"convergence", convergence}};
-  return examples::report(info, flags, problem, reported, static_cast<const mintime::MultiStageResult<DcMotor>*>(nullptr), extra);
+  const examples::Json extra{
+      {"T_star", t_star}, {"T_relative_error", (reported.T - t_star) / t_star}, {"convergence", convergence}};
+  return examples::report(info, flags, problem, reported,
+                          static_cast<const mintime::MultiStageResult<DcMotor>*>(nullptr), extra);
 }

@@ -30,13 +30,14 @@ namespace {
 
 using mintime::plants::PlanarVehicle;
 
-const examples::ExampleInfo info{"obstacle",
-                                 "Planar vehicle past a disc",
-                                 {{"x", "x", "x"}, {"y", "y", "y"}},
-                                 {{"ux", "u_x", "velocity x"}, {"uy", "u_y", "velocity y"}},
-                                 -1,
-                                 {{"speed2", "|u|^2", "squared speed (<= 1)"},
-                                  {"distance2", "|x - c|^2", "squared distance to the disc's centre (>= 1)"}}};
+const examples::ExampleInfo info{
+    "obstacle",
+    "Planar vehicle past a disc",
+    {{"x", "x", "x"}, {"y", "y", "y"}},
+    {{"ux", "u_x", "velocity x"}, {"uy", "u_y", "velocity y"}},
+    -1,
+    {{"speed2", "|u|^2", "squared speed (<= 1)"},
+     {"distance2", "|x - c|^2", "squared distance to the disc's centre (>= 1)"}}};
 
 }  // namespace
 
@@ -53,8 +54,10 @@ int main(int argc, char** argv) {
   const mintime::Problem<PlanarVehicle> problem = mintime::plants::obstacle_problem(nodes - 1);
   const PlanarVehicle& car = problem.plant;
   const double d = std::hypot(problem.start[0] - car.obstacle_x, problem.start[1] - car.obstacle_y);
-  const double t_star = 2.0 * std::sqrt(d * d - 1.0) + (M_PI - 2.0 * std::atan2(-car.obstacle_y, 3.0) - 2.0 * std::acos(1.0 / d));
-  const mintime::Solution<PlanarVehicle> solution = mintime::Solver<PlanarVehicle>(flags.solver).solve(problem);
+  const double t_star = 2.0 * std::sqrt(d * d - 1.0) +
+                        (M_PI - 2.0 * std::atan2(-car.obstacle_y, 3.0) - 2.0 * std::acos(1.0 / d));
+  const mintime::Solution<PlanarVehicle> solution =
+      mintime::Solver<PlanarVehicle>(flags.solver).solve(problem);
 
   // The clearance |x - c| - 1 along the plan, 1000 exact steps per interval (x' = u is linear).
   double clearance = mintime::infinity;
@@ -65,11 +68,12 @@ int main(int argc, char** argv) {
       clearance = std::min(clearance, std::hypot(x[0] - car.obstacle_x, x[1] - car.obstacle_y) - 1.0);
     }
   if (!flags.json)
-    std::cout << examples::format("T* = %.7f s (tangent, arc over the top, tangent at unit speed); T - T* = %.3e s\n"
-                                  "smallest clearance on the re-simulated path: %.2e (negative: a chord between check points)\n\n",
-                                  t_star, solution.T - t_star, clearance);
-  const examples::Json extra{{"T_star", t_star}, {"T_relative_error", (solution.T - t_star) / t_star},
-                             {"min_clearance", clearance}};
+    std::cout << examples::format(
+        "T* = %.7f s (tangent, arc over the top, tangent at unit speed); T - T* = %.3e s\n"
+        "smallest clearance on the re-simulated path: %.2e (negative: a chord between check points)\n\n",
+        t_star, solution.T - t_star, clearance);
+  const examples::Json extra{
+      {"T_star", t_star}, {"T_relative_error", (solution.T - t_star) / t_star}, {"min_clearance", clearance}};
   return examples::report(info, flags, problem, solution,
                           static_cast<const mintime::MultiStageResult<PlanarVehicle>*>(nullptr), extra);
 }

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <mintime/mintime.hpp>
 
-struct DoubleIntegrator {                 // your plant: x' = f(x, u)
+struct DoubleIntegrator {  // your plant: x' = f(x, u)
   static constexpr int nx = 2, nu = 1;
-  template <class T>                      // T = double or a dual number (exact derivatives)
+  template <class T>  // T = double or a dual number (exact derivatives)
   void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
                   Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
@@ -18,10 +18,10 @@ int main() {
   problem.target << 1, 0;
   problem.control_lower << -1;
   problem.control_upper << 1;
-  problem.intervals = 2;                  // 3 shooting nodes
+  problem.intervals = 2;  // 3 shooting nodes
   problem.time_guess = 3;
   mintime::Solver<DoubleIntegrator> solver;  // Ipopt where built in, else the native solver
-  auto sol = solver.solve(problem);       // never throws: check sol.status
+  auto sol = solver.solve(problem);          // never throws: check sol.status
   if (!mintime::is_success(sol.status)) {
     std::printf("%s: %s\n", mintime::to_string(sol.status), sol.message.c_str());
     return 1;

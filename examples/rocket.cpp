@@ -31,10 +31,11 @@ namespace {
 using mintime::Integrator;
 using mintime::plants::Rocket;
 
-const examples::ExampleInfo info{"rocket",
-                                 "Free-space rocket (Section III-A)",
-                                 {{"s", "s [m]", "distance"}, {"v", "v [m/s]", "velocity"}, {"m", "m [kg]", "mass"}},
-                                 {{"u", "u [N]", "thrust"}}};
+const examples::ExampleInfo info{
+    "rocket",
+    "Free-space rocket (Section III-A)",
+    {{"s", "s [m]", "distance"}, {"v", "v [m/s]", "velocity"}, {"m", "m [kg]", "mass"}},
+    {{"u", "u [N]", "thrust"}}};
 
 /// --closed-loop: the Controller on the 4-node dynamic grid steers the same Rocket model,
 /// integrated more finely (RK5, 20 steps per 0.1 s sample), from rest at s = 0 to rest at
@@ -65,9 +66,9 @@ int closed_loop(const examples::Flags& flags) {
 
   double v_max = log.front().x[1];
   for (const auto& sample : log) v_max = std::max(v_max, sample.x[1]);
-  return examples::report_closed_loop(info, flags, "rest at s = 0 to rest at s = 10, 10 Hz, same model as the plant",
-                                      controller, options, simulation, log,
-                                      {{"max_velocity", "max velocity", v_max, "m/s (bound 1.7)"}});
+  return examples::report_closed_loop(
+      info, flags, "rest at s = 0 to rest at s = 10, 10 Hz, same model as the plant", controller, options,
+      simulation, log, {{"max_velocity", "max velocity", v_max, "m/s (bound 1.7)"}});
 }
 
 }  // namespace
@@ -96,7 +97,8 @@ int main(int argc, char** argv) {
   problem.substeps = flags.substeps.value_or(uniform ? 1 : problem.substeps);
   problem.interior_checks = flags.checks.value_or(0);
   const int segments = problem.interior_checks + 1;  // sub-steps must be a multiple of it
-  if (!uniform && !flags.substeps && segments > 1) problem.substeps = (problem.substeps + segments - 1) / segments * segments;
+  if (!uniform && !flags.substeps && segments > 1)
+    problem.substeps = (problem.substeps + segments - 1) / segments * segments;
 
   if (flags.mode == examples::Mode::Solve) {
     // An invalid combination (e.g. --substeps 7 --checks 2) comes back as

@@ -38,8 +38,9 @@ const examples::ExampleInfo info{"servo",
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{info.title + ": time-optimal feedback through four set points\n"
-                            "(2.0, -1.0, 3.0, 0.5 rad at t = 0, 2.5, 5, 7.5 s; 10 s in all).",
+  CLI::App app{info.title +
+                   ": time-optimal feedback through four set points\n"
+                   "(2.0, -1.0, 3.0, 0.5 rad at t = 0, 2.5, 5, 7.5 s; 10 s in all).",
                info.program};
   double rate_hz = 200.0;
   double mismatch = 1.15;
@@ -47,35 +48,41 @@ int main(int argc, char** argv) {
   int multi_stage_every = 0;
   examples::Flags flags;  // --solver, --threads, --json, --plot, --csv
   // Fewer than ~4 samples per 2.5 s set point leave nothing to control.
-  app.add_option("--rate", rate_hz,
-                 "sampling rate of the controller (default 200); the step budget is 60% of the period (80% with "
-                 "--solver native, which runs 1 kHz: --solver native --rate 1000)")
+  app.add_option(
+         "--rate", rate_hz,
+         "sampling rate of the controller (default 200); the step budget is 60% of the period (80% with "
+         "--solver native, which runs 1 kHz: --solver native --rate 1000)")
       ->type_name("HZ")
       ->check(CLI::Range(2.0, 1e5));
-  app.add_option("--mismatch", mismatch,
-                 "model mismatch of the simulated plant, 0 < F < 2: inertia J x F, Coulomb friction Fc x (2 - F) "
-                 "(default 1.15; 1: exact model)")
+  app.add_option(
+         "--mismatch", mismatch,
+         "model mismatch of the simulated plant, 0 < F < 2: inertia J x F, Coulomb friction Fc x (2 - F) "
+         "(default 1.15; 1: exact model)")
       ->type_name("F");
   app.add_flag("--noise", noise, "measurement noise, standard deviation 1e-4 rad and 1e-3 rad/s");
-  app.add_option("--multi-stage-every", multi_stage_every,
-                 "a multi-stage step every K samples, run beside the loop; its grid (the minimal number of "
-                 "interventions for the move at hand) is adopted at a later step (default 0: the fixed 4-node grid)")
+  app.add_option(
+         "--multi-stage-every", multi_stage_every,
+         "a multi-stage step every K samples, run beside the loop; its grid (the minimal number of "
+         "interventions for the move at hand) is adopted at a later step (default 0: the fixed 4-node grid)")
       ->type_name("K")
       ->check(CLI::Range(0, 1000000));
   int substeps = 0;
-  app.add_option("--substeps", substeps,
-                 "integrator sub-steps per interval of the controller's model (default 10, RK5; 5 costs half "
-                 "but misses the target by up to 5e-3 rad on this loop's long moves, 20 passes the verification "
-                 "on all of them: benchmarks/integrators)")
+  app.add_option(
+         "--substeps", substeps,
+         "integrator sub-steps per interval of the controller's model (default 10, RK5; 5 costs half "
+         "but misses the target by up to 5e-3 rad on this loop's long moves, 20 passes the verification "
+         "on all of them: benchmarks/integrators)")
       ->type_name("N")
       ->check(CLI::Range(1, 1000));
   bool real_time_iteration = false;
   int preparation_iterations = 0;
-  app.add_flag("--real-time-iteration", real_time_iteration,
-               "real-time iteration (native solver): each sample applies one Newton step of a system prepared "
-               "after the previous sample");
+  app.add_flag(
+      "--real-time-iteration", real_time_iteration,
+      "real-time iteration (native solver): each sample applies one Newton step of a system prepared "
+      "after the previous sample");
   app.add_option("--preparation-iterations", preparation_iterations,
-                 "with --real-time-iteration: warm iterations at the predicted state before the factorisation (default 0)")
+                 "with --real-time-iteration: warm iterations at the predicted state before the "
+                 "factorisation (default 0)")
       ->type_name("K")
       ->check(CLI::Range(0, 100));
   examples::add_solver_and_output_flags(app, flags);
@@ -124,11 +131,12 @@ int main(int argc, char** argv) {
   const mintime::ClosedLoopLog<Servo> log =
       mintime::simulate_closed_loop(plant, controller, mintime::StateOf<Servo>::Zero(), targets, simulation);
 
-  const std::string description = examples::format("%g Hz, plant J x%g, Fc x%g", rate_hz, mismatch, 2.0 - mismatch) +
-                                  (noise ? ", measurement noise" : "");
+  const std::string description =
+      examples::format("%g Hz, plant J x%g, Fc x%g", rate_hz, mismatch, 2.0 - mismatch) +
+      (noise ? ", measurement noise" : "");
   return examples::report_closed_loop(info, flags, description, controller, options, simulation, log,
                                       {{"mismatch", "mismatch", mismatch, "(J x F, Fc x (2 - F))"},
                                        {"noise", "noise", noise ? 1.0 : 0.0, "(1: on)"},
-                                       {"multi_stage_every", "multi-stage every", static_cast<double>(multi_stage_every),
-                                        "samples (0: fixed grid)"}});
+                                       {"multi_stage_every", "multi-stage every",
+                                        static_cast<double>(multi_stage_every), "samples (0: fixed grid)"}});
 }

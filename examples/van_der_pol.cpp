@@ -39,15 +39,16 @@ const examples::ExampleInfo info{"van_der_pol",
 /// --closed-loop: the Controller on the 5-node dynamic grid steers the same model,
 /// integrated more finely (RK5, 10 steps per 0.02 s sample), from [0, 0] to [1, 0].
 int closed_loop(const examples::Flags& flags) {
-  mintime::Problem<VanDerPol> problem = mintime::plants::van_der_pol_problem(4);  // the paper's bounds, start and target
-  problem.interior_checks = 9;  // the velocity bound between the nodes (Remark 1)
-  problem.substeps = 10;        // one RK4 step per check segment
+  mintime::Problem<VanDerPol> problem =
+      mintime::plants::van_der_pol_problem(4);  // the paper's bounds, start and target
+  problem.interior_checks = 9;                  // the velocity bound between the nodes (Remark 1)
+  problem.substeps = 10;                        // one RK4 step per check segment
 
   mintime::ControllerOptions<VanDerPol> options(flags.solver.backend);
   options.solver.derivatives = flags.solver.derivatives;
   options.solver.threads = flags.solver.threads;
-  options.state_scale << 1.0, 0.8;          // position, velocity bound
-  options.step_budget_seconds = 0.01;       // half the 0.02 s sampling period
+  options.state_scale << 1.0, 0.8;     // position, velocity bound
+  options.step_budget_seconds = 0.01;  // half the 0.02 s sampling period
   // sample_time stays 0 (the first interval's floor is the time since the previous step, i.e.
   // 0.02 s from the second step on): with the floor on the very first, cold solve, Ipopt ends
   // from the paper's guess in a T = 6.34 s local minimum (u = -0.05 first) instead of 2.26 s.
@@ -67,13 +68,13 @@ int closed_loop(const examples::Flags& flags) {
   simulation.duration = 3.0;
 
   mintime::Controller<VanDerPol> controller(problem, options);
-  const mintime::ClosedLoopLog<VanDerPol> log =
-      mintime::simulate_closed_loop(VanDerPol{}, controller, problem.start, {{0.0, problem.target}}, simulation);
+  const mintime::ClosedLoopLog<VanDerPol> log = mintime::simulate_closed_loop(
+      VanDerPol{}, controller, problem.start, {{0.0, problem.target}}, simulation);
 
   double v_max = log.front().x[1];
   for (const auto& sample : log) v_max = std::max(v_max, sample.x[1]);
-  return examples::report_closed_loop(info, flags, "[0, 0] to [1, 0], 50 Hz, same model as the plant", controller,
-                                      options, simulation, log,
+  return examples::report_closed_loop(info, flags, "[0, 0] to [1, 0], 50 Hz, same model as the plant",
+                                      controller, options, simulation, log,
                                       {{"max_velocity", "max velocity", v_max, "1/s (bound 0.8)"}});
 }
 

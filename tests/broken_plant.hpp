@@ -10,7 +10,8 @@ struct BrokenPlant {
   static constexpr int nx = 1;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, 1, 1>& x, const Eigen::Matrix<T, 1, 1>& u, Eigen::Matrix<T, 1, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, 1, 1>& x, const Eigen::Matrix<T, 1, 1>& u,
+                  Eigen::Matrix<T, 1, 1>& dx) const {
     dx(0) = x(0) * std::numeric_limits<double>::quiet_NaN() + u(0);
   }
 };

@@ -1,13 +1,13 @@
 // The closed-loop controller: plan shifting, the servo of Section III-C with model mismatch and
 // target changes, the rocket in closed loop, bad input during the loop, and the servo at
 // 1 kHz on the native solver with its cold retries.
-#include "catch.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo_plants.hpp>
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_control {
@@ -21,7 +21,8 @@ namespace {
 
 // Budgets by iterations, not wall time, so these runs are deterministic on a loaded machine.
 template <class Plant>
-mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant> o, int iterations_per_step) {
+mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant> o,
+                                                int iterations_per_step) {
   o.step_budget_seconds = 10.0;
   o.cold_budget_seconds = 10.0;
   o.solver.max_iterations = iterations_per_step;
@@ -34,7 +35,8 @@ mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant
 TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[control]") {
   mintime::Solution<Rocket> plan;
   for (int k = 0; k < 4; ++k) plan.s.push_back(Eigen::Vector3d(k, 0, 1));
-  plan.u = {Eigen::Matrix<double, 1, 1>(1), Eigen::Matrix<double, 1, 1>(0.5), Eigen::Matrix<double, 1, 1>(-1)};
+  plan.u = {Eigen::Matrix<double, 1, 1>(1), Eigen::Matrix<double, 1, 1>(0.5),
+            Eigen::Matrix<double, 1, 1>(-1)};
   plan.dt = {0.3, 1.0, 0.5};
   auto p = plan;
   CHECK(mintime::shift_plan(p, 0.1) == 0);
@@ -64,9 +66,12 @@ TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must
   plan.u = {brake, brake, brake};
   plan.s = {Eigen::Vector2d(1.5, 4.0)};
   for (std::size_t k = 0; k < 3; ++k)
-    plan.s.push_back(mintime::integrate_interval(plant, problem.integrator, plan.s[k], plan.u[k], plan.dt[k], problem.substeps));
+    plan.s.push_back(mintime::integrate_interval(plant, problem.integrator, plan.s[k], plan.u[k], plan.dt[k],
+                                                 problem.substeps));
   auto defect = [&](const mintime::Solution<Servo>& p, std::size_t k) {
-    return (mintime::integrate_interval(plant, problem.integrator, p.s[k], p.u[k], p.dt[k], problem.substeps) - p.s[k + 1])
+    return (mintime::integrate_interval(plant, problem.integrator, p.s[k], p.u[k], p.dt[k],
+                                        problem.substeps) -
+            p.s[k + 1])
         .lpNorm<Eigen::Infinity>();
   };
   const double sample = 1e-4;
@@ -128,11 +133,12 @@ TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must
   for (const double settling_u : {-1.0, -0.12, 0.58}) {
     mintime::Solution<Servo> settling;
     settling.dt = {0.0184, 0.03, 0.0577};
-    settling.u = {Eigen::Matrix<double, 1, 1>(settling_u), Eigen::Matrix<double, 1, 1>(-1.0), Eigen::Matrix<double, 1, 1>(1.0)};
+    settling.u = {Eigen::Matrix<double, 1, 1>(settling_u), Eigen::Matrix<double, 1, 1>(-1.0),
+                  Eigen::Matrix<double, 1, 1>(1.0)};
     settling.s = {Eigen::Vector2d(2.034, -0.575)};
     for (std::size_t k = 0; k < 3; ++k)
-      settling.s.push_back(mintime::integrate_interval(plant, problem.integrator, settling.s[k], settling.u[k],
-                                                       settling.dt[k], problem.substeps));
+      settling.s.push_back(mintime::integrate_interval(plant, problem.integrator, settling.s[k],
+                                                       settling.u[k], settling.dt[k], problem.substeps));
     auto raised_only = settling;
     raised_only.dt[0] = 0.0195;
     auto fitted = settling;
@@ -170,7 +176,8 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
   sim.substeps = 5;  // the plant is integrated with RK5 at 1 ms
   const auto targets = mintime::plants::servo_set_points();
   std::vector<mintime::TargetCommand<Servo>> commands;
-  for (std::size_t i = 0; i < targets.size(); ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
+  for (std::size_t i = 0; i < targets.size(); ++i)
+    commands.push_back({2.5 * i, Eigen::Vector2d(targets[i], 0.0)});
   const auto log = mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
   REQUIRE(log.size() == 2000);
 
@@ -212,7 +219,8 @@ TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within t
     REQUIRE(s.u.allFinite());
     v_max = std::max(v_max, s.x(1));
   }
-  const auto x_end = mintime::integrate_interval(Rocket{}, mintime::Integrator::RK5, log.back().x, log.back().u, 0.1, 20);
+  const auto x_end =
+      mintime::integrate_interval(Rocket{}, mintime::Integrator::RK5, log.back().x, log.back().u, 0.1, 20);
   INFO("final state " << x_end.transpose() << ", max v " << v_max);
   CHECK(std::abs(x_end(0) - 10.0) < 1e-2);
   CHECK(std::abs(x_end(1)) < 1e-2);
@@ -221,7 +229,8 @@ TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within t
 #endif
 
 #ifdef MINTIME_WITH_IPOPT
-TEST_CASE("bad input during the loop returns a status and a finite control, never throws", "[control][validation]") {
+TEST_CASE("bad input during the loop returns a status and a finite control, never throws",
+          "[control][validation]") {
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(),
                                         deterministic(mintime::ControllerOptions<Servo>{}, 60));
   const Eigen::Vector2d target(1.0, 0.0);
@@ -234,7 +243,8 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
   CHECK(nan_state.u.allFinite());
   CHECK(nan_state.u(0) == first.u(0));  // the previous control is repeated
 
-  const auto nan_target = controller.step(Eigen::Vector2d(0, 0), Eigen::Vector2d(mintime::infinity, 0), 0.005);
+  const auto nan_target =
+      controller.step(Eigen::Vector2d(0, 0), Eigen::Vector2d(mintime::infinity, 0), 0.005);
   CHECK(nan_target.status == StepStatus::InvalidInput);
 
   const auto backwards = controller.step(Eigen::Vector2d(0, 0), target, -1.0);
@@ -254,7 +264,8 @@ TEST_CASE("bad input during the loop returns a status and a finite control, neve
 #endif
 
 #ifdef MINTIME_WITH_IPOPT
-TEST_CASE("closed loop is deterministic: the same inputs give bit-identical controls", "[control][determinism]") {
+TEST_CASE("closed loop is deterministic: the same inputs give bit-identical controls",
+          "[control][determinism]") {
   auto run = [] {
     const auto problem = mintime::plants::servo_controller_problem();
     mintime::ControllerOptions<Servo> options;
@@ -294,7 +305,8 @@ mintime::ClosedLoopLog<Servo> servo_with_mismatch(mintime::ControllerOptions<Ser
   sim.substeps = std::max(1, static_cast<int>(std::lround(sim.sample_time / 1e-3)));
   const auto targets = mintime::plants::servo_set_points();
   std::vector<mintime::TargetCommand<Servo>> commands;
-  for (int i = 0; i < target_count; ++i) commands.push_back({2.5 * i, Eigen::Vector2d(targets[static_cast<std::size_t>(i)], 0.0)});
+  for (int i = 0; i < target_count; ++i)
+    commands.push_back({2.5 * i, Eigen::Vector2d(targets[static_cast<std::size_t>(i)], 0.0)});
   return mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0), commands, sim);
 }
 
@@ -305,7 +317,8 @@ int count_steps(const mintime::ClosedLoopLog<Servo>& log, mintime::StepStatus st
 }
 
 /// The first `count` set points reached (within 0.01 rad, 0.01 rad/s) by the sample before the next one.
-void check_first_targets_reached(const mintime::ClosedLoopLog<Servo>& log, std::size_t count, std::size_t per_target) {
+void check_first_targets_reached(const mintime::ClosedLoopLog<Servo>& log, std::size_t count,
+                                 std::size_t per_target) {
   const auto targets = mintime::plants::servo_set_points();
   for (std::size_t i = 0; i < count; ++i) {
     const auto& before = log[(i + 1) * per_target - 1];
@@ -380,7 +393,8 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
     if (!with[i].step.cold_retry) continue;
     ++retries;
     // A retry that ran out of the step's 15 iterations is continued by the next step.
-    if (with[i].step.status == mintime::StepStatus::EarlyTerminated && i + 1 < with.size()) ++retries_continued;
+    if (with[i].step.status == mintime::StepStatus::EarlyTerminated && i + 1 < with.size())
+      ++retries_continued;
     CHECK(with[i].step.iterations <= 15);
   }
   INFO("Fallback steps: " << fallback_without << " without the retry, " << fallback_with << " with it; "
@@ -397,7 +411,8 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
   }
 }
 
-TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its switches", "[native][control][rti]") {
+TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its switches",
+          "[native][control][rti]") {
   // Past a switch under model mismatch the plan's first intervals collapse and the state has
   // crossed the model's switching curve. Warm solves from there stay too infeasible to apply
   // (fraction-to-boundary steps of 1e-4 from bounds the new optimum leaves), and the loop
@@ -422,8 +437,9 @@ TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its swit
     return static_cast<int>(log.size()) - count_steps(log, mintime::StepStatus::RealTimeIteration);
   };
   const int stalled_without = longest_interrupted_run(without), stalled_with = longest_interrupted_run(with);
-  INFO("longest run of interrupted steps " << stalled_without << " without the restart, " << stalled_with << " with it; full steps "
-                                           << full_steps(without) << " and " << full_steps(with));
+  INFO("longest run of interrupted steps " << stalled_without << " without the restart, " << stalled_with
+                                           << " with it; full steps " << full_steps(without) << " and "
+                                           << full_steps(with));
   CHECK(stalled_without >= 150);  // the scenario does stall
   CHECK(stalled_with < 50);
   CHECK(full_steps(with) <= full_steps(without) / 2);
@@ -530,7 +546,8 @@ TEST_CASE("near a target held by a non-zero control the loop settles at the targ
   CHECK(pulled.x(0) < 0.8 - 1e-3);
 }
 
-TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are still reached", "[native][control][multistage]") {
+TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are still reached",
+          "[native][control][multistage]") {
   // The servo starts on 8 nodes; bang-bang moves need 3. Every 20th step hands a multi-stage
   // step to the background worker, whose grid the next step adopts: the simulation waits for
   // the search after each step, so the run does not depend on the machine's speed (under
@@ -555,8 +572,9 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
   const auto targets = mintime::plants::servo_set_points();
   auto run = [&] {
     mintime::Controller<Servo> controller(problem, options);
-    return mintime::simulate_closed_loop(truth, controller, Eigen::Vector2d(0, 0),
-                                         {{0.0, Eigen::Vector2d(targets[0], 0.0)}, {2.5, Eigen::Vector2d(targets[1], 0.0)}}, sim);
+    return mintime::simulate_closed_loop(
+        truth, controller, Eigen::Vector2d(0, 0),
+        {{0.0, Eigen::Vector2d(targets[0], 0.0)}, {2.5, Eigen::Vector2d(targets[1], 0.0)}}, sim);
   };
   const auto log = run();
   const auto again = run();

@@ -1,7 +1,6 @@
 // The assembled NLP's Jacobian and Lagrangian Hessian against central finite differences of
 // the assembled constraint values (not the edge code), for every plant and grid, at random
 // points; every non-zero must lie inside the declared pattern.
-#include "catch.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -13,6 +12,7 @@
 #include <random>
 #include <set>
 #include <vector>
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_derivatives {
@@ -152,7 +152,8 @@ void check_against_finite_differences(const mintime::Problem<Plant>& problem, un
 
     const auto& hp = c.nlp.hessian_pattern();
     Eigen::MatrixXi hdeclared = Eigen::MatrixXi::Zero(c.n, c.n);
-    for (int i = 0; i < hp.nonzeros(); ++i) hdeclared(hp.rows[i], hp.cols[i]) = hdeclared(hp.cols[i], hp.rows[i]) = 1;
+    for (int i = 0; i < hp.nonzeros(); ++i)
+      hdeclared(hp.rows[i], hp.cols[i]) = hdeclared(hp.cols[i], hp.rows[i]) = 1;
     int houtside = 0;
     for (int a = 0; a < c.n; ++a)
       for (int b = 0; b < c.n; ++b)
@@ -162,7 +163,8 @@ void check_against_finite_differences(const mintime::Problem<Plant>& problem, un
     // The finite-difference derivative mode approximates the same matrices.
     Checker<Plant> fd(problem, mintime::Derivatives::FiniteDifference);
     CHECK((fd.jacobian(x) - J).cwiseAbs().maxCoeff() < 1e-6 * std::max(1.0, J.cwiseAbs().maxCoeff()));
-    CHECK((fd.hessian(x, sigma, lambda) - H).cwiseAbs().maxCoeff() < 1e-4 * std::max(1.0, H.cwiseAbs().maxCoeff()));
+    CHECK((fd.hessian(x, sigma, lambda) - H).cwiseAbs().maxCoeff() <
+          1e-4 * std::max(1.0, H.cwiseAbs().maxCoeff()));
   }
 }
 
@@ -189,7 +191,8 @@ namespace {
 struct VanDerPolWithPath : mintime::plants::VanDerPol {
   static constexpr int nh = 2;
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+            Eigen::Matrix<T, nh, 1>& h) const {
     using std::sin;
     h(0) = x(0) * x(0) * u(0) + x(1);
     h(1) = sin(x(1) * u(0)) + 0.3 * x(0);
@@ -201,7 +204,8 @@ struct VanDerPolWithPath : mintime::plants::VanDerPol {
 struct TwoMassWithPath : mintime::plants::TwoMassSpring {
   static constexpr int nh = 1;
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+            Eigen::Matrix<T, nh, 1>& h) const {
     using std::exp;
     h(0) = x(0) * x(3) + exp(0.2 * x(1)) * u(0) * u(0) - x(2) * u(0);
   }
@@ -231,7 +235,8 @@ mintime::Problem<Plant> path_problem() {
 
 }  // namespace
 
-TEST_CASE("path constraints: exact derivatives match finite differences (jets and adjoint)", "[derivatives][path]") {
+TEST_CASE("path constraints: exact derivatives match finite differences (jets and adjoint)",
+          "[derivatives][path]") {
   const auto vdp = path_problem<VanDerPolWithPath>();
   check_against_finite_differences(configured(vdp, Grid::Dynamic, 3, Integrator::RK4, 6, 2), 11u);
   check_against_finite_differences(configured(vdp, Grid::Uniform, 3, Integrator::RK5, 2, 1), 12u);
@@ -261,7 +266,8 @@ struct NonlinearRunningCost {
 };
 }  // namespace
 
-TEST_CASE("hybrid objective: a running cost's exact derivatives match finite differences", "[derivatives][objective]") {
+TEST_CASE("hybrid objective: a running cost's exact derivatives match finite differences",
+          "[derivatives][objective]") {
   // Van der Pol with path and terminal constraints: z = [s, q, u, ΔT] has 5 components, so the
   // Hessians come from the second-order adjoint; the lag's z has 4, so from jets.
   auto terminal = path_problem<VanDerPolWithTerminal>();
@@ -346,9 +352,10 @@ TEST_CASE("Jet2 and Eigen's nested AutoDiff give the same second derivatives", "
     CHECK((jet.point(p).x - eigen.point(p).x).cwiseAbs().maxCoeff() < 1e-14);
     CHECK((jet.point(p).jac - eigen.point(p).jac).cwiseAbs().maxCoeff() < 1e-12);
     for (int i = 0; i < Plant::nx; ++i)
-      CHECK((jet.point(p).hess[static_cast<std::size_t>(i)] - eigen.point(p).hess[static_cast<std::size_t>(i)])
-                .cwiseAbs()
-                .maxCoeff() < 1e-10);
+      CHECK(
+          (jet.point(p).hess[static_cast<std::size_t>(i)] - eigen.point(p).hess[static_cast<std::size_t>(i)])
+              .cwiseAbs()
+              .maxCoeff() < 1e-10);
   }
 }
 
@@ -357,20 +364,26 @@ TEST_CASE("Jet2 elementary functions match their closed-form derivatives", "[der
   const J x = J::variable(0.7, 0), y = J::variable(-0.4, 1);
   const J f = x * sin(y) + exp(x) / (1.0 + y * y) + sqrt(x) * tanh(y) - log(x) * cos(y);
   auto F = [](double a, double b) {
-    return a * std::sin(b) + std::exp(a) / (1 + b * b) + std::sqrt(a) * std::tanh(b) - std::log(a) * std::cos(b);
+    return a * std::sin(b) + std::exp(a) / (1 + b * b) + std::sqrt(a) * std::tanh(b) -
+           std::log(a) * std::cos(b);
   };
   const double h = 1e-4;
   CHECK(f.v == Approx(F(0.7, -0.4)).epsilon(1e-14));
   CHECK(f.g(0) == Approx((F(0.7 + h, -0.4) - F(0.7 - h, -0.4)) / (2 * h)).epsilon(1e-7));
   CHECK(f.g(1) == Approx((F(0.7, -0.4 + h) - F(0.7, -0.4 - h)) / (2 * h)).epsilon(1e-7));
-  CHECK(f.h(0, 0) == Approx((F(0.7 + h, -0.4) - 2 * F(0.7, -0.4) + F(0.7 - h, -0.4)) / (h * h)).epsilon(1e-5));
-  CHECK(f.h(1, 1) == Approx((F(0.7, -0.4 + h) - 2 * F(0.7, -0.4) + F(0.7, -0.4 - h)) / (h * h)).epsilon(1e-5));
-  const double mixed = (F(0.7 + h, -0.4 + h) - F(0.7 + h, -0.4 - h) - F(0.7 - h, -0.4 + h) + F(0.7 - h, -0.4 - h)) / (4 * h * h);
+  CHECK(f.h(0, 0) ==
+        Approx((F(0.7 + h, -0.4) - 2 * F(0.7, -0.4) + F(0.7 - h, -0.4)) / (h * h)).epsilon(1e-5));
+  CHECK(f.h(1, 1) ==
+        Approx((F(0.7, -0.4 + h) - 2 * F(0.7, -0.4) + F(0.7, -0.4 - h)) / (h * h)).epsilon(1e-5));
+  const double mixed =
+      (F(0.7 + h, -0.4 + h) - F(0.7 + h, -0.4 - h) - F(0.7 - h, -0.4 + h) + F(0.7 - h, -0.4 - h)) /
+      (4 * h * h);
   CHECK(f.h(0, 1) == Approx(mixed).epsilon(1e-5));
   CHECK(f.h(1, 0) == f.h(0, 1));
 }
 
-TEST_CASE("Jet2's tanh: one exp within 2 ulp of the long-double tanh away from 0, std::tanh near it", "[derivatives]") {
+TEST_CASE("Jet2's tanh: one exp within 2 ulp of the long-double tanh away from 0, std::tanh near it",
+          "[derivatives]") {
   // Independent truth: tanhl in extended precision, on a grid log-spaced over |x| in
   // [1e-12, 400], both signs: std::tanh's side of the switch at 0.55, the switch itself, the
   // exp side and the saturation at +-1. Below the switch the function is std::tanh itself
@@ -411,14 +424,16 @@ TEST_CASE("Jet2's tanh: one exp within 2 ulp of the long-double tanh away from 0
   }
 }
 
-TEST_CASE("the start sensitivity of the first interval's rows equals central differences in the start", "[derivatives]") {
+TEST_CASE("the start sensitivity of the first interval's rows equals central differences in the start",
+          "[derivatives]") {
   // Independent truth: the NLP's own constraint values at the same point with the start
   // moved by +-h in each component. The servo (tanh) with an interior check, so the rows are
   // continuity and check rows.
   auto p = mintime::plants::servo_controller_problem();
   p.interior_checks = 1;
   mintime::ShootingNlp<mintime::plants::Servo> nlp(p, mintime::Derivatives::Exact);
-  std::vector<double> x(static_cast<std::size_t>(nlp.variables())), jac(static_cast<std::size_t>(nlp.jacobian_pattern().nonzeros()));
+  std::vector<double> x(static_cast<std::size_t>(nlp.variables())),
+      jac(static_cast<std::size_t>(nlp.jacobian_pattern().nonzeros()));
   nlp.initial_guess(x.data());
   nlp.set_point(x.data());
   REQUIRE(nlp.jacobian(jac.data()));
@@ -443,7 +458,8 @@ TEST_CASE("the start sensitivity of the first interval's rows equals central dif
   }
 }
 
-TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start columns zero", "[derivatives]") {
+TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start columns zero",
+          "[derivatives]") {
   // Independent truth: Eigen's nested AutoDiff over all of z.
   using Plant = mintime::plants::Rocket;
   using Eval = mintime::IntervalEvaluation<Plant>;
@@ -460,14 +476,20 @@ TEST_CASE("a fixed start node: the [u, dT] jets give the same derivatives, start
     CHECK((tail.point(p).x - full.point(p).x).cwiseAbs().maxCoeff() < 1e-14);
     CHECK(tail.point(p).jac.leftCols<nx>().isZero(0.0));
     CHECK(first.point(p).jac.leftCols<nx>().isZero(0.0));
-    CHECK((tail.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>()).cwiseAbs().maxCoeff() < 1e-12);
-    CHECK((first.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>()).cwiseAbs().maxCoeff() < 1e-12);
+    CHECK((tail.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>())
+              .cwiseAbs()
+              .maxCoeff() < 1e-12);
+    CHECK((first.point(p).jac.rightCols<nz - nx>() - full.point(p).jac.rightCols<nz - nx>())
+              .cwiseAbs()
+              .maxCoeff() < 1e-12);
     for (int i = 0; i < nx; ++i) {
       const auto& h = tail.point(p).hess[static_cast<std::size_t>(i)];
       const auto& truth = full.point(p).hess[static_cast<std::size_t>(i)];
       CHECK(h.topRows<nx>().isZero(0.0));
       CHECK(h.leftCols<nx>().isZero(0.0));
-      CHECK((h.bottomRightCorner<nz - nx, nz - nx>() - truth.bottomRightCorner<nz - nx, nz - nx>()).cwiseAbs().maxCoeff() < 1e-10);
+      CHECK((h.bottomRightCorner<nz - nx, nz - nx>() - truth.bottomRightCorner<nz - nx, nz - nx>())
+                .cwiseAbs()
+                .maxCoeff() < 1e-10);
     }
   }
 }
@@ -494,7 +516,8 @@ namespace {
 // The weighted Hessian from the second-order adjoint against Eigen's nested AutoDiff
 // (independent truth: per-state Hessians of the whole interval, contracted afterwards).
 template <class Plant>
-void check_adjoint(Integrator method, int substeps, int checks, const typename mintime::IntervalEvaluation<Plant>::Z& z) {
+void check_adjoint(Integrator method, int substeps, int checks,
+                   const typename mintime::IntervalEvaluation<Plant>::Z& z) {
   using Eval = mintime::IntervalEvaluation<Plant>;
   constexpr int nx = Plant::nx;
   Eval truth(checks), eval(checks);
@@ -509,7 +532,8 @@ void check_adjoint(Integrator method, int substeps, int checks, const typename m
   for (int i = 0; i < nx; ++i) {
     expected += w_end(i) * truth.end.hess[static_cast<std::size_t>(i)];
     for (int p = 0; p < checks; ++p)
-      expected += w_checks[static_cast<std::size_t>(p)](i) * truth.checks[static_cast<std::size_t>(p)].hess[static_cast<std::size_t>(i)];
+      expected += w_checks[static_cast<std::size_t>(p)](i) *
+                  truth.checks[static_cast<std::size_t>(p)].hess[static_cast<std::size_t>(i)];
   }
   REQUIRE(adjoint.hessian(w_end, checks > 0 ? w_checks.data() : nullptr, H));
   const double scale = std::max(1.0, expected.cwiseAbs().maxCoeff());
@@ -524,7 +548,8 @@ void check_adjoint(Integrator method, int substeps, int checks, const typename m
 
 }  // namespace
 
-TEST_CASE("the second-order adjoint gives the weighted Hessian of nested AutoDiff", "[derivatives][adjoint]") {
+TEST_CASE("the second-order adjoint gives the weighted Hessian of nested AutoDiff",
+          "[derivatives][adjoint]") {
   Eigen::Matrix<double, 5, 1> zr;
   zr << 0.4, 0.9, 0.8, -0.6, 1.7;
   Eigen::Matrix<double, 4, 1> z2;
@@ -551,7 +576,8 @@ struct CuspPlant {
   static constexpr int nx = 2;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     using std::pow;
     dx(0) = pow(x(0), 1.5);
     dx(1) = u(0);
@@ -559,7 +585,8 @@ struct CuspPlant {
 };
 }  // namespace
 
-TEST_CASE("the second-order adjoint reports an infinite plant Hessian in hessian(), not forward()", "[derivatives][adjoint]") {
+TEST_CASE("the second-order adjoint reports an infinite plant Hessian in hessian(), not forward()",
+          "[derivatives][adjoint]") {
   using Eval = mintime::IntervalEvaluation<CuspPlant>;
   Eval eval(0);
   Eval::Z z;

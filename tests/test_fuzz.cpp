@@ -3,13 +3,13 @@
 // inconsistent bounds and zero-length intervals. Every answer must be a documented status
 // (never a crash, an exception or a hang), every success must survive the independent
 // re-simulation, and every returned control must be finite. CI runs this under ASan/UBSan.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/zoo.hpp>
 #include <random>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_fuzz {
@@ -96,12 +96,15 @@ TEST_CASE("fuzz: hostile problem fields give a documented status on every backen
       for (int i = 0; i < cases; ++i) {
         const auto p = hostile_pendulum(h);
         const auto s = solver.solve(p);
-        INFO("case " << i << ": " << mintime::to_string(s.status) << ", " << s.message << " | validate: " << mintime::validate(p));
-        INFO("start " << p.start.transpose() << " target " << p.target.transpose() << " u [" << p.control_lower[0] << ", "
-                      << p.control_upper[0] << "] x_lo " << p.state_lower.transpose() << " x_hi " << p.state_upper.transpose()
-                      << " dt [" << p.interval_min << ", " << p.interval_max << "] first " << p.first_interval_min << " guess "
-                      << p.time_guess << " w " << p.control_weight[0] << " ref " << p.control_reference[0] << " K " << p.intervals
-                      << " sub " << p.substeps << " checks " << p.interior_checks << " free " << p.target_free[0] << p.target_free[1]);
+        INFO("case " << i << ": " << mintime::to_string(s.status) << ", " << s.message
+                     << " | validate: " << mintime::validate(p));
+        INFO("start " << p.start.transpose() << " target " << p.target.transpose() << " u ["
+                      << p.control_lower[0] << ", " << p.control_upper[0] << "] x_lo "
+                      << p.state_lower.transpose() << " x_hi " << p.state_upper.transpose() << " dt ["
+                      << p.interval_min << ", " << p.interval_max << "] first " << p.first_interval_min
+                      << " guess " << p.time_guess << " w " << p.control_weight[0] << " ref "
+                      << p.control_reference[0] << " K " << p.intervals << " sub " << p.substeps << " checks "
+                      << p.interior_checks << " free " << p.target_free[0] << p.target_free[1]);
         check_documented(p, s);
         invalid += s.status == Status::InvalidProblem;
         // validate() is the gate: whatever it accepts reaches the solver, whatever it refuses does not.
@@ -127,7 +130,8 @@ TEST_CASE("fuzz: hostile solver options are refused or solve", "[fuzz]") {
         o.acceptable_iterations = h.integer(15, -1, 3);
         o.max_iterations = h.integer(3000, -1, 5);
         o.max_wall_seconds = h.value(0.3);
-        if (!(o.max_wall_seconds < 1.0)) o.max_wall_seconds = o.max_wall_seconds >= 0 ? 0.3 : o.max_wall_seconds;
+        if (!(o.max_wall_seconds < 1.0))
+          o.max_wall_seconds = o.max_wall_seconds >= 0 ? 0.3 : o.max_wall_seconds;
         o.mu_init = h.value(0.1);
         o.bound_push = h.value(1e-2);
         o.trajectory_mu_init = h.value(1e-3);
@@ -184,7 +188,8 @@ TEST_CASE("fuzz: a controller built on a problem with inconsistent bounds never 
         options.cold_budget_seconds = 0.1;
         mintime::Controller<mintime::plants::Pendulum> controller(problem, options);
         for (int k = 0; k < 3; ++k) {
-          const auto step = controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.14159, 0.0), 0.05 * k);
+          const auto step =
+              controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(3.14159, 0.0), 0.05 * k);
           INFO("case " << i << " step " << k << ": " << mintime::to_string(step.status) << ", "
                        << mintime::validate(problem));
           CHECK(step.u.allFinite());

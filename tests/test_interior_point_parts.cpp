@@ -1,8 +1,6 @@
 // The native interior point's parts on their own: the filter, the inertia correction's
 // perturbation sequence, the fraction-to-the-boundary rule, the watchdog, the filter reset, and the
 // per-iteration report.
-#include "catch.hpp"
-#include "maratos_nlp.hpp"
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,6 +11,8 @@
 #include <mintime/solvers/native/interior_point.hpp>
 #include <mintime/solvers/native/watchdog.hpp>
 #include <vector>
+#include "catch.hpp"
+#include "maratos_nlp.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_interior_point_parts {
@@ -60,7 +60,8 @@ TEST_CASE("filter: acceptance, domination, capacity and reset", "[native][parts]
   }
 }
 
-TEST_CASE("inertia correction: the δ_w sequence of Wächter & Biegler's Algorithm IC", "[native][parts][inertia]") {
+TEST_CASE("inertia correction: the δ_w sequence of Wächter & Biegler's Algorithm IC",
+          "[native][parts][inertia]") {
   using P = AlgorithmParameters;
   const double mu = 0.1;
   InertiaCorrection ic;
@@ -126,7 +127,8 @@ TEST_CASE("inertia correction: the δ_w sequence of Wächter & Biegler's Algorit
   }
 }
 
-TEST_CASE("fraction to the boundary: the longest steps keeping a fraction τ of each distance", "[native][parts][fraction]") {
+TEST_CASE("fraction to the boundary: the longest steps keeping a fraction τ of each distance",
+          "[native][parts][fraction]") {
   using namespace mintime::ipm;
   CHECK(fraction_to_boundary_tau(0.5) == AlgorithmParameters::tau_min);
   CHECK(fraction_to_boundary_tau(1e-4) == 1.0 - 1e-4);
@@ -153,7 +155,8 @@ TEST_CASE("fraction to the boundary: the longest steps keeping a fraction τ of 
   SECTION("dual: positive multipliers stay positive") {
     const std::vector<double> zl = {1.0, 2.0}, zu = {0.0, 4.0};
     CHECK(step_to_zero(zl, {-2.0, 0.0}, zu, {0.0, 0.0}, tau, 1.0) == Approx(tau * 0.5));
-    CHECK(step_to_zero(zl, {0.0, 0.0}, zu, {-1.0, -8.0}, tau, 1.0) == Approx(tau * 0.5));  // zero multiplier: no limit
+    CHECK(step_to_zero(zl, {0.0, 0.0}, zu, {-1.0, -8.0}, tau, 1.0) ==
+          Approx(tau * 0.5));  // zero multiplier: no limit
     CHECK(step_to_zero(zl, {1.0, 1.0}, zu, {1.0, 1.0}, tau, 1.0) == 1.0);
   }
   SECTION("both blocks of the slack formulation") {
@@ -180,10 +183,13 @@ namespace {
 struct Log {
   std::vector<mintime::IterationSummary> lines;
 };
-void record(void* context, const mintime::IterationSummary& s) { static_cast<Log*>(context)->lines.push_back(s); }
+void record(void* context, const mintime::IterationSummary& s) {
+  static_cast<Log*>(context)->lines.push_back(s);
+}
 }  // namespace
 
-TEST_CASE("the iteration callback: one summary per iteration, second-order corrections marked", "[native][parts][log]") {
+TEST_CASE("the iteration callback: one summary per iteration, second-order corrections marked",
+          "[native][parts][log]") {
   MaratosNlp nlp;
   mintime::InteriorPoint<MaratosNlp> ipm;
   REQUIRE(ipm.setup(nlp, mintime::KktBackend::EigenLdlt));
@@ -194,7 +200,8 @@ TEST_CASE("the iteration callback: one summary per iteration, second-order corre
   mintime::IpmStart from;
   from.x = start;
   mintime::IpmSettings settings;
-  const auto outcome = ipm.solve(nlp, from, settings, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
+  const auto outcome =
+      ipm.solve(nlp, from, settings, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
   REQUIRE(outcome == mintime::IpmOutcome::Converged);
   REQUIRE(static_cast<int>(log.lines.size()) == ipm.iterations());
   int corrections = 0;
@@ -210,7 +217,8 @@ TEST_CASE("the iteration callback: one summary per iteration, second-order corre
   CHECK(log.lines.back().objective == Approx(-1.0));  // f(1, 0)
 }
 
-TEST_CASE("second-order correction: the Maratos step is rejected, its correction accepted", "[native][parts][soc]") {
+TEST_CASE("second-order correction: the Maratos step is rejected, its correction accepted",
+          "[native][parts][soc]") {
   // One line search on its own, from a point on the circle with the optimal multiplier: the
   // Newton step is tangent to the circle, so the full step raises θ and the filter rejects
   // it; the correction bends it back onto the circle.
@@ -219,7 +227,8 @@ TEST_CASE("second-order correction: the Maratos step is rejected, its correction
   IpmData data;
   data.setup(2, 1, nlp.jacobian_pattern(), nlp.hessian_pattern().nonzeros());
   SearchDirection direction;
-  REQUIRE(direction.setup(2, 1, nlp.hessian_pattern(), nlp.jacobian_pattern(), mintime::KktBackend::EigenLdlt));
+  REQUIRE(
+      direction.setup(2, 1, nlp.hessian_pattern(), nlp.jacobian_pattern(), mintime::KktBackend::EigenLdlt));
   FilterLineSearch line_search;
   line_search.setup(2, 1);
   data.problem.read_bounds(nlp);
@@ -246,11 +255,11 @@ TEST_CASE("second-order correction: the Maratos step is rejected, its correction
   CHECK(data.second_order_corrections == 1);
   const double x = data.it.x[0], y = data.it.x[1];
   CHECK(std::abs(x * x + y * y - 1.0) < 0.1 * theta_full_step);  // back near the circle
-  CHECK(std::abs(y) < 0.5 * std::sin(angle));   // and nearer the optimum (1, 0)
+  CHECK(std::abs(y) < 0.5 * std::sin(angle));                    // and nearer the optimum (1, 0)
 }
 
-
-TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts its start back", "[native][parts][watchdog]") {
+TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts its start back",
+          "[native][parts][watchdog]") {
   using namespace mintime::ipm;
   MaratosNlp nlp;
   IpmData data;
@@ -313,8 +322,8 @@ TEST_CASE("watchdog: a watch after a run of shortened steps; a failed one puts i
   }
 }
 
-
-TEST_CASE("filter reset: cleared after filter_reset_trigger iterations blocked by the filter", "[native][parts][filter]") {
+TEST_CASE("filter reset: cleared after filter_reset_trigger iterations blocked by the filter",
+          "[native][parts][filter]") {
   using namespace mintime::ipm;
   using P = AlgorithmParameters;
   Filter filter;
@@ -372,11 +381,13 @@ TEST_CASE("filter acceptance: the reference point is tested before the filter", 
   using namespace mintime::ipm;
   Filter filter;
   filter.add(0.5, 0.5);
-  const FilterAcceptance test{/*theta=*/1.0, /*phi=*/1.0, /*slope=*/-1.0, /*theta_min=*/1e-4, /*theta_max=*/10.0};
+  const FilterAcceptance test{/*theta=*/1.0, /*phi=*/1.0, /*slope=*/-1.0, /*theta_min=*/1e-4,
+                              /*theta_max=*/10.0};
   bool f_type = true;
   CHECK(test.judge(filter, 1.0, 0.9, 0.4, f_type) == TrialVerdict::Accepted);  // θ down, not dominated
-  CHECK_FALSE(f_type);  // θ > θ_min: an h-type step
-  CHECK(test.judge(filter, 1.0, 0.9, 0.9, f_type) == TrialVerdict::Filtered);  // θ down, but (0.5, 0.5) dominates
+  CHECK_FALSE(f_type);                                                         // θ > θ_min: an h-type step
+  CHECK(test.judge(filter, 1.0, 0.9, 0.9, f_type) ==
+        TrialVerdict::Filtered);  // θ down, but (0.5, 0.5) dominates
   CHECK(test.judge(filter, 1.0, 1.0, 1.0, f_type) == TrialVerdict::NoProgress);
   CHECK(test.judge(filter, 1.0, 11.0, 0.0, f_type) == TrialVerdict::AboveThetaMax);
 }

@@ -1,11 +1,11 @@
 // What only the Ipopt adapter has: its warm starts, finite-difference and limited-memory
 // Hessians, its statuses for budgets and failures, a rejected Ipopt option. The paper's
 // problems on every backend are in test_paper_problems.cpp.
-#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include "catch.hpp"
 
 #include "broken_plant.hpp"
 
@@ -23,13 +23,16 @@ using mintime::plants::VanDerPol;
 namespace {
 
 template <class Plant>
-mintime::Solution<Plant> solve(const mintime::Problem<Plant>& p, mintime::SolverOptions options = mintime::SolverOptions(mintime::SolverBackend::Ipopt)) {
+mintime::Solution<Plant> solve(
+    const mintime::Problem<Plant>& p,
+    mintime::SolverOptions options = mintime::SolverOptions(mintime::SolverBackend::Ipopt)) {
   return mintime::IpoptSolver<Plant>(options).solve(p);
 }
 
 }  // namespace
 
-TEST_CASE("the Ipopt adapter on the 4-node rocket: warm starts and every derivative mode", "[solve][rocket]") {
+TEST_CASE("the Ipopt adapter on the 4-node rocket: warm starts and every derivative mode",
+          "[solve][rocket]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);  // RK5, 4 sub-steps
   const auto sol = solve(p);
   REQUIRE(sol.status == Status::Solved);

@@ -1,10 +1,10 @@
 // Grid resizing and the multi-stage search for the minimal number of control interventions.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/multistage/multi_stage.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo.hpp>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_multistage {
@@ -25,7 +25,8 @@ mintime::Problem<Rocket> rocket(int intervals) {
 mintime::Solution<Rocket> toy_plan() {
   mintime::Solution<Rocket> plan;
   for (int k = 0; k < 4; ++k) plan.s.push_back(Eigen::Vector3d(k, 0.5 * k, 1.0));
-  plan.u = {Eigen::Matrix<double, 1, 1>(1.0), Eigen::Matrix<double, 1, 1>(0.2), Eigen::Matrix<double, 1, 1>(0.2)};
+  plan.u = {Eigen::Matrix<double, 1, 1>(1.0), Eigen::Matrix<double, 1, 1>(0.2),
+            Eigen::Matrix<double, 1, 1>(0.2)};
   plan.dt = {1.0, 3.0, 2.0};
   plan.T = 6.0;
   return plan;
@@ -33,7 +34,8 @@ mintime::Solution<Rocket> toy_plan() {
 
 /// From 20 nodes with value_tolerance 5e-3 (see the Van der Pol test case): 5 nodes, the
 /// paper's T, and a plan that passes the independent re-simulation.
-void check_van_der_pol_reaches_5_nodes(const mintime::Problem<VanDerPol>& p, const mintime::SolverOptions& solver) {
+void check_van_der_pol_reaches_5_nodes(const mintime::Problem<VanDerPol>& p,
+                                       const mintime::SolverOptions& solver) {
   mintime::MultiStageOptions options;
   options.value_tolerance = 5e-3;
   options.parallel = false;
@@ -49,7 +51,8 @@ void check_van_der_pol_reaches_5_nodes(const mintime::Problem<VanDerPol>& p, con
 
 }  // namespace
 
-TEST_CASE("grow splits the longest interval: first-order hold for node and length, zero-order for control", "[resize]") {
+TEST_CASE("grow splits the longest interval: first-order hold for node and length, zero-order for control",
+          "[resize]") {
   const auto grown = mintime::grow(toy_plan());
   REQUIRE(grown.intervals() == 4);
   REQUIRE(grown.nodes() == 5);
@@ -87,7 +90,8 @@ TEST_CASE("resizing n -> n+1 -> n and re-solving gives the solution of n from sc
   p4.intervals = 4;
   const auto up = mintime::IpoptSolver<Rocket>().solve(p4, mintime::grow(direct));
   REQUIRE(mintime::is_success(up.status));
-  const auto down = mintime::IpoptSolver<Rocket>().solve(p, mintime::shrink(up, Eigen::Matrix<double, 1, 1>(2.0)));
+  const auto down =
+      mintime::IpoptSolver<Rocket>().solve(p, mintime::shrink(up, Eigen::Matrix<double, 1, 1>(2.0)));
   REQUIRE(down.status == Status::Solved);
   CHECK(down.T == Approx(direct.T).epsilon(1e-7));
   for (int k = 0; k < 3; ++k) {
@@ -147,7 +151,8 @@ TEST_CASE("single-stage reduction removes all redundant intervals after one solv
 #endif
 
 #ifdef MINTIME_WITH_IPOPT
-TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5 nodes", "[multistage][vdp]") {
+TEST_CASE("Van der Pol: from 20 nodes the multi-stage step reaches the paper's 5 nodes",
+          "[multistage][vdp]") {
   // |x'| <= 0.8 checked at 9 interior points, RK4 with 10 sub-steps per interval.
   auto p = mintime::plants::van_der_pol_problem(19, Grid::Dynamic);
   p.interior_checks = 9;
@@ -172,7 +177,8 @@ TEST_CASE("multi-stage refuses an invalid problem with a message", "[multistage]
 }
 #endif
 
-TEST_CASE("a multi-stage step refuses an invalid problem even with a solved plan", "[native][multistage][validation]") {
+TEST_CASE("a multi-stage step refuses an invalid problem even with a solved plan",
+          "[native][multistage][validation]") {
   mintime::MultiStageSolver<Rocket> solver{mintime::SolverOptions(mintime::SolverBackend::Native)};
   auto p = mintime::plants::rocket_problem(3);
   const auto plan = mintime::NativeSolver<Rocket>().solve(p);
@@ -185,15 +191,18 @@ TEST_CASE("a multi-stage step refuses an invalid problem even with a solved plan
   CHECK(solves.empty());
 }
 
-TEST_CASE("multi-stage refuses bad options with a message naming the field, before any solve", "[multistage][validation]") {
+TEST_CASE("multi-stage refuses bad options with a message naming the field, before any solve",
+          "[multistage][validation]") {
   CHECK(mintime::validate(mintime::MultiStageOptions{}).empty());
   struct Case {
     const char* field;
     void (*spoil)(mintime::MultiStageOptions&);
   };
   const Case cases[] = {
-      {"arc_detection.bound_tolerance", [](mintime::MultiStageOptions& o) { o.arc_detection.bound_tolerance = -1.0; }},
-      {"certificate_max_iterations", [](mintime::MultiStageOptions& o) { o.certificate_max_iterations = -1; }},
+      {"arc_detection.bound_tolerance",
+       [](mintime::MultiStageOptions& o) { o.arc_detection.bound_tolerance = -1.0; }},
+      {"certificate_max_iterations",
+       [](mintime::MultiStageOptions& o) { o.certificate_max_iterations = -1; }},
       {"detection_starts", [](mintime::MultiStageOptions& o) { o.detection_starts = 3; }},
       {"max_stages", [](mintime::MultiStageOptions& o) { o.max_stages = 0; }},
       {"max_wall_seconds", [](mintime::MultiStageOptions& o) { o.max_wall_seconds = std::nan(""); }},
@@ -310,7 +319,8 @@ TEST_CASE("detect_arcs: bang arcs, a switch inside an interval, a singular arc, 
   }
   {  // a control that drifts (a boundary arc) is cut where it has moved by control_tolerance
     // (0.2 of the range 2 here): 0.9 0.75 | 0.6 0.45 | 0.3 0.15 | 0
-    const auto arcs = mintime::detect_arcs(pieces({0.9, 0.75, 0.6, 0.45, 0.3, 0.15, 0.0}, {1, 1, 1, 1, 1, 1, 1}), lo, hi);
+    const auto arcs =
+        mintime::detect_arcs(pieces({0.9, 0.75, 0.6, 0.45, 0.3, 0.15, 0.0}, {1, 1, 1, 1, 1, 1, 1}), lo, hi);
     REQUIRE(arcs.count() == 4);
     CHECK(arcs.arcs[1].u(0) == Approx(0.525));
     CHECK(arcs.arcs[1].length == Approx(2.0));
@@ -321,8 +331,9 @@ TEST_CASE("detect_arcs: bang arcs, a switch inside an interval, a singular arc, 
 namespace {
 
 template <class Plant>
-void check_reaches_minimal_grid(const std::string& name, mintime::Problem<Plant> p, int minimal_nodes, double optimal_time,
-                                mintime::SolverBackend backend, double value_tolerance = 1e-4) {
+void check_reaches_minimal_grid(const std::string& name, mintime::Problem<Plant> p, int minimal_nodes,
+                                double optimal_time, mintime::SolverBackend backend,
+                                double value_tolerance = 1e-4) {
   mintime::MultiStageOptions options;
   options.value_tolerance = value_tolerance;
   p.intervals = 19;
@@ -352,7 +363,8 @@ TEST_CASE("arc detection reaches n* and T* from 20 nodes in a handful of solves,
     vdp.substeps = 10;
     check_reaches_minimal_grid("van_der_pol", vdp, 5, 1.79585, backend, 5e-3);
     auto servo_minimal = mintime::plants::servo_problem(0.0, 1.0, 2);
-    const auto servo_optimum = mintime::Solver<mintime::plants::Servo>(mintime::SolverOptions(backend)).solve(servo_minimal);
+    const auto servo_optimum =
+        mintime::Solver<mintime::plants::Servo>(mintime::SolverOptions(backend)).solve(servo_minimal);
     REQUIRE(mintime::is_success(servo_optimum.status));
     check_reaches_minimal_grid("servo", servo_minimal, 3, servo_optimum.T, backend);
     // The zoo, whose optima come from outside the library (the oscillator's search takes

@@ -3,14 +3,14 @@
 // failures, restoration, second-order corrections and evaluation threads. (The multi-stage
 // search and the controller on it are tested in test_multistage.cpp and test_control.cpp.)
 #include <Eigen/Dense>
-#include "catch.hpp"
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <random>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo.hpp>
+#include <random>
+#include "catch.hpp"
 
 #include "broken_plant.hpp"
 #include "maratos_nlp.hpp"
@@ -31,13 +31,14 @@ namespace {
 #ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
 const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Klu};
 #else
-const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu, KktBackend::Umfpack};
+const KktBackend all_backends[] = {KktBackend::EigenLdlt, KktBackend::Cholmod, KktBackend::Klu,
+                                   KktBackend::Umfpack};
 #endif
 
 /// The KKT matrix built independently as a dense matrix in the unpermuted order.
 Eigen::MatrixXd dense_kkt(int n, int m, const mintime::SparsityPattern& hp, const std::vector<double>& h,
-                          const mintime::SparsityPattern& jp, const std::vector<double>& j, const Eigen::VectorXd& primal,
-                          const Eigen::VectorXd& dual) {
+                          const mintime::SparsityPattern& jp, const std::vector<double>& j,
+                          const Eigen::VectorXd& primal, const Eigen::VectorXd& dual) {
   Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n + m, n + m);
   for (int e = 0; e < hp.nonzeros(); ++e) {
     const int r = hp.rows[static_cast<std::size_t>(e)], c = hp.cols[static_cast<std::size_t>(e)];
@@ -63,7 +64,8 @@ mintime::Problem<Plant> forward_euler(mintime::Problem<Plant> problem) {
 }
 
 template <class Plant>
-mintime::Solution<Plant> native(const mintime::Problem<Plant>& p, KktBackend backend = KktBackend::EigenLdlt) {
+mintime::Solution<Plant> native(const mintime::Problem<Plant>& p,
+                                KktBackend backend = KktBackend::EigenLdlt) {
   mintime::SolverOptions o(mintime::SolverBackend::Native);
   o.native.linear_solver = backend;
   return mintime::NativeSolver<Plant>(o).solve(p);
@@ -141,15 +143,20 @@ TEST_CASE("the KKT ordering keeps the factor banded: fill grows linearly with th
   };
   for (Grid grid : {Grid::Dynamic, Grid::Uniform}) {
     const double small = nonzeros_per_node(50, grid), large = nonzeros_per_node(800, grid);
-    INFO(mintime::to_string(grid) << ": L non-zeros per node " << small << " (51 nodes), " << large << " (801 nodes)");
+    INFO(mintime::to_string(grid) << ": L non-zeros per node " << small << " (51 nodes), " << large
+                                  << " (801 nodes)");
     CHECK(large <= 1.25 * small);
   }
 }
 
 #ifdef MINTIME_WITH_IPOPT
 TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids", "[native][solve]") {
-  SECTION("rocket, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Dynamic)); }
-  SECTION("rocket, uniform grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Uniform)); }
+  SECTION("rocket, dynamic grid, 4 nodes") {
+    same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Dynamic));
+  }
+  SECTION("rocket, uniform grid, 4 nodes") {
+    same_optimum_as_ipopt(mintime::plants::rocket_problem(3, Grid::Uniform));
+  }
   SECTION("rocket, uniform grid, 76 nodes, forward Euler (the paper's reference)") {
     same_optimum_as_ipopt(forward_euler(mintime::plants::rocket_problem(75, Grid::Uniform)));
   }
@@ -161,12 +168,17 @@ TEST_CASE("native solver reaches Ipopt's optimum on the paper's plants and grids
     p.interior_checks = 9;
     same_optimum_as_ipopt(p);
   }
-  SECTION("servo, dynamic grid, 4 nodes") { same_optimum_as_ipopt(mintime::plants::servo_problem(0.0, 1.0, 3)); }
-  SECTION("servo controller problem (RK5 x 10)") { same_optimum_as_ipopt(mintime::plants::servo_controller_problem()); }
+  SECTION("servo, dynamic grid, 4 nodes") {
+    same_optimum_as_ipopt(mintime::plants::servo_problem(0.0, 1.0, 3));
+  }
+  SECTION("servo controller problem (RK5 x 10)") {
+    same_optimum_as_ipopt(mintime::plants::servo_controller_problem());
+  }
 }
 #endif
 
-TEST_CASE("the watchdog: a model with more intervals than arcs converges without crawling", "[native][solve][watchdog]") {
+TEST_CASE("the watchdog: a model with more intervals than arcs converges without crawling",
+          "[native][solve][watchdog]") {
   // The servo's 1 rad move is bang-bang (2 arcs) on 3 intervals, so the interval lengths are
   // not unique: the filter rejected full steps near the optimum and the backtracking took 417
   // iterations from the paper's guess (Ipopt: 74); with the watchdog 186, with the filter
@@ -182,7 +194,8 @@ TEST_CASE("the watchdog: a model with more intervals than arcs converges without
   CHECK(std::abs(s.T - 0.624841) < 1e-5);
 }
 
-TEST_CASE("the filter reset: the pendulum swing-up solves from the paper's guess", "[native][solve][filter]") {
+TEST_CASE("the filter reset: the pendulum swing-up solves from the paper's guess",
+          "[native][solve][filter]") {
   // From the straight-line guess the first iterations fill the filter with points of low T;
   // the swing-up's steps then trade a larger θ for a lower φ and the filter blocked them: the
   // solve crawled to T = 126 and reported a local infeasibility after 464 iterations (Ipopt,
@@ -197,7 +210,8 @@ TEST_CASE("the filter reset: the pendulum swing-up solves from the paper's guess
   CHECK(s.iterations < 150);
 }
 
-TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges", "[native][solve]") {
+TEST_CASE("a 2000-node uniform grid converges in few iterations; the discretisation converges",
+          "[native][solve]") {
   // The shared ΔT's pivot is a Schur complement over 2000 intervals whose sign rounding
   // flips; treated as a wrong inertia it regularised the whole Hessian: 146 iterations.
   const auto p = forward_euler(mintime::plants::rocket_problem(1999, Grid::Uniform));
@@ -222,7 +236,8 @@ TEST_CASE("every KKT backend gives the same rocket optimum", "[native][solve]") 
   }
 }
 
-TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross between solvers", "[native][solve]") {
+TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross between solvers",
+          "[native][solve]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   mintime::NativeSolver<Rocket> solver;
   const auto cold = solver.solve(p);
@@ -239,7 +254,8 @@ TEST_CASE("native warm starts: a solution restarts in one iteration, plans cross
 #endif
 }
 
-TEST_CASE("an interrupted solve resumes at its barrier parameter, a converged one at the warm start's", "[native][solve]") {
+TEST_CASE("an interrupted solve resumes at its barrier parameter, a converged one at the warm start's",
+          "[native][solve]") {
   const auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   mintime::SolverOptions o(mintime::SolverBackend::Native);
   o.max_iterations = 2;
@@ -328,7 +344,8 @@ TEST_CASE("native failures end with the documented statuses", "[native][status]"
   }
 }
 
-TEST_CASE("the elastic restoration problem: its start and derivatives against finite differences", "[native][restoration]") {
+TEST_CASE("the elastic restoration problem: its start and derivatives against finite differences",
+          "[native][restoration]") {
   auto p = mintime::plants::rocket_problem(3, Grid::Dynamic);
   p.integrator = Integrator::RK4;
   p.substeps = 10;
@@ -337,7 +354,8 @@ TEST_CASE("the elastic restoration problem: its start and derivatives against fi
   resto.setup(nlp);
   const int n = nlp.variables(), m = nlp.constraints(), N = resto.variables();
   REQUIRE(N == n + 2 * m);
-  std::vector<double> x_r(static_cast<std::size_t>(n)), g_r(static_cast<std::size_t>(m)), z(static_cast<std::size_t>(N));
+  std::vector<double> x_r(static_cast<std::size_t>(n)), g_r(static_cast<std::size_t>(m)),
+      z(static_cast<std::size_t>(N));
   nlp.initial_guess(x_r.data());
   nlp.set_point(x_r.data());
   REQUIRE(nlp.constraints(g_r.data()));
@@ -366,24 +384,30 @@ TEST_CASE("the elastic restoration problem: its start and derivatives against fi
   const double sigma = 0.7;
   const auto lagrangian_gradient = [&](const std::vector<double>& at) {
     resto.set_point(at.data());
-    std::vector<double> grad(static_cast<std::size_t>(N)), jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
+    std::vector<double> grad(static_cast<std::size_t>(N)),
+        jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
     resto.objective_gradient(grad.data());
     REQUIRE(resto.jacobian(jac.data()));
     Eigen::VectorXd out = sigma * Eigen::Map<Eigen::VectorXd>(grad.data(), N);
     const auto& jp = resto.jacobian_pattern();
     for (int k = 0; k < jp.nonzeros(); ++k)
-      out(jp.cols[static_cast<std::size_t>(k)]) += lambda[static_cast<std::size_t>(jp.rows[static_cast<std::size_t>(k)])] * jac[static_cast<std::size_t>(k)];
+      out(jp.cols[static_cast<std::size_t>(k)]) +=
+          lambda[static_cast<std::size_t>(jp.rows[static_cast<std::size_t>(k)])] *
+          jac[static_cast<std::size_t>(k)];
     return out;
   };
   resto.set_point(z.data());
-  std::vector<double> grad(static_cast<std::size_t>(N)), jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
+  std::vector<double> grad(static_cast<std::size_t>(N)),
+      jac(static_cast<std::size_t>(resto.jacobian_pattern().nonzeros()));
   std::vector<double> hess(static_cast<std::size_t>(resto.hessian_pattern().nonzeros()));
   resto.objective_gradient(grad.data());
   REQUIRE(resto.jacobian(jac.data()));
   REQUIRE(resto.hessian(sigma, lambda.data(), hess.data()));
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(m, N), H = Eigen::MatrixXd::Zero(N, N);
   const auto& jp = resto.jacobian_pattern();
-  for (int k = 0; k < jp.nonzeros(); ++k) J(jp.rows[static_cast<std::size_t>(k)], jp.cols[static_cast<std::size_t>(k)]) += jac[static_cast<std::size_t>(k)];
+  for (int k = 0; k < jp.nonzeros(); ++k)
+    J(jp.rows[static_cast<std::size_t>(k)], jp.cols[static_cast<std::size_t>(k)]) +=
+        jac[static_cast<std::size_t>(k)];
   const auto& hp = resto.hessian_pattern();
   for (int k = 0; k < hp.nonzeros(); ++k) {
     const int r = hp.rows[static_cast<std::size_t>(k)], c = hp.cols[static_cast<std::size_t>(k)];
@@ -400,15 +424,20 @@ TEST_CASE("the elastic restoration problem: its start and derivatives against fi
     values(zp, f_plus, c_plus);
     values(zm, f_minus, c_minus);
     INFO("variable " << i);
-    CHECK(grad[static_cast<std::size_t>(i)] == Approx((f_plus - f_minus) / (2 * h)).epsilon(1e-6).margin(1e-6));
+    CHECK(grad[static_cast<std::size_t>(i)] ==
+          Approx((f_plus - f_minus) / (2 * h)).epsilon(1e-6).margin(1e-6));
     for (int r = 0; r < m; ++r)
-      CHECK(J(r, i) == Approx((c_plus[static_cast<std::size_t>(r)] - c_minus[static_cast<std::size_t>(r)]) / (2 * h)).epsilon(1e-6).margin(1e-6));
+      CHECK(J(r, i) ==
+            Approx((c_plus[static_cast<std::size_t>(r)] - c_minus[static_cast<std::size_t>(r)]) / (2 * h))
+                .epsilon(1e-6)
+                .margin(1e-6));
     const Eigen::VectorXd column = (lagrangian_gradient(zp) - lagrangian_gradient(zm)) / (2 * h);
     for (int k = 0; k < N; ++k) CHECK(H(k, i) == Approx(column(k)).epsilon(1e-5).margin(1e-5));
   }
 }
 
-TEST_CASE("restoration grows intervals that collapsed far from the target (elastic problem)", "[native][restoration]") {
+TEST_CASE("restoration grows intervals that collapsed far from the target (elastic problem)",
+          "[native][restoration]") {
   // From this start the barrier steps shrink every ΔT of the 5-node Van der Pol grid to
   // ~1e-3 s while the target is still 0.7 away; Gauss–Newton steps on the constraints alone
   // cannot grow them against the bounds, and the solve used to end "infeasible". The elastic
@@ -431,12 +460,15 @@ TEST_CASE("restoration grows intervals that collapsed far from the target (elast
 }
 
 #ifdef MINTIME_WITH_IPOPT
-TEST_CASE("random Van der Pol problems: the native solver verifies at least as many as Ipopt", "[native][restoration]") {
+TEST_CASE("random Van der Pol problems: the native solver verifies at least as many as Ipopt",
+          "[native][restoration]") {
   // 40 seeded start/target pairs on the 5-node grid (as benchmarks/stress draws them), one in
   // ten unreachable through ΔT_max. Before the elastic restoration the native solver solved
   // 17 of them and Ipopt 23; now 28. Every success has passed the solvers' re-simulation.
   std::mt19937 rng(7);
-  const auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  const auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
   const auto draw = [&](double lo, double hi) {
     const double r = uniform(0.0, 1.0);
     return r < 0.1 ? lo : r < 0.2 ? hi : uniform(lo, hi);
@@ -470,8 +502,8 @@ TEST_CASE("random Van der Pol problems: the native solver verifies at least as m
 }
 #endif
 
-
-TEST_CASE("second-order corrections: the Maratos example converges in Newton steps", "[native][line_search]") {
+TEST_CASE("second-order corrections: the Maratos example converges in Newton steps",
+          "[native][line_search]") {
   int total_iterations = 0;
   for (double angle : {0.3, 0.05, 1e-3}) {
     INFO("start on the circle at angle " << angle);
@@ -482,7 +514,8 @@ TEST_CASE("second-order corrections: the Maratos example converges in Newton ste
     mintime::IpmStart from;
     from.x = start;
     const mintime::SolverOptions options(mintime::SolverBackend::Native);
-    const auto outcome = ipm.solve(nlp, from, options, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
+    const auto outcome =
+        ipm.solve(nlp, from, options, 1.0, std::chrono::steady_clock::now() + std::chrono::seconds(10));
     REQUIRE(outcome == mintime::IpmOutcome::Converged);
     CHECK(std::abs(ipm.x()[0] - 1.0) < 1e-8);
     CHECK(std::abs(ipm.x()[1]) < 1e-8);
@@ -497,8 +530,8 @@ TEST_CASE("second-order corrections: the Maratos example converges in Newton ste
 namespace {
 /// A cold and a warm solve with `threads` evaluation threads.
 template <class Solver, class Plant>
-std::pair<mintime::Solution<Plant>, mintime::Solution<Plant>> solve_with_threads(const mintime::Problem<Plant>& p,
-                                                                                int threads) {
+std::pair<mintime::Solution<Plant>, mintime::Solution<Plant>> solve_with_threads(
+    const mintime::Problem<Plant>& p, int threads) {
   mintime::SolverOptions o;
   o.threads = threads;
   Solver solver(o);
@@ -528,33 +561,33 @@ void same_solves_on_one_and_two_threads(const mintime::Problem<Plant>& p) {
 }
 }  // namespace
 
-TEST_CASE("evaluation threads change nothing but the time: bit-identical solves", "[native][parallel]") {
-  // Every interval on its own thread-safe edge, the Hessian blocks summed in interval order:
-  // threads = 2 must reproduce threads = 1 exactly (run under TSan in CI).
-  SECTION("rocket, dynamic grid (adjoint Hessians, a fixed-start interval)") {
-    same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3));
-  }
-  SECTION("rocket, uniform grid (every interval writes the shared length's Hessian slot)") {
-    same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3, Grid::Uniform));
-  }
-  SECTION("rocket, 300-node uniform Euler grid (chunks of intervals)") {
-    same_solves_on_one_and_two_threads(forward_euler(mintime::plants::rocket_problem(299, Grid::Uniform)));
-  }
-  SECTION("Van der Pol with interior checks (Jet2 Hessians, check rows)") {
-    auto p = mintime::plants::van_der_pol_problem(4);
-    p.interior_checks = 9;
-    p.substeps = 20;
-    same_solves_on_one_and_two_threads(p);
-  }
+TEST_CASE("evaluation threads change nothing but the time: bit-identical solves", "[native][parallel]"){
+    // Every interval on its own thread-safe edge, the Hessian blocks summed in interval order:
+    // threads = 2 must reproduce threads = 1 exactly (run under TSan in CI).
+    SECTION("rocket, dynamic grid (adjoint Hessians, a fixed-start interval)"){
+        same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3));
+}  // namespace test_native
+SECTION("rocket, uniform grid (every interval writes the shared length's Hessian slot)") {
+  same_solves_on_one_and_two_threads(mintime::plants::rocket_problem(3, Grid::Uniform));
+}
+SECTION("rocket, 300-node uniform Euler grid (chunks of intervals)") {
+  same_solves_on_one_and_two_threads(forward_euler(mintime::plants::rocket_problem(299, Grid::Uniform)));
+}
+SECTION("Van der Pol with interior checks (Jet2 Hessians, check rows)") {
+  auto p = mintime::plants::van_der_pol_problem(4);
+  p.interior_checks = 9;
+  p.substeps = 20;
+  same_solves_on_one_and_two_threads(p);
+}
 #ifdef MINTIME_WITH_IPOPT
-  SECTION("Ipopt with two evaluation threads") {
-    using Ipopt = mintime::IpoptSolver<Rocket>;
-    const auto one = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 1);
-    const auto two = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 2);
-    REQUIRE(mintime::is_success(one.first.status));
-    CHECK(two.first.iterations == one.first.iterations);
-    CHECK(two.first.primal == one.first.primal);
-  }
+SECTION("Ipopt with two evaluation threads") {
+  using Ipopt = mintime::IpoptSolver<Rocket>;
+  const auto one = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 1);
+  const auto two = solve_with_threads<Ipopt>(mintime::plants::rocket_problem(3), 2);
+  REQUIRE(mintime::is_success(one.first.status));
+  CHECK(two.first.iterations == one.first.iterations);
+  CHECK(two.first.primal == one.first.primal);
+}
 #endif
 }
 

@@ -2,12 +2,12 @@
 // the time/energy front of a double integrator against its closed form (Pontryagin), the
 // derivatives of a nonlinear running cost against finite differences, and the multi-stage
 // search and the controller on problems with a running cost and with path constraints.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <cmath>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/time_energy.hpp>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_objective {
@@ -15,7 +15,8 @@ namespace test_objective {
 using mintime::Status;
 using mintime::plants::TimeEnergyPlant;
 
-TEST_CASE("closed form: the time/energy optimum is continuous at w = 1 and tends to bang-bang", "[objective]") {
+TEST_CASE("closed form: the time/energy optimum is continuous at w = 1 and tends to bang-bang",
+          "[objective]") {
   const auto below = mintime::plants::time_energy_optimum(1.0 - 1e-9);
   const auto at = mintime::plants::time_energy_optimum(1.0);
   CHECK(std::abs(below.T - std::sqrt(6.0)) < 1e-6);
@@ -31,7 +32,8 @@ TEST_CASE("closed form: the time/energy optimum is continuous at w = 1 and tends
   }
 }
 
-TEST_CASE("the time/energy front of the double integrator matches the closed form on every backend", "[objective]") {
+TEST_CASE("the time/energy front of the double integrator matches the closed form on every backend",
+          "[objective]") {
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     mintime::Solver<TimeEnergyPlant> solver{mintime::SolverOptions(backend)};
@@ -89,7 +91,8 @@ TEST_CASE("a final-state weight alone: maximise the speed reached in a fixed tim
   p.final_state_weight << 0.0, -0.5;
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
-    const auto sol = mintime::Solver<mintime::plants::DoubleIntegrator>(mintime::SolverOptions(backend)).solve(p);
+    const auto sol =
+        mintime::Solver<mintime::plants::DoubleIntegrator>(mintime::SolverOptions(backend)).solve(p);
     INFO(sol.message);
     REQUIRE(sol.status == Status::Solved);
     CHECK(std::abs(sol.T - std::sqrt(2.0)) < 1e-6);
@@ -101,7 +104,8 @@ TEST_CASE("a final-state weight alone: maximise the speed reached in a fixed tim
   CHECK(bad.message.find("final_state_weight") != std::string::npos);
 }
 
-TEST_CASE("multi-stage: the DC motor's voltage limit and the hybrid objective", "[objective][multistage][path]") {
+TEST_CASE("multi-stage: the DC motor's voltage limit and the hybrid objective",
+          "[objective][multistage][path]") {
   const double T_star = 6.6888536587;
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
@@ -141,7 +145,8 @@ void deterministic(mintime::ControllerOptions<Plant>& o) {
 }
 }  // namespace
 
-TEST_CASE("controller: closed loops with the voltage limit and with the hybrid objective", "[objective][control][path]") {
+TEST_CASE("controller: closed loops with the voltage limit and with the hybrid objective",
+          "[objective][control][path]") {
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     mintime::ClosedLoopOptions<mintime::plants::DcMotor> sim;
@@ -157,7 +162,8 @@ TEST_CASE("controller: closed loops with the voltage limit and with the hybrid o
       mintime::plants::DcMotor real;
       real.inertia = 1.1;
       sim.duration = 10.0;
-      const auto log = mintime::simulate_closed_loop(real, controller, model.start, {{0.0, model.target}}, sim);
+      const auto log =
+          mintime::simulate_closed_loop(real, controller, model.start, {{0.0, model.target}}, sim);
       double worst_voltage = 0.0;
       for (const auto& s : log) {
         REQUIRE(s.u.allFinite());
@@ -179,7 +185,8 @@ TEST_CASE("controller: closed loops with the voltage limit and with the hybrid o
       mintime::ClosedLoopOptions<TimeEnergyPlant> loop;
       loop.sample_time = sim.sample_time;
       loop.duration = 5.0;
-      const auto log = mintime::simulate_closed_loop(model.plant, controller, model.start, {{0.0, model.target}}, loop);
+      const auto log =
+          mintime::simulate_closed_loop(model.plant, controller, model.start, {{0.0, model.target}}, loop);
       const auto& end = log.back().x;
       INFO("final state " << end.transpose());
       CHECK(std::abs(end(0) - 1.0) < 0.01);

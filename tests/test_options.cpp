@@ -1,9 +1,9 @@
 // SolverOptions: one surface for both backends, validated before every solve, a bad field named.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <string>
+#include "backends.hpp"
+#include "catch.hpp"
 
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
@@ -33,7 +33,8 @@ TEST_CASE("the default options are valid for every backend built in", "[options]
     CHECK(mintime::validate(SolverOptions(backend)).empty());
   }
   CHECK(SolverOptions().backend == mintime::default_backend());
-  CHECK(mintime::default_backend() == (mintime::ipopt_available() ? SolverBackend::Ipopt : SolverBackend::Native));
+  CHECK(mintime::default_backend() ==
+        (mintime::ipopt_available() ? SolverBackend::Ipopt : SolverBackend::Native));
 }
 
 TEST_CASE("validate names the first bad field", "[options][validation]") {
@@ -86,7 +87,8 @@ TEST_CASE("validate names the first bad field", "[options][validation]") {
   }
 }
 
-TEST_CASE("a solve with bad options returns InvalidOptions naming the field, on every backend", "[options][validation]") {
+TEST_CASE("a solve with bad options returns InvalidOptions naming the field, on every backend",
+          "[options][validation]") {
   const auto problem = mintime::plants::double_integrator_problem(1.0, 2.0);
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
@@ -147,7 +149,8 @@ TEST_CASE("validate refuses finite bounds that the solvers would read as no boun
   CHECK(mintime::validate(infinite).empty());
 }
 
-TEST_CASE("a controller with a bad option names it and steps safely without solving", "[options][validation][control]") {
+TEST_CASE("a controller with a bad option names it and steps safely without solving",
+          "[options][validation][control]") {
   using Plant = mintime::plants::DoubleIntegrator;
   using Options = mintime::ControllerOptions<Plant>;
   const auto problem = mintime::plants::double_integrator_problem(1.0, 2.0);
@@ -164,17 +167,23 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
       {"cold_max_iterations", [](Options& o) { o.cold_max_iterations = 0; }},
       {"restart_budget_seconds", [](Options& o) { o.restart_budget_seconds = -1.0; }},
       {"multi_stage_every", [](Options& o) { o.multi_stage_every = -1; }},
-      {"multi_stage.detection_starts", [](Options& o) { o.multi_stage_every = 10; o.multi_stage.detection_starts = 0; }},
+      {"multi_stage.detection_starts",
+       [](Options& o) {
+         o.multi_stage_every = 10;
+         o.multi_stage.detection_starts = 0;
+       }},
       {"sample_time", [](Options& o) { o.sample_time = -0.001; }},
       {"reinit_after_failures", [](Options& o) { o.reinit_after_failures = 0; }},
       {"reinit_after_early_terminations", [](Options& o) { o.reinit_after_early_terminations = 0; }},
       {"reinit_after_stalled_steps", [](Options& o) { o.reinit_after_stalled_steps = -3; }},
-      {"early_termination_max_violation", [](Options& o) { o.early_termination_max_violation = std::nan(""); }},
+      {"early_termination_max_violation",
+       [](Options& o) { o.early_termination_max_violation = std::nan(""); }},
       {"regulation_weight", [](Options& o) { o.regulation_weight(0) = -0.1; }},
       {"target_control", [](Options& o) { o.target_control(0) = std::numeric_limits<double>::infinity(); }},
       {"state_scale", [](Options& o) { o.state_scale(1) = 0.0; }},
       {"regulation_radius", [](Options& o) { o.regulation_radius = 0.0; }},
-      {"regulation_min_interval", [](Options& o) { o.regulation_min_interval = std::numeric_limits<double>::infinity(); }},
+      {"regulation_min_interval",
+       [](Options& o) { o.regulation_min_interval = std::numeric_limits<double>::infinity(); }},
       {"inaccurate_plan_tolerance", [](Options& o) { o.inaccurate_plan_tolerance = -1.0; }},
       {"preparation_iterations", [](Options& o) { o.preparation_iterations = -1; }},
       {"real_time_min_step", [](Options& o) { o.real_time_min_step = 1.5; }},
@@ -220,7 +229,8 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   CHECK(mintime::validate(o).empty());
   mintime::Controller<Plant> controller(problem, o);
   CHECK(controller.options_error().empty());
-  CHECK(controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), 0.0).status == mintime::StepStatus::Optimal);
+  CHECK(controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), 0.0).status ==
+        mintime::StepStatus::Optimal);
   CHECK(controller.log().size() == 1);
 }
 

@@ -1,12 +1,12 @@
 // The paper's problems on every backend this build has (tests/backends.hpp), checked against
 // the paper's values and against an independent fine re-simulation of the returned controls;
 // bad input refused alike. What only the Ipopt adapter has is in test_ipopt_adapter.cpp.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_paper_problems {
@@ -45,7 +45,8 @@ mintime::Problem<Plant> euler(mintime::Problem<Plant> p) {
 
 }  // namespace
 
-TEST_CASE("rocket, uniform grid with 76 nodes and forward Euler: the paper's reference T", "[paper][rocket]") {
+TEST_CASE("rocket, uniform grid with 76 nodes and forward Euler: the paper's reference T",
+          "[paper][rocket]") {
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
@@ -65,7 +66,8 @@ TEST_CASE("rocket, uniform grid with 76 nodes and forward Euler: the paper's ref
   }
 }
 
-TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity bound, brake", "[paper][rocket]") {
+TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity bound, brake",
+          "[paper][rocket]") {
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
@@ -87,7 +89,8 @@ TEST_CASE("rocket, dynamic grid with 4 nodes: accelerate, cruise on the velocity
   }
 }
 
-TEST_CASE("rocket, uniform grid with 4 nodes is feasible but slower than the dynamic grid", "[paper][rocket]") {
+TEST_CASE("rocket, uniform grid with 4 nodes is feasible but slower than the dynamic grid",
+          "[paper][rocket]") {
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
@@ -97,7 +100,8 @@ TEST_CASE("rocket, uniform grid with 4 nodes is feasible but slower than the dyn
   }
 }
 
-TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper's T = 1.8087 s", "[paper][vdp]") {
+TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper's T = 1.8087 s",
+          "[paper][vdp]") {
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
@@ -106,7 +110,8 @@ TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper'
     REQUIRE(sol.status == Status::SolvedInaccurate);  // Euler x1 again: flagged by the re-simulation
     CHECK(sol.nodes() == 20);
     CHECK(sol.T == Approx(1.8087).margin(5e-4));
-    DYNAMIC_SECTION("with the check switched off the same plan is a plain success (" << mintime::to_string(backend) << ")") {
+    DYNAMIC_SECTION("with the check switched off the same plan is a plain success ("
+                    << mintime::to_string(backend) << ")") {
       mintime::SolverOptions o(backend);
       o.verification.enabled = false;
       const auto unchecked = solve(p, o);
@@ -117,7 +122,8 @@ TEST_CASE("Van der Pol, uniform grid with 20 nodes and forward Euler: the paper'
   }
 }
 
-TEST_CASE("accurate integration: returned controls survive an independent fine re-simulation", "[paper][resimulation]") {
+TEST_CASE("accurate integration: returned controls survive an independent fine re-simulation",
+          "[paper][resimulation]") {
   for (SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     const mintime::SolverOptions options(backend);
@@ -130,7 +136,8 @@ TEST_CASE("accurate integration: returned controls survive an independent fine r
       CHECK(sol.T > 7.5);
       check_resimulation(p, sol);
     }
-    DYNAMIC_SECTION("Van der Pol, dynamic grid with 5 nodes, |x'| <= 0.8 checked at 9 interior points (" << mintime::to_string(backend) << ")") {
+    DYNAMIC_SECTION("Van der Pol, dynamic grid with 5 nodes, |x'| <= 0.8 checked at 9 interior points ("
+                    << mintime::to_string(backend) << ")") {
       auto p = mintime::plants::van_der_pol_problem(4, Grid::Dynamic);
       p.interior_checks = 9;
       const auto sol = solve(p, options);
@@ -169,12 +176,36 @@ TEST_CASE("bad input is refused with a status and a message, never solved", "[pa
       CHECK(sol.message.find("invalid problem") != std::string::npos);
       CHECK(sol.u.empty());
     };
-    { auto q = p; q.start(0) = std::numeric_limits<double>::quiet_NaN(); refused(q); }
-    { auto q = p; q.target(1) = 3.0; refused(q); }
-    { auto q = p; q.state_lower(1) = 2.0; refused(q); }
-    { auto q = p; q.intervals = 0; refused(q); }
-    { auto q = p; q.substeps = 0; refused(q); }
-    { auto q = p; q.interval_max = 0.0; refused(q); }
+    {
+      auto q = p;
+      q.start(0) = std::numeric_limits<double>::quiet_NaN();
+      refused(q);
+    }
+    {
+      auto q = p;
+      q.target(1) = 3.0;
+      refused(q);
+    }
+    {
+      auto q = p;
+      q.state_lower(1) = 2.0;
+      refused(q);
+    }
+    {
+      auto q = p;
+      q.intervals = 0;
+      refused(q);
+    }
+    {
+      auto q = p;
+      q.substeps = 0;
+      refused(q);
+    }
+    {
+      auto q = p;
+      q.interval_max = 0.0;
+      refused(q);
+    }
   }
 }
 

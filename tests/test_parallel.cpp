@@ -2,23 +2,25 @@
 // the number of threads, the size of the job, and whether the helpers spin or sleep.
 // Runs under the thread sanitizer in CI.
 #include <atomic>
-#include "catch.hpp"
 #include <chrono>
-#include <stdexcept>
 #include <mintime/support/parallel_for.hpp>
+#include <stdexcept>
 #include <thread>
 #include <vector>
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_parallel {
 
 namespace {
 /// Runs `jobs` loops of `count` on `pool` and checks that each index ran once per loop.
-void check_each_index_once(mintime::ParallelFor& pool, int count, int jobs, std::chrono::microseconds pause = {}) {
+void check_each_index_once(mintime::ParallelFor& pool, int count, int jobs,
+                           std::chrono::microseconds pause = {}) {
   std::vector<std::atomic<int>> calls(static_cast<std::size_t>(count));
   int wrong = 0;
   for (int j = 0; j < jobs; ++j) {
-    pool.run(count, [&](int i) { calls[static_cast<std::size_t>(i)].fetch_add(1, std::memory_order_relaxed); });
+    pool.run(count,
+             [&](int i) { calls[static_cast<std::size_t>(i)].fetch_add(1, std::memory_order_relaxed); });
     // Right after run(): every index exactly once so far, none still to come.
     for (auto& c : calls) wrong += c.load() != j + 1;
     if (pause.count() > 0) std::this_thread::sleep_for(pause);
@@ -76,10 +78,11 @@ TEST_CASE("ParallelFor rethrows a body's exception on the caller after every ind
   mintime::ParallelFor pool(2);
   for (int thrower : {0, 5}) {  // the caller's first index, and one a helper is likely to take
     std::atomic<int> ran{0};
-    CHECK_THROWS_AS(pool.run(6, [&](int i) {
-                      ran.fetch_add(1);
-                      if (i == thrower) throw std::runtime_error("plant failed");
-                    }),
+    CHECK_THROWS_AS(pool.run(6,
+                             [&](int i) {
+                               ran.fetch_add(1);
+                               if (i == thrower) throw std::runtime_error("plant failed");
+                             }),
                     std::runtime_error);
     CHECK(ran.load() == 6);
   }

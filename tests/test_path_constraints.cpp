@@ -2,13 +2,13 @@
 // constraint gives the same optimum on every backend; the verification catches a violated
 // one; malformed bounds and a NaN constraint give documented statuses. Terminal conditions:
 // target tolerances and terminal constraints r(x(T)) against closed-form optima.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <cmath>
 #include <limits>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/constrained_plants.hpp>
 #include <mintime/plants/zoo.hpp>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_path_constraints {
@@ -18,10 +18,10 @@ using mintime::plants::RocketWithSpeedPath;
 
 namespace {
 
-
 struct NanPath : mintime::plants::DcMotor {
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+            Eigen::Matrix<T, nh, 1>& h) const {
     using std::sqrt;
     h(0) = u(0) + sqrt(x(1) - 100.0);  // NaN everywhere the motor can be
   }
@@ -80,7 +80,9 @@ TEST_CASE("Van der Pol's speed bound as a path constraint with 9 interior checks
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
     const auto a = mintime::Solver<mintime::plants::VanDerPol>(mintime::SolverOptions(backend)).solve(box);
-    const auto b = mintime::Solver<mintime::plants::StateBoundAsPath<mintime::plants::VanDerPol, 1>>(mintime::SolverOptions(backend)).solve(path);
+    const auto b = mintime::Solver<mintime::plants::StateBoundAsPath<mintime::plants::VanDerPol, 1>>(
+                       mintime::SolverOptions(backend))
+                       .solve(path);
     REQUIRE(a.status == Status::Solved);
     REQUIRE(b.status == Status::Solved);
     CHECK(std::abs(a.T - b.T) < 1e-6);
@@ -93,7 +95,9 @@ TEST_CASE("the verification reports a violated path constraint", "[path][verific
   // path-constrained problem, the plan must fail with the violation reported.
   auto free = mintime::plants::rocket_speed_path_problem(3);
   free.path_upper << 10.0;
-  const auto fast = mintime::Solver<RocketWithSpeedPath>(mintime::SolverOptions(mintime::SolverBackend::Native)).solve(free);
+  const auto fast =
+      mintime::Solver<RocketWithSpeedPath>(mintime::SolverOptions(mintime::SolverBackend::Native))
+          .solve(free);
   REQUIRE(mintime::is_success(fast.status));
   const auto limited = mintime::plants::rocket_speed_path_problem(3);
   const auto v = mintime::verify(limited, fast, mintime::VerificationOptions{});
@@ -102,7 +106,8 @@ TEST_CASE("the verification reports a violated path constraint", "[path][verific
   CHECK(v.bound_violation < 1e-6);  // no box is violated
 }
 
-TEST_CASE("malformed path bounds are refused, a NaN path constraint is an evaluation error", "[path][validation]") {
+TEST_CASE("malformed path bounds are refused, a NaN path constraint is an evaluation error",
+          "[path][validation]") {
   auto p = mintime::plants::dc_motor_problem(3);
   p.path_lower << 2.0;  // above the upper bound 1.5
   CHECK(mintime::validate(p).find("path constraint 0") != std::string::npos);
@@ -137,7 +142,8 @@ TEST_CASE("a target tolerance: rest to rest over 4 within 0.5 takes 2*sqrt(3.5)"
   p.target_tolerance << 0.5, 0.0;  // the position within 0.5, the speed exactly 0
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO(mintime::to_string(backend));
-    const auto sol = mintime::Solver<mintime::plants::DoubleIntegrator>(mintime::SolverOptions(backend)).solve(p);
+    const auto sol =
+        mintime::Solver<mintime::plants::DoubleIntegrator>(mintime::SolverOptions(backend)).solve(p);
     REQUIRE(mintime::is_success(sol.status));
     CHECK(std::abs(sol.T - 2.0 * std::sqrt(3.5)) < 1e-6);
     CHECK(std::abs(sol.s.back()(0) - 3.5) < 1e-6);
@@ -147,7 +153,8 @@ TEST_CASE("a target tolerance: rest to rest over 4 within 0.5 takes 2*sqrt(3.5)"
   CHECK(mintime::validate(p).find("target_tolerance") != std::string::npos);
 }
 
-TEST_CASE("multi-stage with a terminal constraint: from 20 nodes to the one interval of full thrust", "[terminal][multistage]") {
+TEST_CASE("multi-stage with a terminal constraint: from 20 nodes to the one interval of full thrust",
+          "[terminal][multistage]") {
   // r = x1 = 4, the speed free: the optimum is one arc (u = 1, T = sqrt(8)), so n* = 2 nodes.
   const auto p = reach_position_problem(19);
   for (mintime::SolverBackend backend : tests::backends()) {

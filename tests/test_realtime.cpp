@@ -6,14 +6,14 @@
 // Ipopt by mintime::in_foreign_code(): the Ipopt adapter marks its calls into Ipopt and
 // Ipopt's callbacks into the library. The native solver must not allocate at all, not even
 // through malloc.
-#include "catch.hpp"
+#include <atomic>
+#include <chrono>
 #include <cstdlib>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
-#include <atomic>
-#include <chrono>
 #include <new>
 #include <thread>
+#include "catch.hpp"
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);
@@ -30,7 +30,8 @@ std::atomic<long> all_threads_malloc_calls{0};
 
 void count_malloc() {
   if (counting) ++malloc_calls;
-  if (counting_all_threads.load(std::memory_order_relaxed)) all_threads_malloc_calls.fetch_add(1, std::memory_order_relaxed);
+  if (counting_all_threads.load(std::memory_order_relaxed))
+    all_threads_malloc_calls.fetch_add(1, std::memory_order_relaxed);
 }
 
 void* counted(std::size_t size) {
@@ -142,7 +143,8 @@ TEST_CASE("warm-started servo controller steps allocate nothing in the library's
 #endif
 
 #ifdef MINTIME_WITH_IPOPT
-TEST_CASE("warm-started rocket controller steps allocate nothing in the library's code", "[realtime][rocket]") {
+TEST_CASE("warm-started rocket controller steps allocate nothing in the library's code",
+          "[realtime][rocket]") {
   mintime::ControllerOptions<Rocket> options(mintime::SolverBackend::Ipopt);
   options.sample_time = 0.1;
   options.step_budget_seconds = 10.0;
@@ -207,20 +209,23 @@ TEST_CASE("a warm-started native solve allocates nothing, not even in SuiteSpars
 #ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
   for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Klu}) {
 #else
-  for (mintime::KktBackend backend : {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Cholmod, mintime::KktBackend::Klu}) {
+  for (mintime::KktBackend backend :
+       {mintime::KktBackend::EigenLdlt, mintime::KktBackend::Cholmod, mintime::KktBackend::Klu}) {
 #endif
     INFO("backend " << mintime::to_string(backend));
     mintime::SolverOptions o(mintime::SolverBackend::Native);
     o.native.linear_solver = backend;
     mintime::Solution<Rocket> out;
-    const long calls = warm_native_resolve_mallocs<AllocationWindow>(o, [] { return malloc_calls; }, out);
+    const long calls = warm_native_resolve_mallocs<AllocationWindow>(
+        o, [] { return malloc_calls; }, out);
     CHECK(mintime::is_success(out.status));
     CHECK(out.iterations >= 1);
     CHECK(calls == 0);
   }
 }
 
-TEST_CASE("a warm-started native solve on two evaluation threads allocates nothing on any thread", "[realtime][native]") {
+TEST_CASE("a warm-started native solve on two evaluation threads allocates nothing on any thread",
+          "[realtime][native]") {
   {  // the all-threads counter sees an allocation made on the pool's helper thread
     mintime::ParallelFor pool(2);
     const auto caller = std::this_thread::get_id();
@@ -247,8 +252,8 @@ TEST_CASE("a warm-started native solve on two evaluation threads allocates nothi
   mintime::SolverOptions o(mintime::SolverBackend::Native);
   o.threads = 2;  // the pool and its helper are created in the first solve
   mintime::Solution<Rocket> out;
-  const long calls =
-      warm_native_resolve_mallocs<AllThreadsAllocationWindow>(o, [] { return all_threads_malloc_calls.load(); }, out);
+  const long calls = warm_native_resolve_mallocs<AllThreadsAllocationWindow>(
+      o, [] { return all_threads_malloc_calls.load(); }, out);
   CHECK(mintime::is_success(out.status));
   CHECK(out.iterations >= 1);
   CHECK(calls == 0);
@@ -272,7 +277,8 @@ TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][nativ
       if (k >= 2) calls += malloc_calls;
     }
     // 8 iterations per step: some steps end early (their iterate is applied or continued).
-    if (step.status == mintime::StepStatus::Optimal || step.status == mintime::StepStatus::EarlyTerminated) ++solved;
+    if (step.status == mintime::StepStatus::Optimal || step.status == mintime::StepStatus::EarlyTerminated)
+      ++solved;
     x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
   }
   CHECK(solved > 950);
@@ -308,7 +314,8 @@ TEST_CASE("real-time iteration steps at 1 kHz allocate nothing", "[realtime][nat
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
 
-TEST_CASE("plant parameters changed between native steps take effect and allocate nothing", "[realtime][native][servo]") {
+TEST_CASE("plant parameters changed between native steps take effect and allocate nothing",
+          "[realtime][native][servo]") {
   // The servo's inertia is 15 % higher than the model's; at 0.3 s the controller learns it.
   // (With 8 iterations per step a warm solve near the target fails once and the step after
   // that Fallback allocates inside the native solver: a known gap, see docs/reliability.md.)

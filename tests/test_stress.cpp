@@ -1,11 +1,11 @@
 // A short, deterministic subset of benchmarks/stress: random problems from a seeded generator,
 // each answer verified or refused with a documented status.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <mintime/mintime.hpp>
 #include <mintime/plants/held_out_plants.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <random>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_stress {
@@ -68,7 +68,8 @@ TEST_CASE("held-out double integrator: random distances and velocity bounds give
   }
 }
 
-TEST_CASE("rocket: random starts and targets, some unreachable, are verified or refused", "[stress][rocket]") {
+TEST_CASE("rocket: random starts and targets, some unreachable, are verified or refused",
+          "[stress][rocket]") {
   for (mintime::SolverBackend backend : tests::backends()) {
     INFO("backend " << mintime::to_string(backend));
     check_random_rockets(mintime::SolverOptions(backend));

@@ -2,13 +2,13 @@
 // the optima computed without this library (tools/zoo_optima, closed forms), and the cold-start
 // cascade (solvers/cold_start.hpp) turns the paper's guess's false "infeasible" into the optimum.
 // The full grid sweep, the multi-stage search and the closed loops are in benchmarks/zoo.
-#include "backends.hpp"
-#include "catch.hpp"
 #include <algorithm>
 #include <cmath>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/zoo.hpp>
 #include <string>
+#include "backends.hpp"
+#include "catch.hpp"
 
 // Every test file has its own namespace: they are compiled together (tests/CMakeLists.txt).
 namespace test_zoo {
@@ -21,8 +21,8 @@ namespace {
 template <class Plant>
 void check_optimum(const mintime::plants::ZooProblem<Plant>& z, const mintime::Problem<Plant>& p,
                    const mintime::Solution<Plant>& sol) {
-  INFO(z.name << " on " << p.intervals << " intervals: " << mintime::to_string(sol.status) << ", T = " << sol.T
-              << " (T* = " << z.optimal_time << "), " << sol.message);
+  INFO(z.name << " on " << p.intervals << " intervals: " << mintime::to_string(sol.status)
+              << ", T = " << sol.T << " (T* = " << z.optimal_time << "), " << sol.message);
   REQUIRE(mintime::is_success(sol.status));
   const auto check = mintime::resimulate(p, sol);
   CHECK(check.target_error < 1e-3);
@@ -54,7 +54,8 @@ TEST_CASE("zoo: every problem on its minimal grid reaches T* from the default st
   }
 }
 
-TEST_CASE("zoo: the cascade finds the reversal that the straight-line guess calls infeasible", "[zoo][cold_start]") {
+TEST_CASE("zoo: the cascade finds the reversal that the straight-line guess calls infeasible",
+          "[zoo][cold_start]") {
   const auto z = mintime::plants::zoo_double_integrator_reversal();
   using Plant = mintime::plants::DoubleIntegrator;
   for (SolverBackend backend : tests::backends()) {
@@ -96,7 +97,8 @@ TEST_CASE("zoo: the paper's guess alone is one solve", "[zoo][cold_start]") {
   CHECK(cascade.iterations > single.iterations);
 }
 
-TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo's regulation", "[zoo][control][native]") {
+TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo's regulation",
+          "[zoo][control][native]") {
   // The real lag 1.3 and 1.5 times the model's. With the acceleration counted like the other
   // states (state_scale 1), its swings near the target left the regulation zone and 11 of 16
   // such moves ended in a bang-bang limit cycle (|a| ~ 0.8); the zoo counts it a fifth.
@@ -122,12 +124,14 @@ TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo'
       Plant truth;
       truth.lag *= lag;
       mintime::Controller<Plant> controller(problem, options);
-      const auto log = mintime::simulate_closed_loop(truth, controller, mintime::StateOf<Plant>::Zero(),
-                                                     {{0.0, mintime::StateOf<Plant>(1.0, 0, 0)}, {4.0, mintime::StateOf<Plant>(second, 0, 0)}}, sim);
+      const auto log = mintime::simulate_closed_loop(
+          truth, controller, mintime::StateOf<Plant>::Zero(),
+          {{0.0, mintime::StateOf<Plant>(1.0, 0, 0)}, {4.0, mintime::StateOf<Plant>(second, 0, 0)}}, sim);
       REQUIRE(log.size() == 800);
       for (std::size_t end : {400, 800}) {  // the last 0.5 s before each new target, and of the run
         double worst = 0.0;
-        for (std::size_t k = end - 50; k < end; ++k) worst = std::max(worst, (log[k].x - log[k].target).lpNorm<Eigen::Infinity>());
+        for (std::size_t k = end - 50; k < end; ++k)
+          worst = std::max(worst, (log[k].x - log[k].target).lpNorm<Eigen::Infinity>());
         INFO("until t = " << 0.01 * static_cast<double>(end) << " s");
         CHECK(worst < 0.02);
       }

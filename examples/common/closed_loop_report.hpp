@@ -37,9 +37,10 @@ struct Extra {
 /// 0 when every target was reached and every file written, 1 otherwise.
 template <class Plant>
 int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::string& description,
-                       const mintime::Controller<Plant>& controller, const mintime::ControllerOptions<Plant>& options,
-                       const mintime::ClosedLoopOptions<Plant>& simulation, const mintime::ClosedLoopLog<Plant>& log,
-                       const std::vector<Extra>& extras = {}) {
+                       const mintime::Controller<Plant>& controller,
+                       const mintime::ControllerOptions<Plant>& options,
+                       const mintime::ClosedLoopOptions<Plant>& simulation,
+                       const mintime::ClosedLoopLog<Plant>& log, const std::vector<Extra>& extras = {}) {
   constexpr double tolerance = 1e-2;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const mintime::Problem<Plant>& problem = controller.problem();
@@ -92,14 +93,16 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   for (std::size_t k = 1; k < log.size(); ++k) latency.push_back(log[k].step.feedback_ms);
   const mintime::StepTiming feedback = mintime::step_timing(std::move(latency));
   const bool any_feedback = feedback.steps > 0;
-  const double latency_median = any_feedback ? feedback.median_ms : nan, latency_p99 = any_feedback ? feedback.p99_ms : nan,
+  const double latency_median = any_feedback ? feedback.median_ms : nan,
+               latency_p99 = any_feedback ? feedback.p99_ms : nan,
                latency_max = any_feedback ? feedback.max_ms : nan;
   const auto over_sample_time =
       std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.step_ms > sample_ms; });
   Json status_counts = Json::object();
   using mintime::StepStatus;
-  for (const StepStatus status : {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback, StepStatus::NoPlan,
-                                  StepStatus::InvalidInput, StepStatus::InvalidOptions, StepStatus::RealTimeIteration})
+  for (const StepStatus status :
+       {StepStatus::Optimal, StepStatus::EarlyTerminated, StepStatus::Fallback, StepStatus::NoPlan,
+        StepStatus::InvalidInput, StepStatus::InvalidOptions, StepStatus::RealTimeIteration})
     status_counts[mintime::to_string(status)] =
         std::count_if(log.begin(), log.end(), [&](const auto& s) { return s.step.status == status; });
   // The grid over the run (it changes with multi-stage steps): fewest and most nodes, grids adopted.
@@ -115,16 +118,19 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   for (const auto& s : log) {
     state_min = state_min.cwiseMin(s.x);
     state_max = state_max.cwiseMax(s.x);
-    bound_violation = std::max({bound_violation, (problem.state_lower - s.x).maxCoeff(), (s.x - problem.state_upper).maxCoeff()});
+    bound_violation = std::max(
+        {bound_violation, (problem.state_lower - s.x).maxCoeff(), (s.x - problem.state_upper).maxCoeff()});
   }
   const std::string controller_setup = format(
-      "%s grid, %d nodes, %s x %d substeps, %d interior checks, %s solver; step budget %.4g ms, cold solve budget %.4g ms",
-      mintime::to_string(problem.grid), problem.nodes(), mintime::to_string(problem.integrator), problem.substeps,
-      problem.interior_checks, mintime::to_string(options.solver.backend), options.step_budget_seconds * 1e3,
-      options.cold_budget_seconds * 1e3);
-  std::string plant_setup = format("%s x %d substeps per %.4g ms sample (%.4g Hz), %.4g s, %d steps",
-                                   mintime::to_string(simulation.integrator), simulation.substeps, sample_ms,
-                                   1.0 / simulation.sample_time, simulation.duration, static_cast<int>(log.size()));
+      "%s grid, %d nodes, %s x %d substeps, %d interior checks, %s solver; step budget %.4g ms, cold solve "
+      "budget %.4g ms",
+      mintime::to_string(problem.grid), problem.nodes(), mintime::to_string(problem.integrator),
+      problem.substeps, problem.interior_checks, mintime::to_string(options.solver.backend),
+      options.step_budget_seconds * 1e3, options.cold_budget_seconds * 1e3);
+  std::string plant_setup =
+      format("%s x %d substeps per %.4g ms sample (%.4g Hz), %.4g s, %d steps",
+             mintime::to_string(simulation.integrator), simulation.substeps, sample_ms,
+             1.0 / simulation.sample_time, simulation.duration, static_cast<int>(log.size()));
   if (!simulation.measurement_noise.isZero()) {
     plant_setup += ", measurement noise (std)";
     for (int i = 0; i < Plant::nx; ++i) plant_setup += format(" %.3g", simulation.measurement_noise[i]);
@@ -133,53 +139,86 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
   if (flags.json) {
     Json listed = Json::array();  // the whole targets, or one component of each (the servo's angles)
     for (const auto& target : targets)
-      if (info.target_component >= 0) listed.push_back(target[static_cast<std::size_t>(info.target_component)]);
+      if (info.target_component >= 0)
+        listed.push_back(target[static_cast<std::size_t>(info.target_component)]);
       else listed.push_back(target);
-    Json json{{"example", info.program}, {"mode", "closed-loop"}, {"description", description}, {"targets", listed},
-              {"target_times", commanded_at}, {"targets_reached", targets_reached}, {"all_reached", all_reached},
-              {"reached", reached}, {"final_error", final_error}, {"checked_at", checked_at}, {"settle_time", settle_time},
-              {"tolerance", tolerance}, {"steps", log.size()}, {"sample_time", simulation.sample_time},
-              {"rate_hz", 1.0 / simulation.sample_time}, {"duration", simulation.duration},
-              {"step_budget_ms", options.step_budget_seconds * 1e3}, {"step_ms_median", all.median_ms},
-              {"step_ms_p99", all.p99_ms}, {"step_ms_max", all.max_ms}, {"step_ms_max_after_first", warm_max_ms},
-              {"first_step_ms", log.front().step.step_ms}, {"steps_over_sample_time", over_sample_time},
-              {"feedback_ms_median", latency_median}, {"feedback_ms_p99", latency_p99}, {"feedback_ms_max", latency_max},
+    Json json{{"example", info.program},
+              {"mode", "closed-loop"},
+              {"description", description},
+              {"targets", listed},
+              {"target_times", commanded_at},
+              {"targets_reached", targets_reached},
+              {"all_reached", all_reached},
+              {"reached", reached},
+              {"final_error", final_error},
+              {"checked_at", checked_at},
+              {"settle_time", settle_time},
+              {"tolerance", tolerance},
+              {"steps", log.size()},
+              {"sample_time", simulation.sample_time},
+              {"rate_hz", 1.0 / simulation.sample_time},
+              {"duration", simulation.duration},
+              {"step_budget_ms", options.step_budget_seconds * 1e3},
+              {"step_ms_median", all.median_ms},
+              {"step_ms_p99", all.p99_ms},
+              {"step_ms_max", all.max_ms},
+              {"step_ms_max_after_first", warm_max_ms},
+              {"first_step_ms", log.front().step.step_ms},
+              {"steps_over_sample_time", over_sample_time},
+              {"feedback_ms_median", latency_median},
+              {"feedback_ms_p99", latency_p99},
+              {"feedback_ms_max", latency_max},
               {"real_time_iteration", options.real_time_iteration},
-              {"status_counts", status_counts}, {"nodes_min", nodes_min}, {"nodes_max", nodes_max},
-              {"grids_adopted", grids_adopted}, {"final_state", to_vector(log.back().x)},
-              {"state_min", to_vector(state_min)}, {"state_max", to_vector(state_max)},
-              {"max_bound_violation", bound_violation}, {"measurement_noise", to_vector(simulation.measurement_noise)},
-              {"controller", controller_setup}, {"solver", mintime::to_string(options.solver.backend)},
-              {"threads", mintime::effective_threads(options.solver.threads)}, {"plant", plant_setup},
+              {"status_counts", status_counts},
+              {"nodes_min", nodes_min},
+              {"nodes_max", nodes_max},
+              {"grids_adopted", grids_adopted},
+              {"final_state", to_vector(log.back().x)},
+              {"state_min", to_vector(state_min)},
+              {"state_max", to_vector(state_max)},
+              {"max_bound_violation", bound_violation},
+              {"measurement_noise", to_vector(simulation.measurement_noise)},
+              {"controller", controller_setup},
+              {"solver", mintime::to_string(options.solver.backend)},
+              {"threads", mintime::effective_threads(options.solver.threads)},
+              {"plant", plant_setup},
               {"options_error", controller.options_error()}};
     for (const Extra& e : extras) json[e.key] = e.value;
     std::cout << json.dump(2) << "\n";
   } else {
-    std::cout << info.title << ", closed loop\n" << description << "\ncontroller  " << controller_setup
-              << "\nplant       " << plant_setup << "\n\n";
+    std::cout << info.title << ", closed loop\n"
+              << description << "\ncontroller  " << controller_setup << "\nplant       " << plant_setup
+              << "\n\n";
     if (!controller.options_error().empty())
-      std::cout << "options refused     " << controller.options_error() << " (every step: invalid_options)\n\n";
+      std::cout << "options refused     " << controller.options_error()
+                << " (every step: invalid_options)\n\n";
     for (std::size_t j = 0; j < targets.size(); ++j)
       std::cout << "target " << j + 1 << "  " << describe(targets[j])
                 << format("  (from t = %.3f s): %s, error %.2e at t = %.3f s", commanded_at[j],
                           reached[j] ? "reached" : "NOT REACHED", final_error[j], checked_at[j])
                 << (reached[j] ? format(", within %g after %.3f s", tolerance, settle_time[j]) : "") << "\n";
-    std::cout << "\ntargets reached     " << targets_reached << " of " << targets.size() << "\n"
-              << format("step time [ms]      median %.3f, p99 %.3f, max %.3f over %d steps\n", all.median_ms, all.p99_ms,
-                        all.max_ms, all.steps)
-              << format("                    first (cold) step %.3f, max after it %.3f; steps longer than the %.4g ms "
-                        "sample time: %d\n",
-                        log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
-              << format("feedback latency    median %.4f, p99 %.4f, max %.4f ms (until u is known%s)\n", latency_median,
-                        latency_p99, latency_max, options.real_time_iteration ? "; real-time iteration" : "")
-              << "step status        ";
+    std::cout
+        << "\ntargets reached     " << targets_reached << " of " << targets.size() << "\n"
+        << format("step time [ms]      median %.3f, p99 %.3f, max %.3f over %d steps\n", all.median_ms,
+                  all.p99_ms, all.max_ms, all.steps)
+        << format(
+               "                    first (cold) step %.3f, max after it %.3f; steps longer than the %.4g ms "
+               "sample time: %d\n",
+               log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
+        << format("feedback latency    median %.4f, p99 %.4f, max %.4f ms (until u is known%s)\n",
+                  latency_median, latency_p99, latency_max,
+                  options.real_time_iteration ? "; real-time iteration" : "")
+        << "step status        ";
     for (auto it = status_counts.begin(); it != status_counts.end(); ++it)
       std::cout << (it == status_counts.begin() ? " " : ", ") << it.key() << " " << it.value();
     std::cout << format("\nnodes               %d to %d", nodes_min, nodes_max)
-              << (options.multi_stage_every > 0 ? format(" (%d grids adopted from multi-stage steps)", grids_adopted) : "")
+              << (options.multi_stage_every > 0
+                      ? format(" (%d grids adopted from multi-stage steps)", grids_adopted)
+                      : "")
               << "\nfinal state         " << describe(to_vector(log.back().x)) << "\n"
               << format("bound violation     %.3g (true state vs the state bounds)\n", bound_violation);
-    for (const Extra& e : extras) std::cout << format("%-20s%.7g ", e.label.c_str(), e.value) << e.unit << "\n";
+    for (const Extra& e : extras)
+      std::cout << format("%-20s%.7g ", e.label.c_str(), e.value) << e.unit << "\n";
   }
 
   std::ostream& notes = flags.json ? std::cerr : std::cout;  // stdout holds only the JSON object

@@ -85,19 +85,25 @@ inline void add_problem_flags(CLI::App& app, Flags& flags, const std::string& cl
   const std::vector<CLI::Option*> discretisation{
       app.add_option("--grid", flags.grid, "shooting grid (default: dynamic)")
           ->transform(one_of<mintime::Grid>({mintime::Grid::Dynamic, mintime::Grid::Uniform})),
-      app.add_option("--nodes", flags.nodes, "shooting nodes (intervals = N-1)")->type_name("N")->check(CLI::Range(2, 100000)),
+      app.add_option("--nodes", flags.nodes, "shooting nodes (intervals = N-1)")
+          ->type_name("N")
+          ->check(CLI::Range(2, 100000)),
       app.add_option("--integrator", flags.integrator, "integration scheme of the intervals")
           ->transform(one_of<Integrator>({Integrator::Euler, Integrator::RK4, Integrator::RK5})),
-      app.add_option("--substeps", flags.substeps, "integrator steps per interval")->type_name("M")->check(CLI::Range(1, 100000)),
+      app.add_option("--substeps", flags.substeps, "integrator steps per interval")
+          ->type_name("M")
+          ->check(CLI::Range(1, 100000)),
       app.add_option("--checks", flags.checks, "interior state-bound checks per interval; C+1 must divide M")
           ->type_name("C")
           ->check(CLI::Range(0, 100000))};
   using mintime::Derivatives;
   app.add_option("--derivatives", flags.solver.derivatives, "(default: exact)")
-      ->transform(one_of<Derivatives>({Derivatives::Exact, Derivatives::FiniteDifference, Derivatives::LimitedMemory}));
+      ->transform(one_of<Derivatives>(
+          {Derivatives::Exact, Derivatives::FiniteDifference, Derivatives::LimitedMemory}));
   CLI::Option* csv = add_solver_and_output_flags(app, flags);
   const auto mode = [&](const std::string& name, Mode value, const std::string& help) {
-    return app.add_flag_callback(name, [&flags, value] { flags.mode = value; }, help);
+    return app.add_flag_callback(
+        name, [&flags, value] { flags.mode = value; }, help);
   };
   CLI::Option* multi = mode("--multi-stage", Mode::MultiStage,
                             "reduce the requested grid with the paper's multi-stage procedure "
@@ -113,8 +119,10 @@ inline void add_problem_flags(CLI::App& app, Flags& flags, const std::string& cl
   for (CLI::Option* option : discretisation) closed->excludes(option);
   csv->needs(closed);
   app.callback([&flags] {
-    if (flags.solver.backend == mintime::SolverBackend::Native && flags.solver.derivatives == Derivatives::LimitedMemory)
-      throw CLI::ValidationError("--derivatives", "--solver native needs second derivatives (exact or finite-difference)");
+    if (flags.solver.backend == mintime::SolverBackend::Native &&
+        flags.solver.derivatives == Derivatives::LimitedMemory)
+      throw CLI::ValidationError("--derivatives",
+                                 "--solver native needs second derivatives (exact or finite-difference)");
   });
 }
 

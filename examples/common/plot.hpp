@@ -41,7 +41,8 @@ struct ExampleInfo {
 template <class Plant>
 std::vector<double> node_times(const mintime::Solution<Plant>& solution) {
   std::vector<double> t;
-  for (std::size_t k = 0; k < solution.s.size(); ++k) t.push_back(k == 0 ? 0.0 : t.back() + solution.dt[k - 1]);
+  for (std::size_t k = 0; k < solution.s.size(); ++k)
+    t.push_back(k == 0 ? 0.0 : t.back() + solution.dt[k - 1]);
   return t;
 }
 
@@ -111,7 +112,8 @@ inline bool run_gnuplot(const std::string& program, const std::string& png, cons
   FILE* pipe = popen("gnuplot >/dev/null", "w");
   const bool written = pipe && std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
   if (pipe && pclose(pipe) == 0 && written) return true;
-  std::cerr << program << ": error: cannot plot " << png << ": gnuplot failed or is missing (Debian: gnuplot-nox)\n";
+  std::cerr << program << ": error: cannot plot " << png
+            << ": gnuplot failed or is missing (Debian: gnuplot-nox)\n";
   return false;
 }
 
@@ -119,17 +121,20 @@ inline bool run_gnuplot(const std::string& program, const std::string& png, cons
 /// (NaN curves, which draw nothing) once above them all: per-panel keys would hide curves.
 /// On failure says why on stderr and returns false.
 inline bool render(const ExampleInfo& info, const std::string& png, const std::string& title, double t_end,
-                   const std::string& data, const std::vector<std::string>& series, const std::string& legend) {
+                   const std::string& data, const std::vector<std::string>& series,
+                   const std::string& legend) {
   std::vector<Channel> channels = info.states;
   channels.insert(channels.end(), info.controls.begin(), info.controls.end());
   channels.insert(channels.end(), info.paths.begin(), info.paths.end());
   std::ostringstream gp;
   gp.precision(17);
-  gp << data << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\nset output " << quote(png) << "\n"
+  gp << data << "set terminal pngcairo size 900,700 enhanced font 'Sans,9'\nset output " << quote(png)
+     << "\n"
      // Fixed screen margins keep the time axes aligned and leave room for title and legend.
      << "set multiplot layout " << series.size() << ",1 title " << quote(title)
      << " font 'Sans,11' margins 0.1, 0.97, 0.07, 0.86 spacing 0, 0.085\n"
-     << "set xrange [0:" << t_end << "]\nset offsets 0, 0, graph 0.1, graph 0.1\nset grid\n"  // curves on a bound stay off the frame
+     << "set xrange [0:" << t_end
+     << "]\nset offsets 0, 0, graph 0.1, graph 0.1\nset grid\n"  // curves on a bound stay off the frame
      << "set key horizontal reverse Left center at screen 0.5, 0.935 font 'Sans,9' samplen 3\n";
   for (std::size_t p = 0; p < series.size(); ++p)
     gp << "set title " << quote(channels[p].title) << "\nset ylabel " << quote(channels[p].axis) << "\n"
@@ -140,7 +145,8 @@ inline bool render(const ExampleInfo& info, const std::string& png, const std::s
 }
 
 template <class Plant, class Controls>
-void add_control_panels(std::vector<std::string>& series, const mintime::Problem<Plant>& problem, const Controls& u) {
+void add_control_panels(std::vector<std::string>& series, const mintime::Problem<Plant>& problem,
+                        const Controls& u) {
   for (int j = 0; j < Plant::nu; ++j)
     series.push_back("$u using 1:" + std::to_string(j + 2) + " with steps " + kControl + " notitle" +
                      bounds(problem.control_lower[j], problem.control_upper[j], span(j, u)));
@@ -180,13 +186,14 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
   std::vector<std::string> series;
   for (int i = 0; i < Plant::nx; ++i) {
     const std::string column = std::to_string(i + 2);
-    series.push_back("$fine using 1:" + column + " with lines " + kState + " notitle, $nodes using 1:" + column +
-                     " with points " + kNode + " notitle" +
+    series.push_back("$fine using 1:" + column + " with lines " + kState +
+                     " notitle, $nodes using 1:" + column + " with points " + kNode + " notitle" +
                      bounds(problem.state_lower[i], problem.state_upper[i], span(i, fine_x, solution.s)));
   }
   add_control_panels(series, problem, u);
-  std::string data = datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u);
-  if constexpr (mintime::path_count<Plant> > 0) {
+  std::string data =
+      datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u);
+  if constexpr (mintime::path_count < Plant >> 0) {
     // h(x(t), u(t)) along the fine re-simulation; at a node the interval that ends there.
     std::vector<Eigen::Matrix<double, mintime::path_count<Plant>, 1>> h;
     mintime::PathPoint<Plant> at;
@@ -201,8 +208,9 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
                        bounds(problem.path_lower[r], problem.path_upper[r], span(r, h)));
     data += datablock("$h", fine_t, h);
   }
-  const std::string legend = ", NaN with lines " + kState + " title 'state (fine RK4 re-simulation)', NaN with points " +
-                             kNode + " title 'shooting nodes', NaN with steps " + kControl +
+  const std::string legend = ", NaN with lines " + kState +
+                             " title 'state (fine RK4 re-simulation)', NaN with points " + kNode +
+                             " title 'shooting nodes', NaN with steps " + kControl +
                              " title 'control', NaN with lines " + kBound + " title 'bound'";
   return render(info, png, title, t.back(), data, series, legend);
 }
@@ -211,7 +219,8 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
 /// controller's (bounds, free target components). On failure says why and returns false.
 template <class Plant>
 bool plot_closed_loop(const std::string& png, const ExampleInfo& info, const std::string& title,
-                      const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log, double sample_time) {
+                      const mintime::Problem<Plant>& problem, const mintime::ClosedLoopLog<Plant>& log,
+                      double sample_time) {
   using namespace detail;
   std::vector<double> t;
   std::vector<mintime::StateOf<Plant>> x, target;
@@ -230,16 +239,18 @@ bool plot_closed_loop(const std::string& png, const ExampleInfo& info, const std
   for (int i = 0; i < Plant::nx; ++i) {
     const std::string column = std::to_string(i + 2);
     const bool fixed = !problem.target_free[static_cast<std::size_t>(i)];
-    series.push_back("$x using 1:" + column + " with lines " + kState + " notitle" +
-                     (fixed ? ", $target using 1:" + column + " with steps " + kTarget + " notitle" : "") +
-                     bounds(problem.state_lower[i], problem.state_upper[i], fixed ? span(i, x, target) : span(i, x)));
+    series.push_back(
+        "$x using 1:" + column + " with lines " + kState + " notitle" +
+        (fixed ? ", $target using 1:" + column + " with steps " + kTarget + " notitle" : "") +
+        bounds(problem.state_lower[i], problem.state_upper[i], fixed ? span(i, x, target) : span(i, x)));
   }
   add_control_panels(series, problem, u);
-  const std::string legend = ", NaN with lines " + kState + " title 'plant state', NaN with steps " + kTarget +
-                             " title 'commanded target', NaN with steps " + kControl + " title 'applied control', NaN with lines " +
-                             kBound + " title 'bound'";
-  return render(info, png, title, t.back(), datablock("$x", t, x) + datablock("$target", t, target) + datablock("$u", t, u),
-                series, legend);
+  const std::string legend = ", NaN with lines " + kState + " title 'plant state', NaN with steps " +
+                             kTarget + " title 'commanded target', NaN with steps " + kControl +
+                             " title 'applied control', NaN with lines " + kBound + " title 'bound'";
+  return render(info, png, title, t.back(),
+                datablock("$x", t, x) + datablock("$target", t, target) + datablock("$u", t, u), series,
+                legend);
 }
 
 }  // namespace examples

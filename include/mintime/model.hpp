@@ -35,11 +35,12 @@ namespace detail {
 template <class Plant, class T, class = void>
 struct callable_with : std::false_type {};
 template <class Plant, class T>
-struct callable_with<Plant, T,
-                     std::void_t<decltype(std::declval<const Plant&>()(
-                         std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
-                         std::declval<const Eigen::Matrix<T, Plant::nu, 1>&>(),
-                         std::declval<Eigen::Matrix<T, Plant::nx, 1>&>()))>> : std::true_type {};
+struct callable_with<
+    Plant, T,
+    std::void_t<decltype(std::declval<const Plant&>()(std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
+                                                      std::declval<const Eigen::Matrix<T, Plant::nu, 1>&>(),
+                                                      std::declval<Eigen::Matrix<T, Plant::nx, 1>&>()))>>
+    : std::true_type {};
 }  // namespace detail
 
 /// Path constraints (optional): a plant that declares `static constexpr int nh` and
@@ -74,7 +75,8 @@ template <class Plant, class T>
 struct terminal_callable_with<Plant, T,
                               std::void_t<decltype(std::declval<const Plant&>().terminal(
                                   std::declval<const Eigen::Matrix<T, Plant::nx, 1>&>(),
-                                  std::declval<Eigen::Matrix<T, terminal_count<Plant>, 1>&>()))>> : std::true_type {};
+                                  std::declval<Eigen::Matrix<T, terminal_count<Plant>, 1>&>()))>>
+    : std::true_type {};
 template <class Plant, class T, class = void>
 struct path_callable_with : std::false_type {};
 template <class Plant, class T>
@@ -93,14 +95,18 @@ constexpr bool check_plant() {
   static_assert(detail::callable_with<Plant, double>::value,
                 "Plant must provide: template <class T> void operator()(const Eigen::Matrix<T,nx,1>& x, "
                 "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nx,1>& dx) const");
-  static_assert(path_count<Plant> >= 0, "Plant::nh (number of path constraints) must be a constexpr int >= 0");
-  static_assert(path_count<Plant> == 0 || detail::path_callable_with<Plant, double>::value,
-                "a Plant with nh > 0 must provide: template <class T> void path(const Eigen::Matrix<T,nx,1>& x, "
-                "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nh,1>& h) const");
-  static_assert(terminal_count<Plant> >= 0, "Plant::nr (number of terminal constraints) must be a constexpr int >= 0");
-  static_assert(terminal_count<Plant> == 0 || detail::terminal_callable_with<Plant, double>::value,
-                "a Plant with nr > 0 must provide: template <class T> void terminal(const Eigen::Matrix<T,nx,1>& x, "
-                "Eigen::Matrix<T,nr,1>& r) const");
+  static_assert(path_count<Plant> >= 0,
+                "Plant::nh (number of path constraints) must be a constexpr int >= 0");
+  static_assert(
+      path_count<Plant> == 0 || detail::path_callable_with<Plant, double>::value,
+      "a Plant with nh > 0 must provide: template <class T> void path(const Eigen::Matrix<T,nx,1>& x, "
+      "const Eigen::Matrix<T,nu,1>& u, Eigen::Matrix<T,nh,1>& h) const");
+  static_assert(terminal_count<Plant> >= 0,
+                "Plant::nr (number of terminal constraints) must be a constexpr int >= 0");
+  static_assert(
+      terminal_count<Plant> == 0 || detail::terminal_callable_with<Plant, double>::value,
+      "a Plant with nr > 0 must provide: template <class T> void terminal(const Eigen::Matrix<T,nx,1>& x, "
+      "Eigen::Matrix<T,nr,1>& r) const");
   return true;
 }
 

@@ -131,7 +131,8 @@ std::string validate(const Problem<Plant>& p) {
   if (p.substeps < 1) return fail("substeps must be >= 1 (got ", p.substeps, ")");
   if (p.interior_checks < 0) return fail("interior_checks must be >= 0 (got ", p.interior_checks, ")");
   if (p.substeps % (p.interior_checks + 1) != 0)
-    return fail("substeps (", p.substeps, ") must be a multiple of interior_checks + 1 (", p.interior_checks + 1, ")");
+    return fail("substeps (", p.substeps, ") must be a multiple of interior_checks + 1 (",
+                p.interior_checks + 1, ")");
   if (!(p.interval_max > 0.0)) return fail("interval_max must be > 0 (got ", p.interval_max, ")");
   if (!(p.interval_min >= 0.0) || !std::isfinite(p.interval_min))
     return fail("interval_min must be finite and >= 0 (got ", p.interval_min, ")");
@@ -141,7 +142,9 @@ std::string validate(const Problem<Plant>& p) {
   // such a finite bound would mean something else to them than to this check.
   auto huge = [](double b) { return std::isfinite(b) && std::abs(b) >= detail::kNoBound; };
   if (huge(p.interval_min) || huge(p.first_interval_min) || huge(p.interval_max))
-    return fail("interval bounds must be below 1e19 in magnitude (the solvers read larger ones as no bound; write infinity)");
+    return fail(
+        "interval bounds must be below 1e19 in magnitude (the solvers read larger ones as no bound; write "
+        "infinity)");
   if (p.interval_min > p.interval_max)
     return fail("interval_min (", p.interval_min, ") > interval_max (", p.interval_max, ")");
   if (!(p.time_guess > 0.0) || !std::isfinite(p.time_guess))
@@ -153,25 +156,34 @@ std::string validate(const Problem<Plant>& p) {
 
   for (int i = 0; i < Plant::nx; ++i) {
     if (std::isnan(p.state_lower[i]) || std::isnan(p.state_upper[i]) || p.state_lower[i] > p.state_upper[i])
-      return fail("state bound ", i, ": lower (", p.state_lower[i], ") > upper (", p.state_upper[i], ") or NaN");
+      return fail("state bound ", i, ": lower (", p.state_lower[i], ") > upper (", p.state_upper[i],
+                  ") or NaN");
     if (huge(p.state_lower[i]) || huge(p.state_upper[i]))
-      return fail("state bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+      return fail("state bound ", i,
+                  " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   }
   for (int i = 0; i < Plant::nu; ++i) {
-    if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) || p.control_lower[i] > p.control_upper[i])
-      return fail("control bound ", i, ": lower (", p.control_lower[i], ") > upper (", p.control_upper[i], ") or NaN");
+    if (std::isnan(p.control_lower[i]) || std::isnan(p.control_upper[i]) ||
+        p.control_lower[i] > p.control_upper[i])
+      return fail("control bound ", i, ": lower (", p.control_lower[i], ") > upper (", p.control_upper[i],
+                  ") or NaN");
     if (huge(p.control_lower[i]) || huge(p.control_upper[i]))
-      return fail("control bound ", i, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+      return fail("control bound ", i,
+                  " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   }
   for (int r = 0; r < path_count<Plant>; ++r) {
     if (std::isnan(p.path_lower[r]) || std::isnan(p.path_upper[r]) || p.path_lower[r] > p.path_upper[r])
-      return fail("path constraint ", r, ": lower (", p.path_lower[r], ") > upper (", p.path_upper[r], ") or NaN");
+      return fail("path constraint ", r, ": lower (", p.path_lower[r], ") > upper (", p.path_upper[r],
+                  ") or NaN");
     if (huge(p.path_lower[r]) || huge(p.path_upper[r]))
-      return fail("path constraint bound ", r, " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
+      return fail("path constraint bound ", r,
+                  " is beyond 1e19 in magnitude (the solvers read it as no bound; write infinity)");
   }
   for (int r = 0; r < terminal_count<Plant>; ++r) {
-    if (std::isnan(p.terminal_lower[r]) || std::isnan(p.terminal_upper[r]) || p.terminal_lower[r] > p.terminal_upper[r])
-      return fail("terminal constraint ", r, ": lower (", p.terminal_lower[r], ") > upper (", p.terminal_upper[r], ") or NaN");
+    if (std::isnan(p.terminal_lower[r]) || std::isnan(p.terminal_upper[r]) ||
+        p.terminal_lower[r] > p.terminal_upper[r])
+      return fail("terminal constraint ", r, ": lower (", p.terminal_lower[r], ") > upper (",
+                  p.terminal_upper[r], ") or NaN");
     if (huge(p.terminal_lower[r]) || huge(p.terminal_upper[r]))
       return fail("terminal constraint bound ", r, " is beyond 1e19 in magnitude (write infinity)");
   }
@@ -187,8 +199,8 @@ std::string validate(const Problem<Plant>& p) {
     if (!std::isfinite(p.target[i]))
       return fail("target[", i, "] is not finite (", p.target[i], "); mark it free with target_free");
     if (p.target[i] < p.state_lower[i] || p.target[i] > p.state_upper[i])
-      return fail("target[", i, "] = ", p.target[i], " lies outside the state bounds [", p.state_lower[i], ", ",
-                  p.state_upper[i], "]");
+      return fail("target[", i, "] = ", p.target[i], " lies outside the state bounds [", p.state_lower[i],
+                  ", ", p.state_upper[i], "]");
   }
   return {};
 }

@@ -35,16 +35,16 @@ struct Solution {
   /// objective's T + w·∫L dt); T itself for a time-optimal problem. The controller's control
   /// regularisation is not included.
   double cost = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> dt;      ///< interval lengths (uniform grid: all equal)
-  std::vector<Control> u;      ///< piecewise-constant controls, one per interval
-  std::vector<State> s;        ///< shooting nodes, one per node
+  std::vector<double> dt;  ///< interval lengths (uniform grid: all equal)
+  std::vector<Control> u;  ///< piecewise-constant controls, one per interval
+  std::vector<State> s;    ///< shooting nodes, one per node
   Grid grid = Grid::Dynamic;
 
-  int iterations = 0;          ///< solver iterations
+  int iterations = 0;  ///< solver iterations
   /// The native interior point's barrier parameter μ at the returned point (0 from Ipopt).
   /// A primal-dual warm start from an interrupted solve (TimeLimit, MaxIterations) resumes at it.
   double barrier_parameter = 0.0;
-  double solve_ms = 0.0;       ///< wall time of the solve call, set-up included
+  double solve_ms = 0.0;  ///< wall time of the solve call, set-up included
   /// Largest violation of any constraint or bound (continuity, target, state, control and
   /// interval-length bounds, interior checks) at the returned point, in the problem's units.
   double max_violation = std::numeric_limits<double>::quiet_NaN();

@@ -79,12 +79,14 @@ inline bool is_success(Status status) {
 /// solver error): not a budget running out and not a refused input. The controller retries
 /// such a warm solve cold.
 inline bool is_failure(Status status) {
-  return status == Status::Infeasible || status == Status::NumericalFailure || status == Status::EvaluationError ||
-         status == Status::SolverError;
+  return status == Status::Infeasible || status == Status::NumericalFailure ||
+         status == Status::EvaluationError || status == Status::SolverError;
 }
 
 /// True where a budget ran out (`MaxIterations`, `TimeLimit`): the point is an iterate on the
 /// way, which a warm start from it continues.
-inline bool is_interrupted(Status status) { return status == Status::MaxIterations || status == Status::TimeLimit; }
+inline bool is_interrupted(Status status) {
+  return status == Status::MaxIterations || status == Status::TimeLimit;
+}
 
 }  // namespace mintime

@@ -92,7 +92,8 @@ class BackgroundSearch {
       wake_.wait(lock, [this] { return stop_ || pending_; });
       if (stop_) return;
       lock.unlock();
-      Solution<Plant> result = search_.step(problem_, plan_);  // problem_, plan_ are not touched while pending_
+      Solution<Plant> result =
+          search_.step(problem_, plan_);  // problem_, plan_ are not touched while pending_
       lock.lock();
       result_ = std::move(result);
       pending_ = false;

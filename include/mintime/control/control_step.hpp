@@ -17,13 +17,20 @@ namespace mintime {
 
 /// Outcome of one controller step.
 enum class StepStatus {
-  Optimal,          ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the verification); u is the first control of the new plan
-  EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if it nearly satisfies the dynamics, else from the previous shifted plan; the iterate warm-starts the next step
-  Fallback,         ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget allowed one; u from the previous shifted plan
-  NoPlan,           ///< no usable plan exists yet (the first solves failed); u is the target control
-  InvalidInput,     ///< non-finite measurement or target, or time went backwards; the previous u is repeated
-  InvalidOptions,   ///< the ControllerOptions were rejected (Controller::options_error() names the field): nothing is solved; u is options.target_control if finite, else 0, clamped to the control bounds
-  RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system prepared at the previous step
+  Optimal,  ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the
+            ///< verification); u is the first control of the new plan
+  EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if
+                    ///< it nearly satisfies the dynamics, else from the previous shifted plan; the iterate
+                    ///< warm-starts the next step
+  Fallback,  ///< the solve failed (infeasible, numerical trouble), and so did the cold retry if the budget
+             ///< allowed one; u from the previous shifted plan
+  NoPlan,    ///< no usable plan exists yet (the first solves failed); u is the target control
+  InvalidInput,    ///< non-finite measurement or target, or time went backwards; the previous u is repeated
+  InvalidOptions,  ///< the ControllerOptions were rejected (Controller::options_error() names the field):
+                   ///< nothing is solved; u is options.target_control if finite, else 0, clamped to the
+                   ///< control bounds
+  RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system
+                      ///< prepared at the previous step
 };
 
 inline const char* to_string(StepStatus s) {
@@ -43,14 +50,15 @@ template <class Plant>
 struct ControlStep {
   ControlOf<Plant> u = ControlOf<Plant>::Zero();
   StepStatus status = StepStatus::NoPlan;
-  Status solver_status = Status::SolverError;  ///< status of this step's NLP solve (of the cold retry, if one ran)
-  int iterations = 0;               ///< NLP iterations of the step, the cold retry's included
-  bool cold_retry = false;          ///< the warm solve failed and a cold solve was tried within the step
-  bool adopted_search = false;      ///< this step started from the grid of a finished background multi-stage step
-  int nodes = 0;                    ///< nodes of the plan after this step
-  double T = 0.0;                   ///< remaining time of the plan after this step
-  double step_ms = 0.0;             ///< wall time of the whole step (with real-time iteration: feedback and preparation)
-  double feedback_ms = 0.0;         ///< wall time until u was known (the feedback alone in real-time iteration)
+  Status solver_status =
+      Status::SolverError;      ///< status of this step's NLP solve (of the cold retry, if one ran)
+  int iterations = 0;           ///< NLP iterations of the step, the cold retry's included
+  bool cold_retry = false;      ///< the warm solve failed and a cold solve was tried within the step
+  bool adopted_search = false;  ///< this step started from the grid of a finished background multi-stage step
+  int nodes = 0;                ///< nodes of the plan after this step
+  double T = 0.0;               ///< remaining time of the plan after this step
+  double step_ms = 0.0;  ///< wall time of the whole step (with real-time iteration: feedback and preparation)
+  double feedback_ms = 0.0;  ///< wall time until u was known (the feedback alone in real-time iteration)
 };
 
 /// Step-time statistics over a controller's log (milliseconds).
@@ -64,7 +72,9 @@ inline StepTiming step_timing(std::vector<double> ms) {
   StepTiming t;
   if (ms.empty()) return t;
   std::sort(ms.begin(), ms.end());
-  auto at = [&](double q) { return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)]; };
+  auto at = [&](double q) {
+    return ms[static_cast<std::size_t>(q * static_cast<double>(ms.size() - 1) + 0.5)];
+  };
   t.steps = static_cast<int>(ms.size());
   t.median_ms = at(0.5);
   t.p99_ms = at(0.99);
@@ -101,7 +111,8 @@ class StepLog {
   StepTiming timing(std::size_t skip = 0) const {
     std::vector<double> ms;
     ms.reserve(ring_.size() > skip ? ring_.size() - skip : 0);
-    for (std::size_t i = skip; i < ring_.size(); ++i) ms.push_back(ring_[(next_ + i) % ring_.size()].step_ms);  // oldest first
+    for (std::size_t i = skip; i < ring_.size(); ++i)
+      ms.push_back(ring_[(next_ + i) % ring_.size()].step_ms);  // oldest first
     return step_timing(std::move(ms));
   }
 

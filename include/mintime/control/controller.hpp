@@ -69,20 +69,29 @@ class Controller {
   /// `problem` gives the model, bounds, integrator and the grid size; its start and target
   /// are replaced at every step.
   explicit Controller(Problem<Plant> problem, ControllerOptions<Plant> options = {})
-      : problem_(std::move(problem)), options_(std::move(options)), solver_(with_budget(options_)),
-        multi_stage_(with_budget(options_), options_.multi_stage), intervals_(problem_.intervals),
-        base_interval_min_(problem_.interval_min), options_error_(validate(options_)), log_(options_error_.empty() ? options_.log_capacity : 1) {
+      : problem_(std::move(problem)),
+        options_(std::move(options)),
+        solver_(with_budget(options_)),
+        multi_stage_(with_budget(options_), options_.multi_stage),
+        intervals_(problem_.intervals),
+        base_interval_min_(problem_.interval_min),
+        options_error_(validate(options_)),
+        log_(options_error_.empty() ? options_.log_capacity : 1) {
     if (options_.target_control.allFinite()) target_control_ = options_.target_control;
     if (!options_error_.empty()) return;  // every step reports StepStatus::InvalidOptions
     // The background search is bound by the solver's own budget only, not by the step's.
-    if (options_.multi_stage_every > 0 && options_.multi_stage_in_background && solver_.concurrent_solves_safe())
+    if (options_.multi_stage_every > 0 && options_.multi_stage_in_background &&
+        solver_.concurrent_solves_safe())
       background_ = std::make_unique<BackgroundSearch<Plant>>(options_.solver, options_.multi_stage);
-    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()}) clear_keeping_capacity(*buffer);  // sizes the messages
+    for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()})
+      clear_keeping_capacity(*buffer);  // sizes the messages
   }
 
   const Solution<Plant>& plan() const { return plan_; }
   const Problem<Plant>& problem() const { return problem_; }
-  const std::string& options_error() const { return options_error_; }  ///< empty, or why the options were rejected
+  const std::string& options_error() const {
+    return options_error_;
+  }  ///< empty, or why the options were rejected
 
   /// Run-time parameters: the model of the next steps (a payload mass, a friction estimate),
   /// without rebuilding the NLP or allocating; the plan is kept as the warm start. A
@@ -90,11 +99,13 @@ class Controller {
   void set_plant(const Plant& plant) {
     problem_.plant = plant;
     held_known_ = false;  // the holding control depends on the model
-    rti_.discard();  // prepared on the old model
+    rti_.discard();       // prepared on the old model
   }
   /// Blocks until the background multi-stage step, if one runs, is done: an offline simulation
   /// that waits after every step does not depend on its speed (ClosedLoopOptions::wait_for_search).
-  void wait_for_search() const { if (background_) background_->wait(); }
+  void wait_for_search() const {
+    if (background_) background_->wait();
+  }
   /// The last log_capacity steps (nodes, T, status, timing), oldest first.
   std::vector<ControlStep<Plant>> log() const { return log_.steps(); }
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
@@ -171,7 +182,8 @@ class Controller {
     const auto t0 = std::chrono::steady_clock::now();
     const double period = options_.sample_time;
     // u_0 is held for a period (the plan's first interval is at least one long).
-    const State predicted = RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period, warm_);
+    const State predicted =
+        RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period, warm_);
     if (predicted.allFinite()) {
       shifted_ = warm_;
       shift_plan(shifted_, period);
@@ -185,7 +197,8 @@ class Controller {
       lengthen_first_interval(shifted_, problem_, problem_.first_interval_min);
       rti_.prepare(*native, problem_, shifted_, last_time_ + period, options_);
     }
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!log_.empty()) log_.newest().step_ms += ms;
     return ms;
   }
@@ -207,7 +220,8 @@ class Controller {
     // search posed for the old target is dropped.
     bool new_target = false;
     for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != problem_.target[i]) new_target = true;
+      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != problem_.target[i])
+        new_target = true;
     if (new_target) ++search_generation_;
     auto shift = [&](Solution<Plant>& plan) {
       shift_plan(plan, elapsed);
@@ -252,7 +266,9 @@ class Controller {
     problem_.intervals = has_plan_ ? warm_.intervals() : intervals_;
     // The floor applies to warm steps only: a cold solve from the paper's guess with a long
     // first interval lands in poor local minima (Van der Pol: T = 6.3 s instead of 1.8 s).
-    problem_.first_interval_min = !has_plan_ ? 0.0 : options_.sample_time > 0.0 ? options_.sample_time : elapsed;
+    problem_.first_interval_min = !has_plan_                   ? 0.0
+                                  : options_.sample_time > 0.0 ? options_.sample_time
+                                                               : elapsed;
     update_target_control(target);
     update_regulation(measured, target);
   }
@@ -261,11 +277,13 @@ class Controller {
   /// the step if it fails outright), or a cold solve when there is no plan.
   void solve_step(std::chrono::steady_clock::time_point t0, ControlStep<Plant>& out, Solution<Plant>& sol) {
     ++steps_;
-    const bool multi = options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
+    const bool multi =
+        options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
     if (multi && !background_) {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
-      if (multi && background_->start(problem_, warm_, last_time_)) search_posed_generation_ = search_generation_;
+      if (multi && background_->start(problem_, warm_, last_time_))
+        search_posed_generation_ = search_generation_;
       solver_.solve_into(problem_, &warm_, sol);
       // A failed warm start sits in the basin of a plan that no longer fits (see
       // cold_retry_on_failure). The retry needs room for a few iterations at the warm
@@ -284,8 +302,9 @@ class Controller {
         sol.iterations += warm_iterations;
       }
     } else {
-      const double budget = !restarting_ ? options_.cold_budget_seconds
-                                         : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
+      const double budget = !restarting_
+                                ? options_.cold_budget_seconds
+                                : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
       restarting_ = false;
       continuing_cold_ = true;
       cold_solve(budget, options_.cold_max_iterations, options_.solver.cold_start, sol);
@@ -313,7 +332,8 @@ class Controller {
     }
     const bool budget_hit = is_interrupted(sol.status);
     if (budget_hit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
-        sol.intervals() == problem_.intervals && (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
+        sol.intervals() == problem_.intervals &&
+        (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
       // The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so
       // the solve continues where it stopped. Its control is applied only if it nearly
       // satisfies the dynamics: interior-point iterates far from feasibility can ask for full
@@ -329,7 +349,8 @@ class Controller {
       std::swap(warm_, sol);
       has_plan_ = true;
       out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
-      if (early_ >= options_.reinit_after_early_terminations || (stalled_ > 0 && stalled_ >= options_.reinit_after_stalled_steps))
+      if (early_ >= options_.reinit_after_early_terminations ||
+          (stalled_ > 0 && stalled_ >= options_.reinit_after_stalled_steps))
         restart();
       return StepStatus::EarlyTerminated;
     }
@@ -348,7 +369,8 @@ class Controller {
   }
 
   /// (5) A finite control within the bounds, the step's record in the log.
-  ControlStep<Plant> finish(ControlStep<Plant>& out, StepStatus status, std::chrono::steady_clock::time_point t0) {
+  ControlStep<Plant> finish(ControlStep<Plant>& out, StepStatus status,
+                            std::chrono::steady_clock::time_point t0) {
     out.status = status;
     if (!out.u.allFinite()) out.u = safe_target_control();
     out.u = out.u.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
@@ -399,7 +421,8 @@ class Controller {
     for (int i = 0; i < Plant::nx; ++i)
       if (problem_.target_free[static_cast<std::size_t>(i)]) fixed[i] = 0.0;
     if (held_known_ && fixed == held_target_) return;
-    target_control_ = holding_control(problem_.plant, fixed, problem_.control_lower, problem_.control_upper).u;
+    target_control_ =
+        holding_control(problem_.plant, fixed, problem_.control_lower, problem_.control_upper).u;
     held_target_ = fixed;
     held_known_ = true;
   }
@@ -413,7 +436,8 @@ class Controller {
     const double beta = s * s * (3.0 - 2.0 * s);  // smoothstep: the switch is C1 in the state
     problem_.control_weight = beta * options_.regulation_weight;
     problem_.control_reference = target_control_;
-    problem_.interval_min = std::min(std::max(base_interval_min_, beta * options_.regulation_min_interval), problem_.interval_max);
+    problem_.interval_min = std::min(std::max(base_interval_min_, beta * options_.regulation_min_interval),
+                                     problem_.interval_max);
   }
 
   Problem<Plant> problem_;
@@ -425,8 +449,8 @@ class Controller {
   long search_generation_ = 0, search_posed_generation_ = -1;
   int intervals_;
   double base_interval_min_;
-  Solution<Plant> plan_;  ///< the plan whose first control is applied (shifted every step)
-  Solution<Plant> warm_;  ///< the next warm start: the plan, or an interrupted iterate
+  Solution<Plant> plan_;     ///< the plan whose first control is applied (shifted every step)
+  Solution<Plant> warm_;     ///< the next warm start: the plan, or an interrupted iterate
   Solution<Plant> shifted_;  ///< the previous plan shifted to now (the fallback)
   Solution<Plant> result_;   ///< this step's solve
   bool has_plan_ = false, started_ = false;
@@ -434,17 +458,18 @@ class Controller {
   double last_time_ = 0.0;
   Control last_u_ = Control::Zero();
   Control target_control_ = Control::Zero();  ///< the regulation's reference (see update_target_control)
-  State held_target_ = State::Zero();          ///< the target target_control_ was computed for
+  State held_target_ = State::Zero();         ///< the target target_control_ was computed for
   bool held_known_ = false;
-  int failures_ = 0, early_ = 0, stalled_ = 0;  ///< consecutive failed, early-stopped, stalled (iterate not applied) steps
+  int failures_ = 0, early_ = 0,
+      stalled_ = 0;               ///< consecutive failed, early-stopped, stalled (iterate not applied) steps
   bool continuing_cold_ = false;  ///< the warm start continues an interrupted cold solve
   long steps_ = 0;
   // Real-time iteration (prepare() and feedback()).
   RealTimeIteration<Plant> rti_;
   State last_measured_ = State::Zero(), last_target_ = State::Zero();
   bool prepare_pending_ = false;  ///< a feedback() ran and prepare() has not
-  std::string options_error_;  ///< validate(options_): non-empty makes every step InvalidOptions
-  StepLog<Plant> log_;         ///< sized after validation: a refused log_capacity reserves nothing
+  std::string options_error_;     ///< validate(options_): non-empty makes every step InvalidOptions
+  StepLog<Plant> log_;            ///< sized after validation: a refused log_capacity reserves nothing
 };
 
 }  // namespace mintime

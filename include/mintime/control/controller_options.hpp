@@ -42,8 +42,8 @@ struct ControllerOptions {
   /// steps like any interrupted solve, so no step overruns its period even when a cold solve
   /// takes longer than one.
   std::optional<double> restart_budget_seconds;
-  int multi_stage_every = 0;              ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
-  MultiStageOptions multi_stage{};        ///< used when multi_stage_every > 0
+  int multi_stage_every = 0;        ///< 0: fixed grid; k > 0: a multi-stage step every k-th step
+  MultiStageOptions multi_stage{};  ///< used when multi_stage_every > 0
   /// The multi-stage step runs on a worker thread of its own (background_search.hpp) and its
   /// grid is adopted at the first step after it finishes; the step that starts it solves on
   /// the current grid as usual, so the step budget holds. false: the k-th step itself runs
@@ -55,7 +55,7 @@ struct ControllerOptions {
   /// inside the period overshoots state bounds (rocket: v = 1.78 instead of 1.7). 0: use the
   /// time elapsed since the previous step.
   double sample_time = 0.0;
-  int reinit_after_failures = 3;          ///< consecutive failed steps before a cold restart
+  int reinit_after_failures = 3;  ///< consecutive failed steps before a cold restart
   /// A warm-started step whose solve fails (infeasible, numerical failure; not a budget
   /// limit) retries from the paper's guess within the rest of the step's wall time and
   /// iterations. If that cold solve runs out of budget, the next steps continue it like any
@@ -115,7 +115,8 @@ struct ControllerOptions {
   /// real_time_verify_every preparations) its verification missed by more than
   /// inaccurate_plan_tolerance.
   bool real_time_iteration = false;
-  int preparation_iterations = 0;   ///< warm iterations before the factorisation (0: one Newton step per sample)
+  int preparation_iterations =
+      0;  ///< warm iterations before the factorisation (0: one Newton step per sample)
   double real_time_min_step = 0.5;  ///< a shorter feedback step (cut at a bound) asks for a full solve next
   /// Largest constraint violation (problem units) of a prepared point. The feedback's Newton
   /// step removes a defect to first order, so this may exceed early_termination_max_violation,
@@ -150,16 +151,21 @@ std::string validate(const ControllerOptions<Plant>& o) {
   using detail::option_error;
   if (std::string e = validate(o.solver); !e.empty()) return "solver." + e;
   auto finite_at_least = [](double v, double low) { return std::isfinite(v) && v >= low; };
-  if (!(o.step_budget_seconds > 0.0)) return option_error("step_budget_seconds", "must be positive", o.step_budget_seconds);
-  if (!(o.cold_budget_seconds > 0.0)) return option_error("cold_budget_seconds", "must be positive", o.cold_budget_seconds);
-  if (o.cold_max_iterations < 1) return option_error("cold_max_iterations", "must be >= 1", o.cold_max_iterations);
+  if (!(o.step_budget_seconds > 0.0))
+    return option_error("step_budget_seconds", "must be positive", o.step_budget_seconds);
+  if (!(o.cold_budget_seconds > 0.0))
+    return option_error("cold_budget_seconds", "must be positive", o.cold_budget_seconds);
+  if (o.cold_max_iterations < 1)
+    return option_error("cold_max_iterations", "must be >= 1", o.cold_max_iterations);
   if (o.restart_budget_seconds && !(*o.restart_budget_seconds > 0.0))
     return option_error("restart_budget_seconds", "must be positive when set", *o.restart_budget_seconds);
   if (o.multi_stage_every < 0) return option_error("multi_stage_every", "must be >= 0", o.multi_stage_every);
   if (o.multi_stage_every > 0)
     if (std::string e = validate(o.multi_stage); !e.empty()) return "multi_stage." + e;
-  if (!finite_at_least(o.sample_time, 0.0)) return option_error("sample_time", "must be finite and >= 0", o.sample_time);
-  if (o.reinit_after_failures < 1) return option_error("reinit_after_failures", "must be >= 1", o.reinit_after_failures);
+  if (!finite_at_least(o.sample_time, 0.0))
+    return option_error("sample_time", "must be finite and >= 0", o.sample_time);
+  if (o.reinit_after_failures < 1)
+    return option_error("reinit_after_failures", "must be >= 1", o.reinit_after_failures);
   if (o.reinit_after_early_terminations < 1)
     return option_error("reinit_after_early_terminations", "must be >= 1", o.reinit_after_early_terminations);
   if (o.reinit_after_stalled_steps < 1)
@@ -168,25 +174,30 @@ std::string validate(const ControllerOptions<Plant>& o) {
     return option_error("early_termination_max_violation", "must be >= 0", o.early_termination_max_violation);
   for (int c = 0; c < Plant::nu; ++c)
     if (!finite_at_least(o.regulation_weight[c], 0.0))
-      return option_error("regulation_weight", "must be finite and >= 0 in every component", o.regulation_weight[c]);
+      return option_error("regulation_weight", "must be finite and >= 0 in every component",
+                          o.regulation_weight[c]);
   if (!o.target_control.allFinite() && !o.target_control.array().isNaN().all())
     return "target_control must be finite in every component, or NaN in all (the holding control)";
   for (int i = 0; i < Plant::nx; ++i)  // infinity: the component does not count in the distance
-    if (!(o.state_scale[i] > 0.0)) return option_error("state_scale", "must be positive in every component", o.state_scale[i]);
-  if (!(o.regulation_radius > 0.0)) return option_error("regulation_radius", "must be positive", o.regulation_radius);
+    if (!(o.state_scale[i] > 0.0))
+      return option_error("state_scale", "must be positive in every component", o.state_scale[i]);
+  if (!(o.regulation_radius > 0.0))
+    return option_error("regulation_radius", "must be positive", o.regulation_radius);
   if (!finite_at_least(o.regulation_min_interval, 0.0))
     return option_error("regulation_min_interval", "must be finite and >= 0", o.regulation_min_interval);
   if (!(o.inaccurate_plan_tolerance >= 0.0))
     return option_error("inaccurate_plan_tolerance", "must be >= 0", o.inaccurate_plan_tolerance);
-  if (o.preparation_iterations < 0) return option_error("preparation_iterations", "must be >= 0", o.preparation_iterations);
+  if (o.preparation_iterations < 0)
+    return option_error("preparation_iterations", "must be >= 0", o.preparation_iterations);
   if (!(o.real_time_min_step >= 0.0 && o.real_time_min_step <= 1.0))
     return option_error("real_time_min_step", "must lie in [0, 1]", o.real_time_min_step);
   if (!(o.real_time_max_violation >= 0.0))
     return option_error("real_time_max_violation", "must be >= 0", o.real_time_max_violation);
-  if (o.real_time_verify_every < 0) return option_error("real_time_verify_every", "must be >= 0", o.real_time_verify_every);
+  if (o.real_time_verify_every < 0)
+    return option_error("real_time_verify_every", "must be >= 0", o.real_time_verify_every);
   if (o.log_capacity > o.max_log_capacity)
-    return "log_capacity must be at most max_log_capacity = " + std::to_string(o.max_log_capacity) + " (got " +
-           std::to_string(o.log_capacity) + ")";
+    return "log_capacity must be at most max_log_capacity = " + std::to_string(o.max_log_capacity) +
+           " (got " + std::to_string(o.log_capacity) + ")";
   return {};
 }
 

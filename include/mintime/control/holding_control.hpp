@@ -18,10 +18,10 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
-#include <unsupported/Eigen/AutoDiff>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unsupported/Eigen/AutoDiff>
 
 #include "../model.hpp"
 #include "../objective/running_cost.hpp"
@@ -39,8 +39,9 @@ struct HoldingControl {
 /// from the admissible control nearest zero). Non-finite bounds are allowed; a plant that
 /// returns non-finite values gives that start control with residual = infinity.
 template <class Plant>
-HoldingControl<Plant> holding_control(const Plant& plant, const StateOf<Plant>& x, const ControlOf<Plant>& lower,
-                                      const ControlOf<Plant>& upper, int max_iterations = 50) {
+HoldingControl<Plant> holding_control(const Plant& plant, const StateOf<Plant>& x,
+                                      const ControlOf<Plant>& lower, const ControlOf<Plant>& upper,
+                                      int max_iterations = 50) {
   check_plant<Plant>();
   constexpr int nx = Plant::nx, nu = Plant::nu;
   using Derivative = Eigen::Matrix<double, nu, 1>;
@@ -73,14 +74,16 @@ HoldingControl<Plant> holding_control(const Plant& plant, const StateOf<Plant>& 
   for (int it = 0; it < max_iterations && cost > 0.0 && damping < 1e12; ++it) {
     const Eigen::Matrix<double, nu, nu> normal = J.transpose() * J;
     const double scale = std::max(1.0, normal.diagonal().maxCoeff());
-    const Eigen::Matrix<double, nu, nu> damped = normal + damping * scale * Eigen::Matrix<double, nu, nu>::Identity();
+    const Eigen::Matrix<double, nu, nu> damped =
+        normal + damping * scale * Eigen::Matrix<double, nu, nu>::Identity();
     const ControlOf<Plant> step = damped.partialPivLu().solve(-(J.transpose() * r));
     if (!step.allFinite()) break;
     const ControlOf<Plant> trial = clip(best.u + step);
     StateOf<Plant> r_trial;
     Eigen::Matrix<double, nx, nu> J_trial;
     if (evaluate(trial, r_trial, J_trial) && r_trial.squaredNorm() < cost) {
-      const bool stalled = (trial - best.u).template lpNorm<Eigen::Infinity>() <= 1e-15 * (1.0 + best.u.template lpNorm<Eigen::Infinity>());
+      const bool stalled = (trial - best.u).template lpNorm<Eigen::Infinity>() <=
+                           1e-15 * (1.0 + best.u.template lpNorm<Eigen::Infinity>());
       best.u = trial;
       r = r_trial;
       J = J_trial;
@@ -100,7 +103,8 @@ HoldingControl<Plant> holding_control(const Plant& plant, const StateOf<Plant>& 
 template <class Plant, class Cost>
 HoldingControl<WithRunningCost<Plant, Cost>> holding_control(const WithRunningCost<Plant, Cost>& plant,
                                                              const StateOf<WithRunningCost<Plant, Cost>>& x,
-                                                             const ControlOf<Plant>& lower, const ControlOf<Plant>& upper,
+                                                             const ControlOf<Plant>& lower,
+                                                             const ControlOf<Plant>& upper,
                                                              int max_iterations = 50) {
   const StateOf<Plant> xp = x.template head<Plant::nx>();
   const HoldingControl<Plant> held = holding_control(plant.plant, xp, lower, upper, max_iterations);

@@ -60,14 +60,18 @@ bool lengthen_first_interval(Solution<Plant>& plan, const Problem<Plant>& proble
   // The intervals passed over lend all their spare time (down to interval_min), the lender the rest.
   double spare_before = 0.0;
   std::size_t lender = 1;
-  for (; lender < plan.dt.size() && spare_before + spare(lender) < needed; ++lender) spare_before += spare(lender);
+  for (; lender < plan.dt.size() && spare_before + spare(lender) < needed; ++lender)
+    spare_before += spare(lender);
   if (lender == plan.dt.size()) return false;
   auto borrowed_length = [&](std::size_t k) {
-    return k == 0 ? floor : k < lender ? std::min(plan.dt[k], problem.interval_min) : plan.dt[k] - (needed - spare_before);
+    return k == 0       ? floor
+           : k < lender ? std::min(plan.dt[k], problem.interval_min)
+                        : plan.dt[k] - (needed - spare_before);
   };
   const int substeps = std::max(1, problem.substeps);
   auto flow = [&](const StateOf<Plant>& from, std::size_t k) {
-    return integrate_interval(problem.plant, problem.integrator, from, plan.u[k], borrowed_length(k), substeps);
+    return integrate_interval(problem.plant, problem.integrator, from, plan.u[k], borrowed_length(k),
+                              substeps);
   };
   // Both candidates share the new s_1; the nodes of the passed-over intervals (usually
   // collapsed, so one cheap step) are integrated again only if the borrowing is kept.

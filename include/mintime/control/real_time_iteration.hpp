@@ -25,11 +25,11 @@
 #include <algorithm>
 #include <cmath>
 
-#include "../problem.hpp"
 #include "../integrators/integrator.hpp"
+#include "../problem.hpp"
 #include "../solution.hpp"
-#include "../status.hpp"
 #include "../solvers/native/native_solver.hpp"
+#include "../status.hpp"
 #include "controller_options.hpp"
 
 namespace mintime {
@@ -47,31 +47,37 @@ class RealTimeIteration {
   /// none shorter. A period is usually a small part of that interval, so this is one step,
   /// where `problem.substeps` steps would resolve one sample far more finely than the plan
   /// it feeds is resolved.
-  static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u, double period,
-                               const Solution<Plant>& plan) {
+  static State predicted_start(const Problem<Plant>& problem, const State& measured, const Control& u,
+                               double period, const Solution<Plant>& plan) {
     const State start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
     const double first_interval = plan.dt.empty() ? 0.0 : plan.dt.front();
     const int substeps = std::max(1, problem.substeps);
-    const int steps = first_interval > period
-                          ? std::clamp(static_cast<int>(std::ceil(substeps * period / first_interval)), 1, substeps)
-                          : substeps;
+    const int steps =
+        first_interval > period
+            ? std::clamp(static_cast<int>(std::ceil(substeps * period / first_interval)), 1, substeps)
+            : substeps;
     return integrate_interval(problem.plant, problem.integrator, start, u, period, steps);
   }
 
   /// Whether a preparation may follow the last step: the feedback step was not cut short.
-  bool may_prepare(const ControllerOptions<Plant>& options) const { return alpha_ >= options.real_time_min_step; }
+  bool may_prepare(const ControllerOptions<Plant>& options) const {
+    return alpha_ >= options.real_time_min_step;
+  }
 
   /// The preparation phase for the sample at `time`: `problem` posed at the predicted start,
   /// `shifted` the plan moved on by a period. Sizes its buffers on the first call.
-  void prepare(NativeSolver<Plant>& native, const Problem<Plant>& problem, const Solution<Plant>& shifted, double time,
-               const ControllerOptions<Plant>& options) {
-    const bool verify = options.real_time_verify_every > 0 && ++preparations_ % options.real_time_verify_every == 0;
-    const bool ready = native.prepare_into(problem, &shifted, options.preparation_iterations, prepared_, verify);
+  void prepare(NativeSolver<Plant>& native, const Problem<Plant>& problem, const Solution<Plant>& shifted,
+               double time, const ControllerOptions<Plant>& options) {
+    const bool verify =
+        options.real_time_verify_every > 0 && ++preparations_ % options.real_time_verify_every == 0;
+    const bool ready =
+        native.prepare_into(problem, &shifted, options.preparation_iterations, prepared_, verify);
     const auto& v = prepared_.verification;
     const double tolerance = options.inaccurate_plan_tolerance;
-    const bool degraded = is_failure(prepared_.status) || !(prepared_.max_violation <= options.real_time_max_violation) ||
-                          (v.performed && !v.passed &&
-                           !(v.target_error <= tolerance && v.bound_violation <= tolerance && v.path_violation <= tolerance));
+    const bool degraded =
+        is_failure(prepared_.status) || !(prepared_.max_violation <= options.real_time_max_violation) ||
+        (v.performed && !v.passed &&
+         !(v.target_error <= tolerance && v.bound_violation <= tolerance && v.path_violation <= tolerance));
     ready_ = ready && !degraded;
     time_ = time;
     target_ = problem.target;
@@ -101,9 +107,9 @@ class RealTimeIteration {
  private:
   Solution<Plant> prepared_;  ///< the point the prepared system was linearised at
   State target_ = State::Zero();
-  bool ready_ = false;        ///< a prepared system waits for the sample at time_
+  bool ready_ = false;  ///< a prepared system waits for the sample at time_
   double time_ = 0.0;
-  double alpha_ = 1.0;        ///< the last feedback step's length (1: a full step)
+  double alpha_ = 1.0;  ///< the last feedback step's length (1: a full step)
   long preparations_ = 0;
 };
 

@@ -18,9 +18,9 @@
 // and allocation-free. benchmarks/derivatives compares Jet2 with Eigen's nested AutoDiff.
 
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 #include <array>
 #include <cmath>
+#include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
 #include "../integrators/integrator.hpp"
@@ -50,8 +50,13 @@ struct IntervalEvaluation {
 
   explicit IntervalEvaluation(int interior_checks = 0)
       : checks(static_cast<std::size_t>(interior_checks)),
-        fd_base(nx * (interior_checks + 1)), fd_plus(fd_base.size()), fd_minus(fd_base.size()),
-        fd_pp(fd_base.size()), fd_pm(fd_base.size()), fd_mp(fd_base.size()), fd_mm(fd_base.size()) {
+        fd_base(nx * (interior_checks + 1)),
+        fd_plus(fd_base.size()),
+        fd_minus(fd_base.size()),
+        fd_pp(fd_base.size()),
+        fd_pm(fd_base.size()),
+        fd_mp(fd_base.size()),
+        fd_mm(fd_base.size()) {
     for (auto& h : end.hess) h.setZero();
     for (auto& c : checks)
       for (auto& h : c.hess) h.setZero();
@@ -70,8 +75,8 @@ struct IntervalEvaluation {
 namespace detail {
 
 template <class Plant, class T, int nz>
-void split_z(const Eigen::Matrix<T, nz, 1>& z, Eigen::Matrix<T, Plant::nx, 1>& s, Eigen::Matrix<T, Plant::nu, 1>& u,
-             T& dt) {
+void split_z(const Eigen::Matrix<T, nz, 1>& z, Eigen::Matrix<T, Plant::nx, 1>& s,
+             Eigen::Matrix<T, Plant::nu, 1>& u, T& dt) {
   s = z.template head<Plant::nx>();
   u = z.template segment<Plant::nu>(Plant::nx);
   dt = z(nz - 1);
@@ -86,10 +91,9 @@ void stacked_values(const Plant& plant, Integrator method, int substeps, int che
   Eigen::Matrix<double, Plant::nu, 1> u;
   double dt;
   split_z<Plant>(z, s, u, dt);
-  out.template head<nx>() = integrate_interval(plant, method, s, u, dt, substeps, checks,
-                                               [&](int p, const Eigen::Matrix<double, nx, 1>& x) {
-                                                 out.template segment<nx>(nx * (p + 1)) = x;
-                                               });
+  out.template head<nx>() = integrate_interval(
+      plant, method, s, u, dt, substeps, checks,
+      [&](int p, const Eigen::Matrix<double, nx, 1>& x) { out.template segment<nx>(nx * (p + 1)) = x; });
 }
 
 }  // namespace detail
@@ -146,7 +150,8 @@ bool first_order_block(const Plant& plant, Integrator method, int substeps,
   static_assert(First >= 0 && D >= 1 && First + D <= nz, "the seeded block lies inside z");
   using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, D, 1>>;
   auto seed = [&](int j) {
-    return j < First || j >= First + D ? D1(z(j), Eigen::Matrix<double, D, 1>::Zero()) : D1(z(j), D, j - First);
+    return j < First || j >= First + D ? D1(z(j), Eigen::Matrix<double, D, 1>::Zero())
+                                       : D1(z(j), D, j - First);
   };
   Eigen::Matrix<D1, nx, 1> s;
   Eigen::Matrix<D1, nu, 1> u;
@@ -194,7 +199,8 @@ bool second_order_jet(const Plant& plant, Integrator method, int substeps,
 /// numbers as second_order_jet; kept for comparison in benchmarks/derivatives and the tests.
 template <class Plant>
 bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int substeps,
-                                 const typename IntervalEvaluation<Plant>::Z& z, IntervalEvaluation<Plant>& eval) {
+                                 const typename IntervalEvaluation<Plant>::Z& z,
+                                 IntervalEvaluation<Plant>& eval) {
   using Eval = IntervalEvaluation<Plant>;
   constexpr int nx = Eval::nx, nu = Eval::nu, nz = Eval::nz;
   using D1 = Eigen::AutoDiffScalar<Eigen::Matrix<double, nz, 1>>;
@@ -216,7 +222,8 @@ bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int subs
     for (int i = 0; i < nx; ++i) {
       pt.x(i) = x(i).value().value();
       pt.jac.row(i) = x(i).value().derivatives().transpose();
-      for (int a = 0; a < nz; ++a) pt.hess[static_cast<std::size_t>(i)].row(a) = x(i).derivatives()(a).derivatives().transpose();
+      for (int a = 0; a < nz; ++a)
+        pt.hess[static_cast<std::size_t>(i)].row(a) = x(i).derivatives()(a).derivatives().transpose();
       ok = ok && pt.hess[static_cast<std::size_t>(i)].allFinite();
     }
     ok = ok && pt.x.allFinite() && pt.jac.allFinite();
@@ -234,8 +241,8 @@ bool second_order_eigen_autodiff(const Plant& plant, Integrator method, int subs
 /// mode leaves them zero and skips their work).
 template <class Plant>
 bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
-                       const typename IntervalEvaluation<Plant>::Z& z, DerivativeOrder order, Derivatives mode,
-                       IntervalEvaluation<Plant>& eval, bool fixed_start = false) {
+                       const typename IntervalEvaluation<Plant>::Z& z, DerivativeOrder order,
+                       Derivatives mode, IntervalEvaluation<Plant>& eval, bool fixed_start = false) {
   using Eval = IntervalEvaluation<Plant>;
   constexpr int nx = Eval::nx;
   constexpr int nu = Eval::nu;
@@ -264,7 +271,8 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
       detail::stacked_values(plant, method, substeps, checks, zm, eval.fd_minus);
       for (int p = 0; p < points; ++p)
         eval.point(p).jac.col(j) =
-            (eval.fd_plus.template segment<nx>(nx * p) - eval.fd_minus.template segment<nx>(nx * p)) / (2 * h);
+            (eval.fd_plus.template segment<nx>(nx * p) - eval.fd_minus.template segment<nx>(nx * p)) /
+            (2 * h);
     }
     if (order == DerivativeOrder::Second) {
       for (int a = 0; a < nz; ++a) {
@@ -272,10 +280,14 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
         for (int b = 0; b <= a; ++b) {
           const double hb = 1.2e-4 * std::max(1.0, std::abs(z(b)));
           typename Eval::Z zpp = z, zpm = z, zmp = z, zmm = z;
-          zpp(a) += ha; zpp(b) += hb;
-          zpm(a) += ha; zpm(b) -= hb;
-          zmp(a) -= ha; zmp(b) += hb;
-          zmm(a) -= ha; zmm(b) -= hb;
+          zpp(a) += ha;
+          zpp(b) += hb;
+          zpm(a) += ha;
+          zpm(b) -= hb;
+          zmp(a) -= ha;
+          zmp(b) += hb;
+          zmm(a) -= ha;
+          zmm(b) -= hb;
           detail::stacked_values(plant, method, substeps, checks, zpp, eval.fd_pp);
           detail::stacked_values(plant, method, substeps, checks, zpm, eval.fd_pm);
           detail::stacked_values(plant, method, substeps, checks, zmp, eval.fd_mp);
@@ -293,7 +305,8 @@ bool evaluate_interval(const Plant& plant, Integrator method, int substeps,
     }
     for (int p = 0; p < points && ok; ++p) {
       ok = eval.point(p).jac.allFinite();
-      for (int i = 0; i < nx && ok && order == DerivativeOrder::Second; ++i) ok = eval.point(p).hess[i].allFinite();
+      for (int i = 0; i < nx && ok && order == DerivativeOrder::Second; ++i)
+        ok = eval.point(p).hess[i].allFinite();
     }
     return ok;
   }

@@ -110,8 +110,14 @@ struct Jet2 {
     for (int k = 0; k < P; ++k) hp[k] -= b.hp[k];
     return *this;
   }
-  MINTIME_JET_INLINE Jet2& operator+=(double b) { v += b; return *this; }
-  MINTIME_JET_INLINE Jet2& operator-=(double b) { v -= b; return *this; }
+  MINTIME_JET_INLINE Jet2& operator+=(double b) {
+    v += b;
+    return *this;
+  }
+  MINTIME_JET_INLINE Jet2& operator-=(double b) {
+    v -= b;
+    return *this;
+  }
   MINTIME_JET_INLINE Jet2& operator*=(double b) {
     v *= b;
     for (int i = 0; i < N; ++i) g[i] *= b;
@@ -195,14 +201,26 @@ struct Jet2 {
   MINTIME_JET_INLINE friend bool operator!=(const Jet2& a, const Jet2& b) { return a.v != b.v; }
 
   // Elementary functions, found by argument-dependent lookup from `using std::sin; sin(x)`.
-  MINTIME_JET_INLINE friend Jet2 sin(const Jet2& a) { const double s = std::sin(a.v); return chain(a, s, std::cos(a.v), -s); }
-  MINTIME_JET_INLINE friend Jet2 cos(const Jet2& a) { const double c = std::cos(a.v); return chain(a, c, -std::sin(a.v), -c); }
+  MINTIME_JET_INLINE friend Jet2 sin(const Jet2& a) {
+    const double s = std::sin(a.v);
+    return chain(a, s, std::cos(a.v), -s);
+  }
+  MINTIME_JET_INLINE friend Jet2 cos(const Jet2& a) {
+    const double c = std::cos(a.v);
+    return chain(a, c, -std::sin(a.v), -c);
+  }
   MINTIME_JET_INLINE friend Jet2 tan(const Jet2& a) {
     const double t = std::tan(a.v), d = 1.0 + t * t;
     return chain(a, t, d, 2.0 * t * d);
   }
-  MINTIME_JET_INLINE friend Jet2 exp(const Jet2& a) { const double e = std::exp(a.v); return chain(a, e, e, e); }
-  MINTIME_JET_INLINE friend Jet2 log(const Jet2& a) { const double i = 1.0 / a.v; return chain(a, std::log(a.v), i, -i * i); }
+  MINTIME_JET_INLINE friend Jet2 exp(const Jet2& a) {
+    const double e = std::exp(a.v);
+    return chain(a, e, e, e);
+  }
+  MINTIME_JET_INLINE friend Jet2 log(const Jet2& a) {
+    const double i = 1.0 / a.v;
+    return chain(a, std::log(a.v), i, -i * i);
+  }
   MINTIME_JET_INLINE friend Jet2 sqrt(const Jet2& a) {
     const double s = std::sqrt(a.v);
     return chain(a, s, 0.5 / s, -0.25 / (s * a.v));
@@ -215,8 +233,14 @@ struct Jet2 {
     const double t = detail::tanh_by_exp(a.v), d = 1.0 - t * t;
     return chain(a, t, d, -2.0 * t * d);
   }
-  MINTIME_JET_INLINE friend Jet2 sinh(const Jet2& a) { const double s = std::sinh(a.v); return chain(a, s, std::cosh(a.v), s); }
-  MINTIME_JET_INLINE friend Jet2 cosh(const Jet2& a) { const double c = std::cosh(a.v); return chain(a, c, std::sinh(a.v), c); }
+  MINTIME_JET_INLINE friend Jet2 sinh(const Jet2& a) {
+    const double s = std::sinh(a.v);
+    return chain(a, s, std::cosh(a.v), s);
+  }
+  MINTIME_JET_INLINE friend Jet2 cosh(const Jet2& a) {
+    const double c = std::cosh(a.v);
+    return chain(a, c, std::sinh(a.v), c);
+  }
   MINTIME_JET_INLINE friend Jet2 atan(const Jet2& a) {
     const double d = 1.0 / (1.0 + a.v * a.v);
     return chain(a, std::atan(a.v), d, -2.0 * a.v * d * d);
@@ -238,7 +262,9 @@ struct Jet2 {
     r.v = std::atan2(y.v, x.v);
     return r;
   }
-  MINTIME_JET_INLINE friend bool isfinite(const Jet2& a) { return std::isfinite(a.v) && a.g.allFinite() && a.hp.allFinite(); }
+  MINTIME_JET_INLINE friend bool isfinite(const Jet2& a) {
+    return std::isfinite(a.v) && a.g.allFinite() && a.hp.allFinite();
+  }
 };
 
 /// A fixed factor that multiplies many jets, such as the integrator's sub-step h = ΔT/N.
@@ -270,7 +296,8 @@ class Jet2Factor {
   template <int... L>
   MINTIME_JET_INLINE Jet2<N> dispatch(const Jet2<N>& b, std::integer_sequence<int, L...>) const {
     Jet2<N> r;
-    static_cast<void>(((index_ == L ? (r = times_unit<L>(b), true) : false) || ...));  // the first l that matches
+    static_cast<void>(
+        ((index_ == L ? (r = times_unit<L>(b), true) : false) || ...));  // the first l that matches
     return r;
   }
   /// a·b for a = (v, c e_l, 0): (a.g b.gᵀ + b.g a.gᵀ) has row and column l only.
@@ -283,7 +310,8 @@ class Jet2Factor {
     int k = 0;
     for (int i = 0; i < N; ++i)
       for (int j = i; j < N; ++j, ++k)
-        r.hp[k] = v * b.hp[k] + (i == l ? (j == l ? 2.0 * c * b.g[l] : c * b.g[j]) : (j == l ? c * b.g[i] : 0.0));
+        r.hp[k] =
+            v * b.hp[k] + (i == l ? (j == l ? 2.0 * c * b.g[l] : c * b.g[j]) : (j == l ? c * b.g[i] : 0.0));
     return r;
   }
 

@@ -25,20 +25,22 @@ class ControlCostEdge {
 
   void declare(SparsityBuilder& hessian) {
     for (int i = 0; i < Dim; ++i)
-      slots_[static_cast<std::size_t>(i)] =
-          control_->is_free(i) ? hessian.add(control_->index[static_cast<std::size_t>(i)], control_->index[static_cast<std::size_t>(i)]) : -1;
+      slots_[static_cast<std::size_t>(i)] = control_->is_free(i)
+                                                ? hessian.add(control_->index[static_cast<std::size_t>(i)],
+                                                              control_->index[static_cast<std::size_t>(i)])
+                                                : -1;
   }
-  double value() const {
-    return (weight_->array() * (control_->value - *reference_).array().square()).sum();
-  }
+  double value() const { return (weight_->array() * (control_->value - *reference_).array().square()).sum(); }
   void add_gradient(double* grad) const {
     for (int i = 0; i < Dim; ++i)
       if (control_->is_free(i))
-        grad[control_->index[static_cast<std::size_t>(i)]] += 2.0 * (*weight_)[i] * (control_->value[i] - (*reference_)[i]);
+        grad[control_->index[static_cast<std::size_t>(i)]] +=
+            2.0 * (*weight_)[i] * (control_->value[i] - (*reference_)[i]);
   }
   void add_hessian(double objective_factor, double* values) const {
     for (int i = 0; i < Dim; ++i)
-      if (slots_[static_cast<std::size_t>(i)] >= 0) values[slots_[static_cast<std::size_t>(i)]] += objective_factor * 2.0 * (*weight_)[i];
+      if (slots_[static_cast<std::size_t>(i)] >= 0)
+        values[slots_[static_cast<std::size_t>(i)]] += objective_factor * 2.0 * (*weight_)[i];
   }
 
  private:

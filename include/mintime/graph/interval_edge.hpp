@@ -11,8 +11,9 @@
 // interior check point the bounded state components x_i(t_k + l·ΔT_k/(checks+1)) within
 // their bounds (the paper's Remark 1), then the plant's path constraints h(x, u_k) (nh rows
 // per point, model.hpp) at s_k, at every interior check point and at the end state: u_k acts
-// on the whole interval, so a node between two intervals is checked with both controls. The Jacobian block w.r.t. z = [s_k, u_k, ΔT_k] and the Hessian block over z
-// are fixed-size; fixed components of a vertex are simply skipped.
+// on the whole interval, so a node between two intervals is checked with both controls. The Jacobian block
+// w.r.t. z = [s_k, u_k, ΔT_k] and the Hessian block over z are fixed-size; fixed components of a vertex are
+// simply skipped.
 //
 // A path row at a point whose state is x_p(z) has ∇_z h = ∂h/∂x ∂x_p/∂z + ∂h/∂u ∂u/∂z and
 // ∇²_z h = Mᵀ ∇²h M + Σ_i ∂h/∂x_i ∇²x_{p,i}, with M = ∂(x_p, u)/∂z: the second term is a
@@ -41,10 +42,16 @@ class IntervalEdge {
   using Eval = IntervalEvaluation<Plant>;
   using Z = typename Eval::Z;
 
-  IntervalEdge(const Vertex<nx>* from, const Vertex<nu>* control, const Vertex<1>* length, const Vertex<nx>* to,
-               int first_row, int interior_checks, const std::vector<int>& checked_components)
-      : from_(from), control_(control), length_(length), to_(to), first_row_(first_row),
-        checked_(&checked_components), eval_(interior_checks),
+  IntervalEdge(const Vertex<nx>* from, const Vertex<nu>* control, const Vertex<1>* length,
+               const Vertex<nx>* to, int first_row, int interior_checks,
+               const std::vector<int>& checked_components)
+      : from_(from),
+        control_(control),
+        length_(length),
+        to_(to),
+        first_row_(first_row),
+        checked_(&checked_components),
+        eval_(interior_checks),
         check_weights_(static_cast<std::size_t>(interior_checks), StateOf<Plant>::Zero()),
         path_(nh == 0 ? 0 : static_cast<std::size_t>(interior_checks + 2)) {
     // A start node without free components (the first interval's s_0) needs no derivative
@@ -97,18 +104,21 @@ class IntervalEdge {
 
   /// Integrates the interval at the current vertex values; false on NaN/Inf. A fixed start
   /// keeps the Jet2 pass: over [u, ΔT] alone it is cheaper than tangents over all of z.
-  bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order, Derivatives mode) {
+  bool evaluate(const Plant& plant, Integrator method, int substeps, DerivativeOrder order,
+                Derivatives mode) {
     hessian_by_adjoint_ =
         kAdjointHessians && order == DerivativeOrder::Second && mode == Derivatives::Exact && !fixed_start_;
-    const bool ok = hessian_by_adjoint_ ? adjoint_.forward(plant, method, substeps, z(), eval_)
-                                        : evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
+    const bool ok = hessian_by_adjoint_
+                        ? adjoint_.forward(plant, method, substeps, z(), eval_)
+                        : evaluate_interval(plant, method, substeps, z(), order, mode, eval_, fixed_start_);
     return evaluate_path_points(plant, order != DerivativeOrder::Values) && ok;
   }
 
   /// Values only of `count` (1 .. kLockstepLanes) consecutive edges, integrated in lockstep
   /// (the same numbers as evaluate(..., Values, ...), faster: see integrators/lockstep.hpp).
   /// False on NaN/Inf.
-  static bool evaluate_values(const Plant& plant, Integrator method, int substeps, IntervalEdge* edges, int count) {
+  static bool evaluate_values(const Plant& plant, Integrator method, int substeps, IntervalEdge* edges,
+                              int count) {
     StateOf<Plant> x[kLockstepLanes];
     ControlOf<Plant> u[kLockstepLanes];
     double dt[kLockstepLanes];
@@ -212,7 +222,8 @@ class IntervalEdge {
       for (std::size_t p = 0; p < path_.size(); ++p) {
         Eigen::Matrix<double, nx, nx> dx = Eigen::Matrix<double, nx, nx>::Identity();  // ∂x_p/∂s_k
         if (p > 0)
-          dx = (static_cast<int>(p) <= eval_.interior_checks() ? full.checks[p - 1].jac : full.end.jac).template leftCols<nx>();
+          dx = (static_cast<int>(p) <= eval_.interior_checks() ? full.checks[p - 1].jac : full.end.jac)
+                   .template leftCols<nx>();
         for (int q = 0; q < nh; ++q) S.row(r++) = path_[p].grad.row(q).template head<nx>() * dx;
       }
     }
@@ -245,7 +256,8 @@ class IntervalEdge {
       return true;
     }
     hessian_.setZero();
-    for (int i = 0; i < nx; ++i) hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
+    for (int i = 0; i < nx; ++i)
+      hessian_.noalias() -= lambda[first_row_ + i] * eval_.end.hess[static_cast<std::size_t>(i)];
     int r = first_row_ + nx;
     for (const auto& point : eval_.checks)
       for (int c : *checked_) hessian_.noalias() += lambda[r++] * point.hess[static_cast<std::size_t>(c)];
@@ -286,7 +298,9 @@ class IntervalEdge {
   Eigen::Matrix<double, L, nz> path_map(int p) const {
     Eigen::Matrix<double, L, nz> M = Eigen::Matrix<double, L, nz>::Zero();
     if (p == 0) M.template leftCols<nx>().template topRows<nx>().setIdentity();
-    else M.template topRows<nx>() = p <= eval_.interior_checks() ? eval_.checks[static_cast<std::size_t>(p - 1)].jac : eval_.end.jac;
+    else
+      M.template topRows<nx>() =
+          p <= eval_.interior_checks() ? eval_.checks[static_cast<std::size_t>(p - 1)].jac : eval_.end.jac;
     M.template block<nu, nu>(nx, nx).setIdentity();
     return M;
   }
@@ -295,7 +309,8 @@ class IntervalEdge {
   StateOf<Plant> path_weights(int p, const double* lambda) const {
     StateOf<Plant> w = StateOf<Plant>::Zero();
     const int row = first_row_ + check_rows_end() + p * nh;
-    for (int q = 0; q < nh; ++q) w += lambda[row + q] * path_[static_cast<std::size_t>(p)].grad.row(q).template head<nx>().transpose();
+    for (int q = 0; q < nh; ++q)
+      w += lambda[row + q] * path_[static_cast<std::size_t>(p)].grad.row(q).template head<nx>().transpose();
     return w;
   }
 
@@ -304,7 +319,8 @@ class IntervalEdge {
     for (std::size_t p = 0; p < path_.size(); ++p) {
       Eigen::Matrix<double, L, L> H = Eigen::Matrix<double, L, L>::Zero();
       const int row = first_row_ + check_rows_end() + static_cast<int>(p) * nh;
-      for (int q = 0; q < nh; ++q) H.noalias() += lambda[row + q] * path_[p].hess[static_cast<std::size_t>(q)];
+      for (int q = 0; q < nh; ++q)
+        H.noalias() += lambda[row + q] * path_[p].hess[static_cast<std::size_t>(q)];
       if (H.isZero(0.0)) continue;
       const auto M = path_map(static_cast<int>(p));
       hessian_.noalias() += M.transpose() * H * M;
@@ -315,7 +331,8 @@ class IntervalEdge {
   bool evaluate_path_points(const Plant& plant, bool derivatives) {
     bool ok = true;
     for (std::size_t p = 0; p < path_.size(); ++p)
-      ok = evaluate_path(plant, path_state(static_cast<int>(p)), control_->value, derivatives, path_[p]) && ok;
+      ok =
+          evaluate_path(plant, path_state(static_cast<int>(p)), control_->value, derivatives, path_[p]) && ok;
     return ok;
   }
 
@@ -331,10 +348,10 @@ class IntervalEdge {
   bool hessian_by_adjoint_ = false;            ///< the last evaluation left a tape, not eval_.hess
   std::vector<StateOf<Plant>> check_weights_;  ///< per check point, multipliers by component (scratch)
   typename Eval::Hessian hessian_ = Eval::Hessian::Zero();  ///< of the last compute_hessian()
-  std::vector<std::array<int, nz>> jac_z_;  ///< per row, slot per z column (-1: fixed)
-  std::array<int, nx> jac_next_{};          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
-  std::array<std::array<int, nz>, nz> hess_{};  ///< lower-triangle slots over z (-1: fixed)
-  std::vector<PathPoint<Plant>> path_;          ///< h and its derivatives per path point (none if nh = 0)
+  std::vector<std::array<int, nz>> jac_z_;                  ///< per row, slot per z column (-1: fixed)
+  std::array<int, nx> jac_next_{};                          ///< slot of ∂g_i/∂s_{k+1,i} (-1: fixed)
+  std::array<std::array<int, nz>, nz> hess_{};              ///< lower-triangle slots over z (-1: fixed)
+  std::vector<PathPoint<Plant>> path_;  ///< h and its derivatives per path point (none if nh = 0)
 };
 
 }  // namespace mintime

@@ -32,11 +32,13 @@ class TerminalEdge {
 
   void declare(SparsityBuilder& jacobian, SparsityBuilder& hessian) {
     for (int r = 0; r < nr; ++r)
-      for (int j = 0; j < nx; ++j) jac_[idx(r)][idx(j)] = last_->is_free(j) ? jacobian.add(first_row_ + r, col(j)) : -1;
+      for (int j = 0; j < nx; ++j)
+        jac_[idx(r)][idx(j)] = last_->is_free(j) ? jacobian.add(first_row_ + r, col(j)) : -1;
     for (int a = 0; a < nx; ++a)
       for (int b = 0; b <= a; ++b)
-        hess_[idx(a)][idx(b)] =
-            last_->is_free(a) && last_->is_free(b) ? hessian.add(std::max(col(a), col(b)), std::min(col(a), col(b))) : -1;
+        hess_[idx(a)][idx(b)] = last_->is_free(a) && last_->is_free(b)
+                                    ? hessian.add(std::max(col(a), col(b)), std::min(col(a), col(b)))
+                                    : -1;
   }
 
   /// r, its gradients and Hessians at the node's current value; false if not finite.

@@ -62,7 +62,8 @@ class ShootingNlp {
   // ---- bounds and starting points -------------------------------------------------------
 
   void variable_bounds(double* lo, double* hi) const {
-    for (int k = 1; k <= problem_.intervals; ++k) write_bounds(states_[idx(k)], problem_.state_lower, problem_.state_upper, lo, hi);
+    for (int k = 1; k <= problem_.intervals; ++k)
+      write_bounds(states_[idx(k)], problem_.state_lower, problem_.state_upper, lo, hi);
     const auto& last = states_[idx(problem_.intervals)];
     for (int i = 0; i < nx; ++i)
       if (!problem_.target_free[idx(i)] && last.is_free(i)) {  // a target with a tolerance
@@ -80,8 +81,10 @@ class ShootingNlp {
 
   void constraint_bounds(double* lo, double* hi) const {
     for (const auto& e : edges_)
-      e.constraint_bounds(problem_.state_lower, problem_.state_upper, problem_.path_lower, problem_.path_upper, lo, hi);
-    for (const auto& t : terminals_) t.constraint_bounds(problem_.terminal_lower, problem_.terminal_upper, lo, hi);
+      e.constraint_bounds(problem_.state_lower, problem_.state_upper, problem_.path_lower,
+                          problem_.path_upper, lo, hi);
+    for (const auto& t : terminals_)
+      t.constraint_bounds(problem_.terminal_lower, problem_.terminal_upper, lo, hi);
   }
 
   /// The paper's initial guess: nodes linearly interpolated from start to target (free target
@@ -94,7 +97,8 @@ class ShootingNlp {
     State target = problem_.target;
     for (int i = 0; i < nx; ++i)
       if (problem_.target_free[idx(i)]) target[i] = problem_.start[i];
-    for (int k = 1; k <= K; ++k) states_[idx(k)].write_from(problem_.start + (target - problem_.start) * (double(k) / K), x);
+    for (int k = 1; k <= K; ++k)
+      states_[idx(k)].write_from(problem_.start + (target - problem_.start) * (double(k) / K), x);
     const Control u = Control::Zero().cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
     for (int k = 0; k < K; ++k) controls_[idx(k)].write_from(u, x);
     const double dt = std::clamp(problem_.time_guess / K, problem_.interval_min, problem_.interval_max);
@@ -104,8 +108,8 @@ class ShootingNlp {
   /// Writes a decision vector from trajectories with this NLP's number of intervals.
   /// Fixed components (start, fixed target components) keep the problem's values; on the
   /// uniform grid the shared length is the mean of dt.
-  void from_trajectory(const std::vector<State>& s, const std::vector<Control>& u, const std::vector<double>& dt,
-                       double* x) const {
+  void from_trajectory(const std::vector<State>& s, const std::vector<Control>& u,
+                       const std::vector<double>& dt, double* x) const {
     const int K = problem_.intervals;
     for (int k = 1; k <= K; ++k) states_[idx(k)].write_from(s[idx(k)], x);
     for (int k = 0; k < K; ++k) controls_[idx(k)].write_from(u[idx(k)], x);
@@ -119,7 +123,8 @@ class ShootingNlp {
   }
 
   /// Reads trajectories (nodes incl. fixed components, controls, per-interval lengths) from x.
-  void to_trajectory(const double* x, std::vector<State>& s, std::vector<Control>& u, std::vector<double>& dt) const {
+  void to_trajectory(const double* x, std::vector<State>& s, std::vector<Control>& u,
+                     std::vector<double>& dt) const {
     const int K = problem_.intervals;
     s.resize(idx(K + 1));
     u.resize(idx(K));
@@ -148,7 +153,8 @@ class ShootingNlp {
   double objective() const {
     double f = 0.0;
     for (const auto& c : costs_) f += c.value();
-    if (regularized()) for (const auto& c : control_costs_) f += c.value();
+    if (regularized())
+      for (const auto& c : control_costs_) f += c.value();
     if (final_state_weighted()) f += final_state_cost_.value();
     return f;
   }
@@ -156,7 +162,8 @@ class ShootingNlp {
   void objective_gradient(double* grad) const {
     std::fill(grad, grad + variables_, 0.0);
     for (const auto& c : costs_) c.add_gradient(grad);
-    if (regularized()) for (const auto& c : control_costs_) c.add_gradient(grad);
+    if (regularized())
+      for (const auto& c : control_costs_) c.add_gradient(grad);
     if (final_state_weighted()) final_state_cost_.add_gradient(grad);
   }
 
@@ -190,7 +197,8 @@ class ShootingNlp {
     std::fill(values, values + hessian_.pattern().nonzeros(), 0.0);
     // The adjoint's backward sweep costs about what its forward pass did; a Jet2 edge only
     // sums nx stored blocks, far too little to hand over.
-    const int sweep_stages = IntervalEdge<Plant>::kAdjointHessians && mode_ == Derivatives::Exact ? stage_evaluations() : 1;
+    const int sweep_stages =
+        IntervalEdge<Plant>::kAdjointHessians && mode_ == Derivatives::Exact ? stage_evaluations() : 1;
     std::atomic<bool> finite{true};
     for_each_chunk(static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk, [&](int k) {
       if (!edges_[idx(k)].compute_hessian(lambda)) finite.store(false, std::memory_order_relaxed);
@@ -213,7 +221,8 @@ class ShootingNlp {
   template <class Out>
   bool start_sensitivity(Out& S) {
     if (!ensure(DerivativeOrder::First)) return false;
-    if (!detail::first_order_block<0, nx>(problem_.plant, problem_.integrator, problem_.substeps,  // s_0's directions
+    if (!detail::first_order_block<0, nx>(problem_.plant, problem_.integrator,
+                                          problem_.substeps,  // s_0's directions
                                           edges_.front().z(), start_evaluation_))
       return false;
     edges_.front().start_jacobian(start_evaluation_, S);
@@ -233,8 +242,8 @@ class ShootingNlp {
   /// True if `p` has this NLP's structure (same grid, intervals, checks, free target
   /// components and set of bounded states), so update(p) can replace the problem in place.
   bool same_structure(const Problem<Plant>& p) const {
-    if (p.intervals != problem_.intervals || p.grid != problem_.grid || p.interior_checks != problem_.interior_checks ||
-        p.target_free != problem_.target_free)
+    if (p.intervals != problem_.intervals || p.grid != problem_.grid ||
+        p.interior_checks != problem_.interior_checks || p.target_free != problem_.target_free)
       return false;
     for (int i = 0; i < nx; ++i)
       if ((p.target_tolerance[i] > 0.0) != (problem_.target_tolerance[i] > 0.0)) return false;
@@ -269,7 +278,8 @@ class ShootingNlp {
     constraint_bounds(glo.data(), ghi.data());
     variable_bounds(xlo.data(), xhi.data());
     double worst = 0.0;
-    for (int r = 0; r < constraints_; ++r) worst = std::max({worst, glo[idx(r)] - g[idx(r)], g[idx(r)] - ghi[idx(r)]});
+    for (int r = 0; r < constraints_; ++r)
+      worst = std::max({worst, glo[idx(r)] - g[idx(r)], g[idx(r)] - ghi[idx(r)]});
     for (int i = 0; i < variables_; ++i) worst = std::max({worst, xlo[idx(i)] - x[i], x[i] - xhi[idx(i)]});
     return worst;
   }
@@ -317,7 +327,8 @@ class ShootingNlp {
       if (problem_.grid == Grid::Dynamic) lengths_[idx(k)].index[0] = next++;
       auto& s = states_[idx(k + 1)];
       for (int i = 0; i < nx; ++i) {
-        const bool fixed = (k + 1 == K) && !problem_.target_free[idx(i)] && !(problem_.target_tolerance[i] > 0.0);
+        const bool fixed =
+            (k + 1 == K) && !problem_.target_free[idx(i)] && !(problem_.target_tolerance[i] > 0.0);
         if (fixed) s.value[i] = problem_.target[i];
         else s.index[idx(i)] = next++;
       }
@@ -327,7 +338,8 @@ class ShootingNlp {
 
     checked_.clear();
     for (int i = 0; i < nx; ++i)
-      if (std::isfinite(problem_.state_lower[i]) || std::isfinite(problem_.state_upper[i])) checked_.push_back(i);
+      if (std::isfinite(problem_.state_lower[i]) || std::isfinite(problem_.state_upper[i]))
+        checked_.push_back(i);
 
     edges_.clear();
     edges_.reserve(idx(K));
@@ -338,7 +350,7 @@ class ShootingNlp {
       row += edges_.back().rows();
     }
     terminals_.clear();
-    if (terminal_count<Plant> > 0) {
+    if (terminal_count < Plant >> 0) {
       terminals_.emplace_back(&states_[idx(K)], row);
       row += terminals_.back().rows();
     }
@@ -347,8 +359,7 @@ class ShootingNlp {
     costs_.clear();
     if (problem_.grid == Grid::Dynamic)
       for (int k = 0; k < K; ++k) costs_.emplace_back(&lengths_[idx(k)], 1.0);
-    else
-      costs_.emplace_back(&lengths_[0], double(K));
+    else costs_.emplace_back(&lengths_[0], double(K));
 
     control_costs_.clear();
     for (int k = 0; k < K; ++k)
@@ -383,7 +394,8 @@ class ShootingNlp {
       for_each_chunk(groups, kLockstepLanes * stage_evaluations(), kMinValueStagesPerChunk, [&](int group) {
         const int first = group * kLockstepLanes;
         if (!IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator, problem_.substeps,
-                                                  &edges_[idx(first)], std::min(kLockstepLanes, count - first)))
+                                                  &edges_[idx(first)],
+                                                  std::min(kLockstepLanes, count - first)))
           finite.store(false, std::memory_order_relaxed);
       });
     } else {
@@ -411,8 +423,10 @@ class ShootingNlp {
   template <class Body>
   void for_each_chunk(int count, int stages_per_item, int min_stages, Body&& body) {
     const long long total = static_cast<long long>(count) * std::max(1, stages_per_item);
-    const int chunks = pool_ == nullptr ? 1
-                                        : static_cast<int>(std::min<long long>({count, 4LL * pool_->threads(), total / min_stages}));
+    const int chunks =
+        pool_ == nullptr
+            ? 1
+            : static_cast<int>(std::min<long long>({count, 4LL * pool_->threads(), total / min_stages}));
     if (chunks < 2) {
       for (int i = 0; i < count; ++i) body(i);
       return;

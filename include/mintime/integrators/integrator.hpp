@@ -119,9 +119,10 @@ MINTIME_FLATTEN void runge_kutta_stages_flattened(const Plant& plant, Eigen::Mat
 
 /// One explicit Runge-Kutta step of size h with the tableau `Method`, in place.
 template <class Method, class Plant, class T>
-void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x, const Eigen::Matrix<T, Plant::nu, 1>& u,
-                      const T& h) {
-  if constexpr (detail::flattened_stage<T>::value) detail::runge_kutta_stages_flattened<Method>(plant, x, u, h);
+void runge_kutta_step(const Plant& plant, Eigen::Matrix<T, Plant::nx, 1>& x,
+                      const Eigen::Matrix<T, Plant::nu, 1>& u, const T& h) {
+  if constexpr (detail::flattened_stage<T>::value)
+    detail::runge_kutta_stages_flattened<Method>(plant, x, u, h);
   else detail::runge_kutta_stages<Method>(plant, x, u, h);
 }
 

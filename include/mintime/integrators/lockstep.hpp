@@ -10,8 +10,8 @@
 // Why: one interval's sub-steps form a single dependency chain (each stage needs the
 // previous one, and a plant evaluation is mostly latency: a division, a tanh), so the CPU
 // idles between dependent instructions. Advancing up to kLockstepLanes intervals stage by
-// stage gives it independent work to overlap (docs/performance.md has the gain). Each lane performs exactly the operations of
-// integrate_interval in the same order, so the results are bit-identical.
+// stage gives it independent work to overlap (docs/performance.md has the gain). Each lane performs exactly
+// the operations of integrate_interval in the same order, so the results are bit-identical.
 //
 // Doubles only (values for the line search and the verification); derivative passes use
 // integrate_interval, whose jet operations are long enough to keep the CPU busy alone.
@@ -47,8 +47,8 @@ void runge_kutta_lockstep(const Plant& plant, int lanes, StateOf<Plant>* x, cons
 }
 
 template <class Method, class Plant, class OnCheck>
-void lockstep_with(const Plant& plant, int lanes, StateOf<Plant>* x, const ControlOf<Plant>* u, const double* dt,
-                   int substeps, int interior_checks, OnCheck& on_check) {
+void lockstep_with(const Plant& plant, int lanes, StateOf<Plant>* x, const ControlOf<Plant>* u,
+                   const double* dt, int substeps, int interior_checks, OnCheck& on_check) {
   double h[kLockstepLanes];
   for (int l = 0; l < lanes; ++l) h[l] = dt[l] / double(substeps);
   const int steps_per_segment = substeps / (interior_checks + 1);

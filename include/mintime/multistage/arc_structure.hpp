@@ -39,16 +39,16 @@
 namespace mintime {
 
 struct ArcDetectionOptions {
-  double bound_tolerance = 1e-2;    ///< |u_j - bound_j| <= this · range_j: component j is on its bound
-  double control_tolerance = 0.1;   ///< interior controls within this · range of a run's mean join it
-  double length_tolerance = 1e-4;   ///< intervals shorter than this · T carry no arc of their own
+  double bound_tolerance = 1e-2;   ///< |u_j - bound_j| <= this · range_j: component j is on its bound
+  double control_tolerance = 0.1;  ///< interior controls within this · range of a run's mean join it
+  double length_tolerance = 1e-4;  ///< intervals shorter than this · T carry no arc of their own
 };
 
 template <class Plant>
 struct ArcStructure {
   struct Arc {
-    double start = 0.0;   ///< time at which the arc begins
-    double length = 0.0;  ///< its duration
+    double start = 0.0;                             ///< time at which the arc begins
+    double length = 0.0;                            ///< its duration
     ControlOf<Plant> u = ControlOf<Plant>::Zero();  ///< time-weighted mean control on it
   };
   std::vector<Arc> arcs;
@@ -102,7 +102,9 @@ ArcStructure<Plant> detect_arcs(const Solution<Plant>& plan, const ControlOf<Pla
     Eigen::Matrix<int, nu, 1> l;
     for (int j = 0; j < nu; ++j) {
       const double tol = options.bound_tolerance * range[j];
-      l[j] = std::isfinite(lower[j]) && u[j] <= lower[j] + tol ? -1 : std::isfinite(upper[j]) && u[j] >= upper[j] - tol ? 1 : 0;
+      l[j] = std::isfinite(lower[j]) && u[j] <= lower[j] + tol   ? -1
+             : std::isfinite(upper[j]) && u[j] >= upper[j] - tol ? 1
+                                                                 : 0;
     }
     return l;
   };

@@ -81,9 +81,9 @@ struct MultiStageOptions {
   int max_intervals = 128;         ///< growth cap when n is infeasible
   /// Relative value an intervention must buy to be kept: n-1 is accepted if
   /// V(n-1) <= V_best·(1 + value_tolerance), n+1 only if V(n+1) < V(n)·(1 - value_tolerance),
-  /// with V = Solution::cost (T for a time-optimal problem, |V| if it is negative) and V_best is the smallest V seen so far (so accepted losses cannot add up). Needed
-  /// because extra intervals can buy tiny gains (the rocket's concave fuel term rewards
-  /// chattering by ~3e-5·T) that are not worth a control intervention.
+  /// with V = Solution::cost (T for a time-optimal problem, |V| if it is negative) and V_best is the smallest
+  /// V seen so far (so accepted losses cannot add up). Needed because extra intervals can buy tiny gains (the
+  /// rocket's concave fuel term rewards chattering by ~3e-5·T) that are not worth a control intervention.
   double value_tolerance = 1e-4;
   /// When starting from the paper's guess, solve the uniform grid of the same size first and
   /// start the dynamic grid from it: one well-conditioned time variable instead of K, which
@@ -103,20 +103,28 @@ inline std::string validate(const MultiStageOptions& o) {
   if (o.method != MultiStageMethod::ArcDetection && o.method != MultiStageMethod::PaperWalk)
     return "method is not a MultiStageMethod value";
   const ArcDetectionOptions& a = o.arc_detection;
-  if (!tolerance(a.bound_tolerance)) return option_error("arc_detection.bound_tolerance", "must be finite and >= 0", a.bound_tolerance);
+  if (!tolerance(a.bound_tolerance))
+    return option_error("arc_detection.bound_tolerance", "must be finite and >= 0", a.bound_tolerance);
   if (!tolerance(a.control_tolerance))
     return option_error("arc_detection.control_tolerance", "must be finite and >= 0", a.control_tolerance);
-  if (!tolerance(a.length_tolerance)) return option_error("arc_detection.length_tolerance", "must be finite and >= 0", a.length_tolerance);
+  if (!tolerance(a.length_tolerance))
+    return option_error("arc_detection.length_tolerance", "must be finite and >= 0", a.length_tolerance);
   if (o.certificate_max_iterations < 0)
     return option_error("certificate_max_iterations", "must be >= 0", o.certificate_max_iterations);
-  if (o.detection_substeps < 0) return option_error("detection_substeps", "must be >= 0", o.detection_substeps);
-  if (o.detection_starts != 1 && o.detection_starts != 2) return option_error("detection_starts", "must be 1 or 2", o.detection_starts);
+  if (o.detection_substeps < 0)
+    return option_error("detection_substeps", "must be >= 0", o.detection_substeps);
+  if (o.detection_starts != 1 && o.detection_starts != 2)
+    return option_error("detection_starts", "must be 1 or 2", o.detection_starts);
   if (o.max_stages < 1) return option_error("max_stages", "must be >= 1", o.max_stages);
-  if (!(o.max_wall_seconds > 0.0)) return option_error("max_wall_seconds", "must be positive", o.max_wall_seconds);
+  if (!(o.max_wall_seconds > 0.0))
+    return option_error("max_wall_seconds", "must be positive", o.max_wall_seconds);
   if (o.max_intervals < 1) return option_error("max_intervals", "must be >= 1", o.max_intervals);
-  if (!tolerance(o.value_tolerance)) return option_error("value_tolerance", "must be finite and >= 0", o.value_tolerance);
-  if (!tolerance(o.length_tolerance)) return option_error("length_tolerance", "must be finite and >= 0", o.length_tolerance);
-  if (!tolerance(o.control_tolerance)) return option_error("control_tolerance", "must be finite and >= 0", o.control_tolerance);
+  if (!tolerance(o.value_tolerance))
+    return option_error("value_tolerance", "must be finite and >= 0", o.value_tolerance);
+  if (!tolerance(o.length_tolerance))
+    return option_error("length_tolerance", "must be finite and >= 0", o.length_tolerance);
+  if (!tolerance(o.control_tolerance))
+    return option_error("control_tolerance", "must be finite and >= 0", o.control_tolerance);
   return {};
 }
 
@@ -146,7 +154,10 @@ class MultiStageSolver {
  public:
   /// `solver` picks the NLP solver and its settings, used for every solve of the search.
   explicit MultiStageSolver(SolverOptions solver = {}, MultiStageOptions options = {})
-      : options_(options), center_(solver), fewer_(side_by_side(solver, options)), more_(side_by_side(solver, options)),
+      : options_(options),
+        center_(solver),
+        fewer_(side_by_side(solver, options)),
+        more_(side_by_side(solver, options)),
         uniform_(solver) {}
 
   const MultiStageOptions& options() const { return options_; }
@@ -161,7 +172,8 @@ class MultiStageSolver {
   /// One MULTISTAGESTEP. `plan` with status success and matching size is taken as V(n)
   /// without re-solving; otherwise n is solved first (warm-started from the plan). Bad
   /// options (InvalidOptions) or a bad problem (InvalidProblem) end it before any solve.
-  Solution<Plant> step(const Problem<Plant>& problem, const Solution<Plant>& plan, std::vector<StageSolve>* log = nullptr,
+  Solution<Plant> step(const Problem<Plant>& problem, const Solution<Plant>& plan,
+                       std::vector<StageSolve>* log = nullptr,
                        double best_value = std::numeric_limits<double>::infinity()) {
     if (MultiStageResult<Plant> refusal; refused(problem, refusal)) return refusal.solution;
     Problem<Plant> p = problem;
@@ -197,7 +209,9 @@ class MultiStageSolver {
     if (try_more) {
       if (!more_done) more = more_.solve(p_more, grow(current));
       record(log, "n+1", more);
-      if (is_success(more.status) && more.cost < current.cost - options_.value_tolerance * std::abs(current.cost)) return more;
+      if (is_success(more.status) &&
+          more.cost < current.cost - options_.value_tolerance * std::abs(current.cost))
+        return more;
     }
     return current;
   }
@@ -216,7 +230,9 @@ class MultiStageSolver {
       for (std::size_t k = 0; k + 1 < reduced.u.size();) {
         const bool short_here = reduced.dt[k] < options_.length_tolerance * first.T;
         const bool short_next = reduced.dt[k + 1] < options_.length_tolerance * first.T;
-        const bool same = ((reduced.u[k] - reduced.u[k + 1]).array().abs() <= options_.control_tolerance * range.array()).all();
+        const bool same =
+            ((reduced.u[k] - reduced.u[k + 1]).array().abs() <= options_.control_tolerance * range.array())
+                .all();
         if (short_here || short_next || same) merge_intervals(reduced, k);
         else ++k;
       }
@@ -265,13 +281,17 @@ class MultiStageSolver {
   }
 
   static Solution<Plant> record(std::vector<StageSolve>* log, const char* role, Solution<Plant> s) {
-    if (log) log->push_back(StageSolve{s.nodes() > 0 ? s.nodes() : 0, s.T, s.status, s.iterations, s.solve_ms, role});
+    if (log)
+      log->push_back(
+          StageSolve{s.nodes() > 0 ? s.nodes() : 0, s.T, s.status, s.iterations, s.solve_ms, role});
     return s;
   }
 
   MultiStageResult<Plant> run(const Problem<Plant>& problem, const Solution<Plant>* initial) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     MultiStageResult<Plant> r;
     if (refused(problem, r)) return r;
     Problem<Plant> p = problem;
@@ -308,7 +328,8 @@ class MultiStageSolver {
         r.nodes_per_stage.push_back(p.nodes());
         continue;
       }
-      const bool unchanged = next.intervals() == plan.intervals() && is_success(plan.status) && !plan.primal.empty();
+      const bool unchanged =
+          next.intervals() == plan.intervals() && is_success(plan.status) && !plan.primal.empty();
       plan = next;
       best = std::min(best, plan.cost);
       p.intervals = plan.intervals();
@@ -334,7 +355,8 @@ class MultiStageSolver {
     }
     ~CertificateBudget() {
       if (!active_) return;
-      for (Solver<Plant>* s : {&m_.fewer_, &m_.more_}) s->set_budget(s->max_wall_seconds(), m_.center_.options().max_iterations);
+      for (Solver<Plant>* s : {&m_.fewer_, &m_.more_})
+        s->set_budget(s->max_wall_seconds(), m_.center_.options().max_iterations);
     }
     CertificateBudget(const CertificateBudget&) = delete;
     CertificateBudget& operator=(const CertificateBudget&) = delete;
@@ -365,7 +387,8 @@ class MultiStageSolver {
       plan = source.grid == Grid::Dynamic ? source : Solution<Plant>{};
       return;
     }
-    const ArcStructure<Plant> arcs = detect_arcs(source, p.control_lower, p.control_upper, options_.arc_detection);
+    const ArcStructure<Plant> arcs =
+        detect_arcs(source, p.control_lower, p.control_upper, options_.arc_detection);
     Problem<Plant> q = p;
     q.intervals = arcs.count();
     const Solution<Plant> fallback = source.grid == Grid::Dynamic ? source : as_dynamic_start(source);
@@ -393,7 +416,8 @@ class MultiStageSolver {
     uniform.grid = Grid::Uniform;
     if (options_.detection_substeps > 0) uniform.substeps = options_.detection_substeps;
     Solution<Plant> guess, from_guess, simulated;
-    const bool second = options_.detection_starts >= 2 && forward_simulation_guess(uniform, uniform.time_guess, guess);
+    const bool second =
+        options_.detection_starts >= 2 && forward_simulation_guess(uniform, uniform.time_guess, guess);
     if (second && options_.parallel && center_.concurrent_solves_safe()) {
       std::thread worker([&] { simulated = more_.solve(uniform, guess); });
       from_guess = uniform_.solve(uniform);
@@ -405,7 +429,8 @@ class MultiStageSolver {
     record(&log, "uniform", from_guess);
     if (!second) return from_guess;
     record(&log, "uniform", simulated);
-    const bool take_simulated = is_success(simulated.status) && (!is_success(from_guess.status) || simulated.cost < from_guess.cost);
+    const bool take_simulated =
+        is_success(simulated.status) && (!is_success(from_guess.status) || simulated.cost < from_guess.cost);
     return take_simulated ? simulated : from_guess;
   }
 

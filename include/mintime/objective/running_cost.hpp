@@ -3,7 +3,8 @@
 //
 //   struct Effort {  // L(x, u) = u², the actuator's copper loss for a current u
 //     template <class T>
-//     T operator()(const Eigen::Matrix<T, 2, 1>&, const Eigen::Matrix<T, 1, 1>& u) const { return u(0) * u(0); }
+//     T operator()(const Eigen::Matrix<T, 2, 1>&, const Eigen::Matrix<T, 1, 1>& u) const { return u(0) *
+//     u(0); }
 //   };
 //   auto hybrid = mintime::with_running_cost(problem, Effort{}, /*weight=*/0.5);
 //   auto sol = mintime::Solver<decltype(hybrid.plant)>().solve(hybrid);
@@ -56,7 +57,8 @@ struct WithRunningCost : detail::ForwardedPathCount<Plant>, detail::ForwardedTer
   Cost cost{};
 
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     const Eigen::Matrix<T, Plant::nx, 1> xp = x.template head<Plant::nx>();
     Eigen::Matrix<T, Plant::nx, 1> dxp;
     plant(xp, u, dxp);
@@ -88,14 +90,16 @@ struct has_running_cost<WithRunningCost<Plant, Cost>> : std::true_type {};
 /// its plant wrapped with the integral as a last state (start 0, final value free, unbounded)
 /// and `weight` on that state's final value. weight = 0 is the time-optimal problem again.
 template <class Plant, class Cost>
-Problem<WithRunningCost<Plant, Cost>> with_running_cost(const Problem<Plant>& problem, Cost cost, double weight) {
+Problem<WithRunningCost<Plant, Cost>> with_running_cost(const Problem<Plant>& problem, Cost cost,
+                                                        double weight) {
   constexpr int nx = Plant::nx, q = Plant::nx;
   Problem<WithRunningCost<Plant, Cost>> p;
   p.plant.plant = problem.plant;
   p.plant.cost = cost;
   p.start << problem.start, 0.0;
   p.target << problem.target, 0.0;
-  for (int i = 0; i < nx; ++i) p.target_free[static_cast<std::size_t>(i)] = problem.target_free[static_cast<std::size_t>(i)];
+  for (int i = 0; i < nx; ++i)
+    p.target_free[static_cast<std::size_t>(i)] = problem.target_free[static_cast<std::size_t>(i)];
   p.target_free[q] = true;
   p.target_tolerance << problem.target_tolerance, 0.0;
   p.state_lower << problem.state_lower, -infinity;
@@ -106,11 +110,11 @@ Problem<WithRunningCost<Plant, Cost>> with_running_cost(const Problem<Plant>& pr
   p.control_weight = problem.control_weight;
   p.control_reference = problem.control_reference;
   p.final_state_weight << problem.final_state_weight, weight;
-  if constexpr (path_count<Plant> > 0) {
+  if constexpr (path_count < Plant >> 0) {
     p.path_lower = problem.path_lower;
     p.path_upper = problem.path_upper;
   }
-  if constexpr (terminal_count<Plant> > 0) {
+  if constexpr (terminal_count < Plant >> 0) {
     p.terminal_lower = problem.terminal_lower;
     p.terminal_upper = problem.terminal_upper;
   }
@@ -126,7 +130,8 @@ double accrued_cost(const Solution<WithRunningCost<Plant, Cost>>& sol) {
 
 /// The plant's own states of a running-cost state (q dropped).
 template <class Plant, class Cost>
-StateOf<Plant> plant_state(const WithRunningCost<Plant, Cost>&, const StateOf<WithRunningCost<Plant, Cost>>& x) {
+StateOf<Plant> plant_state(const WithRunningCost<Plant, Cost>&,
+                           const StateOf<WithRunningCost<Plant, Cost>>& x) {
   return x.template head<Plant::nx>();
 }
 

@@ -23,12 +23,14 @@ struct DcMotor {
   double back_emf = 0.5;
   double inertia = 1.0;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = u(0) / inertia;
   }
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+            Eigen::Matrix<T, nh, 1>& h) const {
     h(0) = u(0) + back_emf * x(1);
   }
 };
@@ -59,11 +61,13 @@ struct PlanarVehicle {
   static constexpr int nh = 2;
   double obstacle_x = 0.0, obstacle_y = -0.2;  ///< centre of the disc
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>&, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>&, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx = u;
   }
   template <class T>
-  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+            Eigen::Matrix<T, nh, 1>& h) const {
     h(0) = u(0) * u(0) + u(1) * u(1);  // squared speed, <= 1
     const T dx = x(0) - obstacle_x, dy = x(1) - obstacle_y;
     h(1) = dx * dx + dy * dy;  // squared distance to the centre, >= radius²
@@ -93,7 +97,8 @@ template <class Base, int Component>
 struct StateBoundAsPath : Base {
   static constexpr int nh = 1;
   template <class T>
-  void path(const Eigen::Matrix<T, Base::nx, 1>& x, const Eigen::Matrix<T, Base::nu, 1>&, Eigen::Matrix<T, nh, 1>& h) const {
+  void path(const Eigen::Matrix<T, Base::nx, 1>& x, const Eigen::Matrix<T, Base::nu, 1>&,
+            Eigen::Matrix<T, nh, 1>& h) const {
     h(0) = x(Component);
   }
 };

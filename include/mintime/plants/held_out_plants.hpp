@@ -16,7 +16,8 @@ struct DoubleIntegrator {
   static constexpr int nx = 2;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = u(0);
   }

@@ -25,7 +25,8 @@ struct Rocket {
   static constexpr int nx = 3;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = (u(0) - 0.02 * x(1) * x(1)) / x(2);
     dx(2) = -0.01 * u(0) * u(0);
@@ -37,7 +38,8 @@ struct VanDerPol {
   static constexpr int nx = 2;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = -(x(0) * x(0) - 1.0) * x(1) - x(0) + u(0);
   }
@@ -51,7 +53,8 @@ struct Servo {
   static constexpr int nu = 1;
   double k = 9.5e-2, J = 3.39e-2, Fc = 9.39e-2, alpha = 5.37, d = 1.93e-2;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     using std::tanh;
     dx(0) = x(1);
     dx(1) = (4.0 * k * u(0) - (Fc * tanh(alpha * x(1)) + d * x(1))) / J;

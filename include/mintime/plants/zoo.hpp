@@ -54,7 +54,8 @@ struct ZooProblem {
 
 namespace zoo_detail {
 template <class Plant>
-ZooProblem<Plant> entry(std::string name, Problem<Plant> p, double optimal_time, int arcs, std::string features) {
+ZooProblem<Plant> entry(std::string name, Problem<Plant> p, double optimal_time, int arcs,
+                        std::string features) {
   ZooProblem<Plant> z;
   z.name = std::move(name);
   p.intervals = arcs;
@@ -139,7 +140,8 @@ inline ZooProblem<PointMass<3>> zoo_gantry_3d() {
   p.state_upper << infinity, infinity, infinity, 1.5, infinity, infinity;
   p.substeps = 10;
   p.time_guess = 5.0;
-  return zoo_detail::entry("gantry_3d", p, 4.0 / 1.5 + 1.5, 3, "nx = 6, nu = 3, boundary arc, non-unique controls");
+  return zoo_detail::entry("gantry_3d", p, 4.0 / 1.5 + 1.5, 3,
+                           "nx = 6, nu = 3, boundary arc, non-unique controls");
 }
 
 /// x' = -x + u, |u| <= 1, from rest at 0 to 0.9: full input all the way, x(t) = 1 - e^{-t},
@@ -208,7 +210,8 @@ inline ZooProblem<TwoMassSpring> zoo_two_mass_spring() {
   p.control_upper << 1.0;
   p.substeps = 20;
   p.time_guess = 5.0;
-  auto z = zoo_detail::entry("two_mass_spring", p, 4.21786651045102, 4, "three switches, flexible mode, nx = 4");
+  auto z =
+      zoo_detail::entry("two_mass_spring", p, 4.21786651045102, 4, "three switches, flexible mode, nx = 4");
   // The undamped flexible mode turns measurement noise into bang-bang corrections that the
   // weaker real actuator overshoots; a stronger, wider regulation damps it (docs/zoo.md).
   z.regulation = {0.3, 0.3, 0.1};
@@ -242,7 +245,8 @@ inline ZooProblem<DubinsCar> zoo_dubins_free_heading() {
   p.substeps = 40;
   p.time_guess = 4.0;
   const double turn = zoo_detail::pi / 4.0 + std::atan(1.0 / std::sqrt(7.0));
-  auto z = zoo_detail::entry("dubins_free_heading", p, turn + std::sqrt(7.0), 2, "free final heading, singular arc");
+  auto z = zoo_detail::entry("dubins_free_heading", p, turn + std::sqrt(7.0), 2,
+                             "free final heading, singular arc");
   z.settles = false;
   return z;
 }

@@ -19,7 +19,8 @@ struct FirstOrderLag {
   static constexpr int nx = 1;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = -x(0) + u(0);
   }
 };
@@ -29,7 +30,8 @@ struct TripleIntegrator {
   static constexpr int nx = 3;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = x(2);
     dx(2) = u(0);
@@ -41,7 +43,8 @@ struct HarmonicOscillator {
   static constexpr int nx = 2;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = -x(0) + u(0);
   }
@@ -54,7 +57,8 @@ struct Pendulum {
   static constexpr int nu = 1;
   double gravity = 1.0;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     using std::sin;
     dx(0) = x(1);
     dx(1) = -gravity * sin(x(0)) + u(0);
@@ -66,7 +70,8 @@ struct DubinsCar {
   static constexpr int nx = 3;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     using std::cos;
     using std::sin;
     dx(0) = cos(x(2));
@@ -81,7 +86,8 @@ struct PointMass {
   static constexpr int nx = 2 * Axes;
   static constexpr int nu = Axes;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     for (int i = 0; i < Axes; ++i) {
       dx(i) = x(Axes + i);
       dx(Axes + i) = u(i);
@@ -97,7 +103,8 @@ struct LaggedDoubleIntegrator {
   static constexpr int nu = 1;
   double lag = 0.02;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(1);
     dx(1) = x(2);
     dx(2) = (u(0) - x(2)) / lag;
@@ -110,7 +117,8 @@ struct TwoMassSpring {
   static constexpr int nx = 4;
   static constexpr int nu = 1;
   template <class T>
-  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u, Eigen::Matrix<T, nx, 1>& dx) const {
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
     dx(0) = x(2);
     dx(1) = x(3);
     dx(2) = -(x(0) - x(1)) + u(0);

@@ -25,8 +25,8 @@ template <class Plant>
 struct ClosedLoopOptions {
   double sample_time = 0.005;
   double duration = 10.0;
-  Integrator integrator = Integrator::RK5;  ///< the simulated plant's integrator
-  int substeps = 10;                        ///< plant integration steps per sampling period
+  Integrator integrator = Integrator::RK5;                    ///< the simulated plant's integrator
+  int substeps = 10;                                          ///< plant integration steps per sampling period
   StateOf<Plant> measurement_noise = StateOf<Plant>::Zero();  ///< standard deviation per state
   ControlOf<Plant> input_disturbance = ControlOf<Plant>::Zero();  ///< added to the applied control
   unsigned seed = 1;
@@ -47,10 +47,10 @@ struct TargetCommand {
 template <class Plant>
 struct ClosedLoopSample {
   double t;
-  StateOf<Plant> x;          ///< true plant state at t
-  StateOf<Plant> target;     ///< commanded target at t
-  ControlOf<Plant> u;        ///< control applied on [t, t + sample_time)
-  ControlStep<Plant> step;   ///< what the controller reported
+  StateOf<Plant> x;         ///< true plant state at t
+  StateOf<Plant> target;    ///< commanded target at t
+  ControlOf<Plant> u;       ///< control applied on [t, t + sample_time)
+  ControlStep<Plant> step;  ///< what the controller reported
 };
 
 template <class Plant>
@@ -58,7 +58,8 @@ using ClosedLoopLog = std::vector<ClosedLoopSample<Plant>>;
 
 template <class TruePlant, class ModelPlant>
 ClosedLoopLog<ModelPlant> simulate_closed_loop(const TruePlant& plant, Controller<ModelPlant>& controller,
-                                               StateOf<ModelPlant> x, const std::vector<TargetCommand<ModelPlant>>& targets,
+                                               StateOf<ModelPlant> x,
+                                               const std::vector<TargetCommand<ModelPlant>>& targets,
                                                const ClosedLoopOptions<ModelPlant>& options) {
   static_assert(TruePlant::nx == ModelPlant::nx && TruePlant::nu == ModelPlant::nu,
                 "the simulated plant and the controller's model must have the same state and control sizes");
@@ -71,7 +72,8 @@ ClosedLoopLog<ModelPlant> simulate_closed_loop(const TruePlant& plant, Controlle
   StateOf<ModelPlant> target = targets.empty() ? x : targets.front().target;
   for (int k = 0; k < steps; ++k) {
     const double t = k * options.sample_time;
-    while (next_target < targets.size() && targets[next_target].time <= t + 1e-12) target = targets[next_target++].target;
+    while (next_target < targets.size() && targets[next_target].time <= t + 1e-12)
+      target = targets[next_target++].target;
     StateOf<ModelPlant> measured = x;
     for (int i = 0; i < ModelPlant::nx; ++i) measured[i] += options.measurement_noise[i] * gauss(rng);
     const ControlStep<ModelPlant> step = controller.step(measured, target, t);
@@ -99,8 +101,8 @@ bool write_csv(const ClosedLoopLog<Plant>& log, const std::string& path) {
     for (int i = 0; i < Plant::nx; ++i) f << ',' << s.x[i];
     for (int i = 0; i < Plant::nx; ++i) f << ',' << s.target[i];
     for (int i = 0; i < Plant::nu; ++i) f << ',' << s.u[i];
-    f << ',' << to_string(s.step.status) << ',' << to_string(s.step.solver_status) << ',' << s.step.iterations << ','
-      << s.step.nodes << ',' << s.step.T << ',' << s.step.step_ms << '\n';
+    f << ',' << to_string(s.step.status) << ',' << to_string(s.step.solver_status) << ',' << s.step.iterations
+      << ',' << s.step.nodes << ',' << s.step.T << ',' << s.step.step_ms << '\n';
   }
   return static_cast<bool>(f);
 }

@@ -62,9 +62,10 @@ struct ColdStartAttempt {
 
 /// The cascade, in order (the first entry is the plain paper's guess).
 inline constexpr ColdStartAttempt kColdStartCascade[] = {
-    {StartKind::PaperGuess, 1.0},        {StartKind::PaperGuess, 2.0}, {StartKind::ForwardSimulation, 1.0},
-    {StartKind::ForwardSimulation, 2.0}, {StartKind::UniformThenDynamic, 2.0}, {StartKind::PaperGuess, 3.0},
-    {StartKind::ForwardSimulation, 3.0}, {StartKind::UniformThenDynamic, 3.0},
+    {StartKind::PaperGuess, 1.0},         {StartKind::PaperGuess, 2.0},
+    {StartKind::ForwardSimulation, 1.0},  {StartKind::ForwardSimulation, 2.0},
+    {StartKind::UniformThenDynamic, 2.0}, {StartKind::PaperGuess, 3.0},
+    {StartKind::ForwardSimulation, 3.0},  {StartKind::UniformThenDynamic, 3.0},
 };
 
 /// Statuses another starting point may turn into a success.

@@ -23,8 +23,8 @@
 #include <string>
 
 #include "../grids/shooting_nlp.hpp"
-#include "../verification/verification.hpp"
 #include "../solution.hpp"
+#include "../verification/verification.hpp"
 #include "solver_options.hpp"
 
 namespace mintime {
@@ -65,9 +65,11 @@ bool begin_solve(const Problem<Plant>& problem, const SolverOptions& options, So
 }
 
 /// The steady-clock time `seconds` after `start`; never for an infinite budget.
-inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds) {
+inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start,
+                                                            double seconds) {
   if (!std::isfinite(seconds)) return std::chrono::steady_clock::time_point::max();
-  return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(std::max(0.0, seconds)));
+  return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                     std::chrono::duration<double>(std::max(0.0, seconds)));
 }
 
 /// The solver's pool for `threads` evaluation threads, (re)built when the count changes (at
@@ -99,12 +101,13 @@ double objective_scale(ShootingNlp<Plant>& nlp, const double* x, bool normalize)
 enum class WarmStart { None, Primal, PrimalDual };
 
 template <class Plant>
-WarmStart warm_start_kind(const Solution<Plant>* warm, const Problem<Plant>& problem, const ShootingNlp<Plant>& nlp,
-                          bool use_multipliers) {
+WarmStart warm_start_kind(const Solution<Plant>* warm, const Problem<Plant>& problem,
+                          const ShootingNlp<Plant>& nlp, bool use_multipliers) {
   if (!warm || warm->intervals() != problem.intervals || warm->nodes() != problem.nodes() ||
       static_cast<int>(warm->dt.size()) != problem.intervals)
     return WarmStart::None;
-  const bool layout = warm->grid == problem.grid && warm->primal.size() == static_cast<std::size_t>(nlp.variables()) &&
+  const bool layout = warm->grid == problem.grid &&
+                      warm->primal.size() == static_cast<std::size_t>(nlp.variables()) &&
                       warm->constraint_multipliers.size() == static_cast<std::size_t>(nlp.constraints()) &&
                       warm->lower_bound_multipliers.size() == static_cast<std::size_t>(nlp.variables()) &&
                       warm->upper_bound_multipliers.size() == static_cast<std::size_t>(nlp.variables());
@@ -117,7 +120,8 @@ void set_time_and_cost(const Problem<Plant>& problem, Solution<Plant>& sol) {
   sol.T = 0.0;
   for (double d : sol.dt) sol.T += d;
   sol.cost = sol.T;
-  if ((problem.final_state_weight.array() != 0.0).any()) sol.cost += problem.final_state_weight.dot(sol.s.back());
+  if ((problem.final_state_weight.array() != 0.0).any())
+    sol.cost += problem.final_state_weight.dot(sol.s.back());
 }
 
 /// Trajectories, T and the largest violation from the final point `x`; then, for a
@@ -133,7 +137,9 @@ void finish_solution(ShootingNlp<Plant>& nlp, const double* x, const Problem<Pla
     if (!sol.verification.passed) {
       sol.status = Status::SolvedInaccurate;
       // A fixed text (no allocation on the control path); the errors are in sol.verification.
-      sol.message = "converged, but the independent re-simulation exceeds the verification tolerances (see Solution::verification)";
+      sol.message =
+          "converged, but the independent re-simulation exceeds the verification tolerances (see "
+          "Solution::verification)";
     }
   }
 }

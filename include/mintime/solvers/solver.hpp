@@ -98,7 +98,9 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     bool kept = false;  // fallback_ holds a failed start worth reporting
     int iterations = sol.iterations;
     std::string tried = std::string(to_string(StartKind::PaperGuess)) + ": " + to_string(sol.status);
-    auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     char label[96];
     for (std::size_t a = 1; a < std::size(kColdStartCascade); ++a) {
       const ColdStartAttempt start = kColdStartCascade[a];
@@ -106,8 +108,8 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       set_budget(budget - elapsed(), iteration_cap);
       if (!solve_from(start, problem, attempt_)) continue;
       iterations += attempt_.iterations;
-      std::snprintf(label, sizeof label, "; %s over %gx time_guess: %s", to_string(start.kind), start.time_factor,
-                    to_string(attempt_.status));
+      std::snprintf(label, sizeof label, "; %s over %gx time_guess: %s", to_string(start.kind),
+                    start.time_factor, to_string(attempt_.status));
       tried += label;
       if (is_success(attempt_.status)) {
         std::swap(sol, attempt_);
@@ -117,8 +119,9 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       // Keep a converged-but-inaccurate plan, else the first failure that is not
       // "infeasible": one start that did not end at a point of local infeasibility means
       // infeasibility was not established.
-      const bool better = attempt_.status == Status::SolvedInaccurate ||
-                          (!kept && sol.status == Status::Infeasible && attempt_.status != Status::Infeasible);
+      const bool better =
+          attempt_.status == Status::SolvedInaccurate ||
+          (!kept && sol.status == Status::Infeasible && attempt_.status != Status::Infeasible);
       if (better && !(kept && fallback_.status == Status::SolvedInaccurate)) {
         fallback_ = attempt_;
         kept = true;

@@ -42,7 +42,9 @@ constexpr bool ipopt_available() {
 }
 
 /// Ipopt where it is built in, the native solver otherwise.
-constexpr SolverBackend default_backend() { return ipopt_available() ? SolverBackend::Ipopt : SolverBackend::Native; }
+constexpr SolverBackend default_backend() {
+  return ipopt_available() ? SolverBackend::Ipopt : SolverBackend::Native;
+}
 
 /// Settings only the native interior-point solver has.
 struct NativeOptions {
@@ -111,8 +113,8 @@ struct SolverOptions {
   bool normalize_objective = true;
 
   // Starting point: the barrier parameter and the push off the bounds, by kind of start.
-  double mu_init = 0.1;                ///< from the paper's initial guess
-  double bound_push = 1e-2;            ///< relative distance from the bounds of that guess
+  double mu_init = 0.1;      ///< from the paper's initial guess
+  double bound_push = 1e-2;  ///< relative distance from the bounds of that guess
   /// From a trajectory without multipliers (a resized or shifted plan): close to a solution,
   /// where a large barrier or push would move zero-length intervals and saturated controls
   /// into another local minimum.
@@ -151,35 +153,48 @@ inline std::string validate(const SolverOptions& o) {
   using detail::option_error;
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto push = [](double v) { return std::isfinite(v) && v > 0.0 && v <= 0.5; };  // Ipopt's bound_frac range
-  if (o.backend != SolverBackend::Ipopt && o.backend != SolverBackend::Native) return "backend is not a SolverBackend value";
+  if (o.backend != SolverBackend::Ipopt && o.backend != SolverBackend::Native)
+    return "backend is not a SolverBackend value";
   if (o.backend == SolverBackend::Ipopt && !ipopt_available())
-    return "backend: Ipopt is not built in (configured with MINTIME_WITH_IPOPT=OFF); use SolverBackend::Native";
+    return "backend: Ipopt is not built in (configured with MINTIME_WITH_IPOPT=OFF); use "
+           "SolverBackend::Native";
   if (!positive(o.tolerance)) return option_error("tolerance", "must be positive and finite", o.tolerance);
   if (!positive(o.constraint_tolerance))
     return option_error("constraint_tolerance", "must be positive and finite", o.constraint_tolerance);
   if (!positive(o.acceptable_tolerance))
     return option_error("acceptable_tolerance", "must be positive and finite", o.acceptable_tolerance);
-  if (o.acceptable_iterations < 0) return option_error("acceptable_iterations", "must be >= 0", o.acceptable_iterations);
+  if (o.acceptable_iterations < 0)
+    return option_error("acceptable_iterations", "must be >= 0", o.acceptable_iterations);
   if (o.max_iterations < 0) return option_error("max_iterations", "must be >= 0", o.max_iterations);
-  if (!(o.max_wall_seconds >= 0.0)) return option_error("max_wall_seconds", "must be >= 0 (infinity: no budget)", o.max_wall_seconds);
+  if (!(o.max_wall_seconds >= 0.0))
+    return option_error("max_wall_seconds", "must be >= 0 (infinity: no budget)", o.max_wall_seconds);
   if (o.derivatives != Derivatives::Exact && o.derivatives != Derivatives::FiniteDifference &&
       o.derivatives != Derivatives::LimitedMemory)
     return "derivatives is not a Derivatives value";
   if (o.backend == SolverBackend::Native && o.derivatives == Derivatives::LimitedMemory)
-    return "derivatives: the native solver needs second derivatives; use Derivatives::Exact or FiniteDifference";
-  if (o.cold_start != ColdStart::PaperGuess && o.cold_start != ColdStart::Cascade) return "cold_start is not a ColdStart value";
+    return "derivatives: the native solver needs second derivatives; use Derivatives::Exact or "
+           "FiniteDifference";
+  if (o.cold_start != ColdStart::PaperGuess && o.cold_start != ColdStart::Cascade)
+    return "cold_start is not a ColdStart value";
   if (o.threads < 1) return option_error("threads", "must be >= 1", o.threads);
   if (!positive(o.mu_init)) return option_error("mu_init", "must be positive and finite", o.mu_init);
   if (!push(o.bound_push)) return option_error("bound_push", "must lie in (0, 0.5]", o.bound_push);
-  if (!positive(o.trajectory_mu_init)) return option_error("trajectory_mu_init", "must be positive and finite", o.trajectory_mu_init);
-  if (!push(o.trajectory_bound_push)) return option_error("trajectory_bound_push", "must lie in (0, 0.5]", o.trajectory_bound_push);
-  if (!positive(o.warm_start_mu_init)) return option_error("warm_start_mu_init", "must be positive and finite", o.warm_start_mu_init);
-  if (!push(o.warm_start_bound_push)) return option_error("warm_start_bound_push", "must lie in (0, 0.5]", o.warm_start_bound_push);
+  if (!positive(o.trajectory_mu_init))
+    return option_error("trajectory_mu_init", "must be positive and finite", o.trajectory_mu_init);
+  if (!push(o.trajectory_bound_push))
+    return option_error("trajectory_bound_push", "must lie in (0, 0.5]", o.trajectory_bound_push);
+  if (!positive(o.warm_start_mu_init))
+    return option_error("warm_start_mu_init", "must be positive and finite", o.warm_start_mu_init);
+  if (!push(o.warm_start_bound_push))
+    return option_error("warm_start_bound_push", "must lie in (0, 0.5]", o.warm_start_bound_push);
   const VerificationOptions& v = o.verification;
-  if (v.substeps_factor < 1) return option_error("verification.substeps_factor", "must be >= 1", v.substeps_factor);
+  if (v.substeps_factor < 1)
+    return option_error("verification.substeps_factor", "must be >= 1", v.substeps_factor);
   if (v.min_substeps < 1) return option_error("verification.min_substeps", "must be >= 1", v.min_substeps);
-  if (!(v.target_tolerance >= 0.0)) return option_error("verification.target_tolerance", "must be >= 0", v.target_tolerance);
-  if (!(v.bound_tolerance >= 0.0)) return option_error("verification.bound_tolerance", "must be >= 0", v.bound_tolerance);
+  if (!(v.target_tolerance >= 0.0))
+    return option_error("verification.target_tolerance", "must be >= 0", v.target_tolerance);
+  if (!(v.bound_tolerance >= 0.0))
+    return option_error("verification.bound_tolerance", "must be >= 0", v.bound_tolerance);
   if (o.backend == SolverBackend::Native) {
     if (!kkt_backend_available(o.native.linear_solver))
       return std::string("native.linear_solver: ") + to_string(o.native.linear_solver) +
@@ -187,10 +202,12 @@ inline std::string validate(const SolverOptions& o) {
     if (o.native.print_level < 0 || o.native.print_level > 3)
       return option_error("native.print_level", "must lie in 0..3", o.native.print_level);
   } else {
-    if (!positive(o.ipopt.max_cpu_seconds)) return option_error("ipopt.max_cpu_seconds", "must be positive and finite", o.ipopt.max_cpu_seconds);
+    if (!positive(o.ipopt.max_cpu_seconds))
+      return option_error("ipopt.max_cpu_seconds", "must be positive and finite", o.ipopt.max_cpu_seconds);
     if (o.ipopt.print_level < 0 || o.ipopt.print_level > 12)
       return option_error("ipopt.print_level", "must lie in 0..12", o.ipopt.print_level);
-    if (o.ipopt.linear_solver.empty()) return "ipopt.linear_solver must name a linear solver (e.g. \"mumps\")";
+    if (o.ipopt.linear_solver.empty())
+      return "ipopt.linear_solver must name a linear solver (e.g. \"mumps\")";
     if (o.ipopt.mu_strategy != "monotone" && o.ipopt.mu_strategy != "adaptive")
       return "ipopt.mu_strategy must be \"monotone\" or \"adaptive\" (got \"" + o.ipopt.mu_strategy + "\")";
   }

@@ -22,7 +22,8 @@
 #define MINTIME_SANITIZED_BUILD 1
 #endif
 #endif
-#if defined(__GNUC__) && defined(__OPTIMIZE__) && !defined(MINTIME_SANITIZED_BUILD) && !defined(MINTIME_NO_FLATTEN)
+#if defined(__GNUC__) && defined(__OPTIMIZE__) && !defined(MINTIME_SANITIZED_BUILD) && \
+    !defined(MINTIME_NO_FLATTEN)
 #define MINTIME_FLATTEN __attribute__((flatten))
 #else
 #define MINTIME_FLATTEN

@@ -69,7 +69,8 @@ class ParallelFor {
  public:
   /// `threads` counts the caller: 1 runs every loop inline, 2 adds one helper thread.
   explicit ParallelFor(int threads, int spin_microseconds = 200)
-      : spin_microseconds_(std::max(0, spin_microseconds)), spin_(std::chrono::microseconds(spin_microseconds_)) {
+      : spin_microseconds_(std::max(0, spin_microseconds)),
+        spin_(std::chrono::microseconds(spin_microseconds_)) {
     const int helpers = threads > 1 ? threads - 1 : 0;
     helpers_.reserve(static_cast<std::size_t>(helpers));
     for (int h = 0; h < helpers; ++h) helpers_.emplace_back([this] { helper_loop(); });
@@ -158,7 +159,9 @@ class ParallelFor {
       const std::uint64_t front = (ticket >> 16) & kIndexMask, back = ticket & kIndexMask;
       if (front >= back) return;
       const std::uint64_t claimed = from_front ? ticket + (std::uint64_t(1) << 16) : ticket - 1;
-      if (!ticket_.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel, std::memory_order_acquire)) continue;
+      if (!ticket_.compare_exchange_weak(ticket, claimed, std::memory_order_acq_rel,
+                                         std::memory_order_acquire))
+        continue;
       try {
         call(body, static_cast<int>(from_front ? front : back - 1));
       } catch (...) {
@@ -209,10 +212,10 @@ class ParallelFor {
   std::vector<std::thread> helpers_;
   std::mutex mutex_;
   std::condition_variable wake_;
-  Job job_;             // guarded by mutex_
-  int sleepers_ = 0;    // guarded by mutex_
+  Job job_;                     // guarded by mutex_
+  int sleepers_ = 0;            // guarded by mutex_
   std::exception_ptr failure_;  // the first exception of the current job; guarded by mutex_
-  bool stop_ = false;   // guarded by mutex_
+  bool stop_ = false;           // guarded by mutex_
   std::atomic<std::uint32_t> generation_{0};
   std::atomic<std::uint64_t> ticket_{0};  // generation (32 bits) | front (16) | back (16)
   std::atomic<int> done_{0};

@@ -14,8 +14,8 @@
 #include <cmath>
 #include <limits>
 
-#include "../integrators/integrator.hpp"
 #include "../derivatives/path_derivatives.hpp"
+#include "../integrators/integrator.hpp"
 #include "../problem.hpp"
 #include "../solution.hpp"
 
@@ -31,7 +31,7 @@ struct ResimulationReport {
   /// ends and the interior check points of every interval with its control, as the NLP
   /// imposes them.
   double path_violation = std::numeric_limits<double>::infinity();
-  bool finite = false;                                               ///< everything finite
+  bool finite = false;  ///< everything finite
 };
 
 template <class Plant>
@@ -50,11 +50,12 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   auto check_state = [&](const State& x) {
     for (int i = 0; i < Plant::nx; ++i)
       violation = std::max({violation, problem.state_lower[i] - x[i], x[i] - problem.state_upper[i]});
-    if constexpr (path_count<Plant> > 0) {
+    if constexpr (path_count < Plant >> 0) {
       if (!held) return;
       path_finite = evaluate_path(problem.plant, x, *held, false, at) && path_finite;
       for (int r = 0; r < path_count<Plant>; ++r)
-        path_violation = std::max({path_violation, problem.path_lower[r] - at.h[r], at.h[r] - problem.path_upper[r]});
+        path_violation =
+            std::max({path_violation, problem.path_lower[r] - at.h[r], at.h[r] - problem.path_upper[r]});
     }
   };
   bool finite = true;
@@ -72,7 +73,7 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
     x = integrate_interval(problem.plant, method, x, u, dt, substeps, problem.interior_checks,
                            [&](int, const State& xi) { check_state(xi); });
     finite = finite && x.allFinite();
-    if (path_count<Plant> > 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
+    if (path_count < Plant >> 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
   }
   check_state(x);
   node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
@@ -80,12 +81,13 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   for (int i = 0; i < Plant::nx; ++i)
     if (!problem.target_free[static_cast<std::size_t>(i)])
       target_error = std::max(target_error, std::abs(x[i] - problem.target[i]) - problem.target_tolerance[i]);
-  if constexpr (terminal_count<Plant> > 0) {
+  if constexpr (terminal_count < Plant >> 0) {
     Eigen::Matrix<double, terminal_count<Plant>, 1> r;
     problem.plant.terminal(x, r);
     finite = finite && r.allFinite();
     for (int q = 0; q < terminal_count<Plant>; ++q)
-      target_error = std::max({target_error, problem.terminal_lower[q] - r[q], r[q] - problem.terminal_upper[q]});
+      target_error =
+          std::max({target_error, problem.terminal_lower[q] - r[q], r[q] - problem.terminal_upper[q]});
   }
   rep.finite = finite && path_finite;
   if (rep.finite) {

@@ -12,36 +12,39 @@
 // Status::SolvedInaccurate instead of success when it fails: a plan integrated too coarsely
 // (forward Euler with one step per interval, say) then cannot pass as a solution.
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 
-#include "resimulate.hpp"
 #include "../verification_result.hpp"
+#include "resimulate.hpp"
 
 namespace mintime {
 
 struct VerificationOptions {
   bool enabled = true;
   Integrator integrator = Integrator::RK4;
-  int substeps_factor = 4;   ///< verification sub-steps = max(min_substeps, factor · problem.substeps)
+  int substeps_factor = 4;  ///< verification sub-steps = max(min_substeps, factor · problem.substeps)
   int min_substeps = 40;
   double target_tolerance = 1e-3;  ///< max |x_i(T) - target_i| over fixed components, problem units
-  double bound_tolerance = 1e-4;   ///< max bound excess (states, controls, ΔT, path constraints), problem units
+  double bound_tolerance =
+      1e-4;  ///< max bound excess (states, controls, ΔT, path constraints), problem units
 };
 
 template <class Plant>
-Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol, const VerificationOptions& options) {
+Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol,
+                    const VerificationOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   Verification v;
   v.performed = true;
   const ResimulationReport r =
-      resimulate(problem, sol, options.integrator, std::max(options.min_substeps, options.substeps_factor * problem.substeps));
+      resimulate(problem, sol, options.integrator,
+                 std::max(options.min_substeps, options.substeps_factor * problem.substeps));
   v.target_error = r.target_error;
   v.bound_violation = r.bound_violation;
   v.node_error = r.node_error;
   v.path_violation = r.path_violation;
-  v.passed = r.finite && r.target_error <= options.target_tolerance && r.bound_violation <= options.bound_tolerance &&
-             r.path_violation <= options.bound_tolerance;
+  v.passed = r.finite && r.target_error <= options.target_tolerance &&
+             r.bound_violation <= options.bound_tolerance && r.path_violation <= options.bound_tolerance;
   v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return v;
 }

@@ -61,8 +61,11 @@ inline const char* describe_ipopt(Ipopt::ApplicationReturnStatus code) {
     case Ipopt::Solve_Succeeded: return "Ipopt: optimal solution found";
     case Ipopt::Solved_To_Acceptable_Level: return "Ipopt: solved to acceptable level";
     case Ipopt::Feasible_Point_Found: return "Ipopt: feasible point found";
-    case Ipopt::Infeasible_Problem_Detected: return "Ipopt: converged to a point of local infeasibility (target not reachable with these intervals and bounds?)";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Ipopt: not enough degrees of freedom (too few intervals for the fixed target components)";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Ipopt: converged to a point of local infeasibility (target not reachable with these intervals "
+             "and bounds?)";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Ipopt: not enough degrees of freedom (too few intervals for the fixed target components)";
     case Ipopt::Search_Direction_Becomes_Too_Small: return "Ipopt: search direction becomes too small";
     case Ipopt::Diverging_Iterates: return "Ipopt: iterates diverging";
     case Ipopt::User_Requested_Stop: return "Ipopt: stopped by user callback";
@@ -118,7 +121,8 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
         const ForeignCodeScope ipopt;
         create_application();
       }
-      const double scale = objective_scale(*nlp_, tnlp_->start_point().x.data(), options_.normalize_objective);
+      const double scale =
+          objective_scale(*nlp_, tnlp_->start_point().x.data(), options_.normalize_objective);
       if (!configure(kind == WarmStart::PrimalDual, kind == WarmStart::Primal, scale, sol)) return finish();
       optimize(reuse, t0, sol);
       const OwnCodeScope own;

@@ -43,15 +43,17 @@ class IpoptTnlp final : public Ipopt::TNLP {
   }
   bool deadline_hit() const { return deadline_hit_; }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number, Number,
-                             Number, Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number, Number,
+                             Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     const OwnCodeScope own;  // back in the library's code
     if (std::chrono::steady_clock::now() < deadline_) return true;
     deadline_hit_ = true;
     return false;
   }
 
-  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
     const OwnCodeScope own;  // back in the library's code
     n = nlp_.variables();
     m = nlp_.constraints();
@@ -75,7 +77,8 @@ class IpoptTnlp final : public Ipopt::TNLP {
     const OwnCodeScope own;  // back in the library's code
     if (init_x) std::copy(start_.x.begin(), start_.x.end(), x);
     if (init_z) {
-      if (static_cast<Index>(start_.z_lower.size()) != n || static_cast<Index>(start_.z_upper.size()) != n) return false;
+      if (static_cast<Index>(start_.z_lower.size()) != n || static_cast<Index>(start_.z_upper.size()) != n)
+        return false;
       std::copy(start_.z_lower.begin(), start_.z_lower.end(), z_L);
       std::copy(start_.z_upper.begin(), start_.z_upper.end(), z_U);
     }

@@ -21,7 +21,8 @@ namespace mintime::ipm {
 struct BarrierProblem {
   int n = 0, m = 0;
   BoundBlock x_bounds;  ///< x_L <= x <= x_U; outside the barrier: fixed variables
-  BoundBlock s_bounds;  ///< g_L <= s <= g_U; in the barrier: the inequality rows (equality rows keep g_L = g_U)
+  BoundBlock
+      s_bounds;  ///< g_L <= s <= g_U; in the barrier: the inequality rows (equality rows keep g_L = g_U)
 
   void resize(int variables, int constraints) {
     n = variables;
@@ -43,7 +44,8 @@ struct BarrierProblem {
     auto& xu = x_bounds.upper;
     nlp.variable_bounds(xl.data(), xu.data());
     nlp.constraint_bounds(s_bounds.lower.data(), s_bounds.upper.data());
-    for (int r = 0; r < m; ++r) s_bounds.in_barrier[idx(r)] = s_bounds.lower[idx(r)] != s_bounds.upper[idx(r)];
+    for (int r = 0; r < m; ++r)
+      s_bounds.in_barrier[idx(r)] = s_bounds.lower[idx(r)] != s_bounds.upper[idx(r)];
     for (int i = 0; i < n; ++i) {
       const std::size_t k = idx(i);
       const bool fixed = finite_bound(xl[k]) && finite_bound(xu[k]) &&

@@ -30,7 +30,8 @@ class MonotoneMuUpdate {
   bool update(double& mu, double tolerance, BarrierError&& barrier_error) const {
     const double mu_floor = tolerance / P::tol_over_mu_min;
     bool changed = false;
-    for (int updates = 0; updates < max_updates_ && mu > mu_floor && barrier_error(mu) <= P::kappa_epsilon * mu; ++updates) {
+    for (int updates = 0;
+         updates < max_updates_ && mu > mu_floor && barrier_error(mu) <= P::kappa_epsilon * mu; ++updates) {
       const double next = std::max(mu_floor, std::min(P::kappa_mu * mu, std::pow(mu, P::theta_mu)));
       if (next >= mu) break;
       mu = next;

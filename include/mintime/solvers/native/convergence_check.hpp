@@ -39,7 +39,8 @@ inline OptimalityError optimality_error(const IpmData& data, double mu) {
   int bounds = 0;
   for (int i = 0; i < data.n(); ++i) {
     if (data.problem.fixed(i)) continue;
-    e.dual = std::max(e.dual, std::abs(data.grad[idx(i)] + data.jtl[idx(i)] - it.z_L[idx(i)] + it.z_U[idx(i)]));
+    e.dual =
+        std::max(e.dual, std::abs(data.grad[idx(i)] + data.jtl[idx(i)] - it.z_L[idx(i)] + it.z_U[idx(i)]));
     xb.complementarity(i, it.x, it.z_L, it.z_U, mu, e.complementarity, bound_sum, bounds);
   }
   for (int r = 0; r < data.m(); ++r) {
@@ -66,8 +67,10 @@ class ConvergenceCheck {
       outcome = IpmOutcome::Converged;
       return true;
     }
-    const double acceptable_violation = std::max(s.constraint_tolerance, AlgorithmParameters::acceptable_violation_min);
-    acceptable_count_ = (error <= s.acceptable_tolerance && violation <= acceptable_violation) ? acceptable_count_ + 1 : 0;
+    const double acceptable_violation =
+        std::max(s.constraint_tolerance, AlgorithmParameters::acceptable_violation_min);
+    acceptable_count_ =
+        (error <= s.acceptable_tolerance && violation <= acceptable_violation) ? acceptable_count_ + 1 : 0;
     if (acceptable_count_ >= s.acceptable_iterations) {
       outcome = IpmOutcome::Acceptable;
       return true;

@@ -35,7 +35,8 @@ class Filter {
   void add(double theta, double phi) {
     int kept = 0;
     for (int k = 0; k < size_; ++k)
-      if (!(entries_[at(k)].theta >= theta && entries_[at(k)].phi >= phi)) entries_[at(kept++)] = entries_[at(k)];
+      if (!(entries_[at(k)].theta >= theta && entries_[at(k)].phi >= phi))
+        entries_[at(kept++)] = entries_[at(k)];
     size_ = kept;
     if (size_ == capacity) {
       std::rotate(entries_.begin(), entries_.begin() + 1, entries_.end());

@@ -37,10 +37,12 @@ struct FilterAcceptance {
   TrialVerdict judge(const Filter& filter, double a, double th_t, double phi_t, bool& f_type) const {
     f_type = false;
     if (!std::isfinite(phi_t) || th_t > theta_max) return TrialVerdict::AboveThetaMax;
-    const bool switching = slope < 0.0 && a * std::pow(-slope, P::s_phi) > P::delta * std::pow(theta, P::s_theta);
+    const bool switching =
+        slope < 0.0 && a * std::pow(-slope, P::s_phi) > P::delta * std::pow(theta, P::s_theta);
     const bool armijo = switching && theta <= theta_min;
-    const bool progress = armijo ? phi_t <= phi + P::eta_phi * a * slope
-                                 : th_t <= (1.0 - P::gamma_theta) * theta || phi_t <= phi - P::gamma_phi * theta;
+    const bool progress = armijo
+                              ? phi_t <= phi + P::eta_phi * a * slope
+                              : th_t <= (1.0 - P::gamma_theta) * theta || phi_t <= phi - P::gamma_phi * theta;
     if (!progress) return TrialVerdict::NoProgress;
     if (!filter.acceptable(th_t, phi_t)) return TrialVerdict::Filtered;
     f_type = armijo;
@@ -51,8 +53,9 @@ struct FilterAcceptance {
   double alpha_min() const {
     double alpha_min = P::gamma_theta;
     if (slope < 0.0)
-      alpha_min = std::min({P::gamma_theta, P::gamma_phi * theta / -slope,
-                            theta <= theta_min ? P::delta * std::pow(theta, P::s_theta) / std::pow(-slope, P::s_phi) : 1.0});
+      alpha_min = std::min(
+          {P::gamma_theta, P::gamma_phi * theta / -slope,
+           theta <= theta_min ? P::delta * std::pow(theta, P::s_theta) / std::pow(-slope, P::s_phi) : 1.0});
     return alpha_min * P::alpha_min_frac;
   }
 };

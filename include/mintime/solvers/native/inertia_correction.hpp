@@ -43,9 +43,11 @@ class InertiaCorrection {
   Perturbation first_trial(bool objective, double mu) {
     objective_ = objective;
     delta_c_singular_ = P::delta_c_bar * std::pow(std::max(mu, P::delta_c_mu_min), P::kappa_c);
-    start_perturbed_ = objective && singular_iterations_ >= P::max_degenerate_iterations && delta_w_last_ > 0.0;
+    start_perturbed_ =
+        objective && singular_iterations_ >= P::max_degenerate_iterations && delta_w_last_ > 0.0;
     if (!start_perturbed_) return Perturbation{};
-    return Perturbation{std::max(P::delta_w_min, delta_w_last_ / P::inverse_kappa_w_minus), delta_c_singular_};
+    return Perturbation{std::max(P::delta_w_min, delta_w_last_ / P::inverse_kappa_w_minus),
+                        delta_c_singular_};
   }
 
   /// Whether the first factorisation of a step succeeded: counts the singular iterations in a row.
@@ -58,9 +60,9 @@ class InertiaCorrection {
   bool next_trial(Perturbation& p, bool factored) const {
     if (!factored && p.delta_c == 0.0) p.delta_c = delta_c_singular_;
     if (p.delta_w == 0.0)
-      p.delta_w = delta_w_last_ == 0.0 ? P::delta_w_0 : std::max(P::delta_w_min, delta_w_last_ / P::inverse_kappa_w_minus);
-    else
-      p.delta_w *= delta_w_last_ == 0.0 ? P::kappa_w_plus_bar : P::kappa_w_plus;
+      p.delta_w = delta_w_last_ == 0.0 ? P::delta_w_0
+                                       : std::max(P::delta_w_min, delta_w_last_ / P::inverse_kappa_w_minus);
+    else p.delta_w *= delta_w_last_ == 0.0 ? P::kappa_w_plus_bar : P::kappa_w_plus;
     return !(p.delta_w > P::delta_w_max);
   }
 

@@ -27,7 +27,8 @@ inline bool least_squares_multipliers(IpmData& data, KktWorkspace& w) {
   w.kkt.matrix().assemble(data.zero_hess.data(), data.jac.data(), w.primal_diag.data(), w.dual_diag.data());
   int negative = 0;
   if (!w.kkt.factorize(negative)) return false;
-  for (int i = 0; i < n; ++i) w.rhs[idx(i)] = -(data.grad[idx(i)] - data.it.z_L[idx(i)] + data.it.z_U[idx(i)]);
+  for (int i = 0; i < n; ++i)
+    w.rhs[idx(i)] = -(data.grad[idx(i)] - data.it.z_L[idx(i)] + data.it.z_U[idx(i)]);
   for (int r = 0; r < m; ++r) w.rhs[idx(n + r)] = 0.0;
   w.kkt.solve(w.rhs.data(), w.step.data());
   double largest = 0.0;
@@ -74,10 +75,16 @@ inline void bound_multipliers(IpmData& data, const IpmStart& start) {
   Iterate& it = data.it;
   for (int i = 0; i < data.n(); ++i) {
     const std::size_t k = idx(i);
-    const double free_l = start.centred_bound_multipliers ? data.mu / std::max(it.x[k] - xb.lower[k], P::tiny_slack) : 1.0;
-    const double free_u = start.centred_bound_multipliers ? data.mu / std::max(xb.upper[k] - it.x[k], P::tiny_slack) : 1.0;
-    it.z_L[k] = xb.has_lower(i) ? (start.z_lower ? std::max(start.z_lower[i] * data.scale, P::multiplier_floor) : free_l) : 0.0;
-    it.z_U[k] = xb.has_upper(i) ? (start.z_upper ? std::max(start.z_upper[i] * data.scale, P::multiplier_floor) : free_u) : 0.0;
+    const double free_l =
+        start.centred_bound_multipliers ? data.mu / std::max(it.x[k] - xb.lower[k], P::tiny_slack) : 1.0;
+    const double free_u =
+        start.centred_bound_multipliers ? data.mu / std::max(xb.upper[k] - it.x[k], P::tiny_slack) : 1.0;
+    it.z_L[k] = xb.has_lower(i)
+                    ? (start.z_lower ? std::max(start.z_lower[i] * data.scale, P::multiplier_floor) : free_l)
+                    : 0.0;
+    it.z_U[k] = xb.has_upper(i)
+                    ? (start.z_upper ? std::max(start.z_upper[i] * data.scale, P::multiplier_floor) : free_u)
+                    : 0.0;
   }
 }
 
@@ -89,7 +96,9 @@ bool initialize(Nlp& nlp, IpmData& data, KktWorkspace& w, const IpmStart& start)
   const BoundBlock& xb = data.problem.x_bounds;
   Iterate& it = data.it;
   for (int i = 0; i < data.n(); ++i)
-    it.x[idx(i)] = data.problem.fixed(i) ? xb.lower[idx(i)] : push_inside(start.x[i], xb.lower[idx(i)], xb.upper[idx(i)], start.bound_push);
+    it.x[idx(i)] = data.problem.fixed(i)
+                       ? xb.lower[idx(i)]
+                       : push_inside(start.x[i], xb.lower[idx(i)], xb.upper[idx(i)], start.bound_push);
   if (!data.evaluate(nlp)) return false;
   data.problem.slacks_inside(data.g.data(), start.bound_push, it.s.data());
   data.mu = start.mu;

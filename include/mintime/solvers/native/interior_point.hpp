@@ -42,6 +42,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "../solver_options.hpp"
 #include "algorithm_parameters.hpp"
 #include "barrier_update.hpp"
 #include "convergence_check.hpp"
@@ -51,7 +52,6 @@
 #include "ipm_data.hpp"
 #include "iteration_summary.hpp"
 #include "line_search.hpp"
-#include "../solver_options.hpp"
 #include "restoration_phase.hpp"
 #include "search_direction.hpp"
 
@@ -105,7 +105,8 @@ class InteriorPoint {
     for (;;) {
       const double error = ipm::optimality_error(data_, 0.0).value();
       IpmOutcome outcome = IpmOutcome::Converged;
-      if (convergence_.done(error, data_.max_violation(), data_.iterations, settings_, outcome)) return outcome;
+      if (convergence_.done(error, data_.max_violation(), data_.iterations, settings_, outcome))
+        return outcome;
       if (clock_.next_would_overrun(data_.iterations, data_.deadline)) return IpmOutcome::TimeLimit;
       if (mu_update_.update(data_.mu, settings_.tolerance, [this](double mu) { return barrier_error(mu); }))
         data_.filter.reset();
@@ -113,16 +114,20 @@ class InteriorPoint {
       summary_ = IterationSummary{};
       summary_.iteration = data_.iterations;
       // The Hessian only now: the convergence test above needed first derivatives only.
-      if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data())) return IpmOutcome::EvaluationError;
-      if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
+      if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data()))
+        return IpmOutcome::EvaluationError;
+      if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true))
+        return IpmOutcome::NumericalFailure;
       summarise_direction();
       const int corrections = data_.second_order_corrections, watched = data_.watched_steps;
       const ipm::LineSearchResult searched = line_search_.search(nlp, data_, direction_);
-      if (data_.second_order_corrections > corrections) summary_.event = IterationEvent::SecondOrderCorrection;
+      if (data_.second_order_corrections > corrections)
+        summary_.event = IterationEvent::SecondOrderCorrection;
       const bool watched_step = data_.watched_steps > watched;
       if (watched_step) summary_.event = IterationEvent::WatchdogStep;
-      const Flow flow = searched == ipm::LineSearchResult::StepTaken ? after_step(nlp, error, watched_step, outcome)
-                                                                      : after_failed_search(nlp, searched, outcome);
+      const Flow flow = searched == ipm::LineSearchResult::StepTaken
+                            ? after_step(nlp, error, watched_step, outcome)
+                            : after_failed_search(nlp, searched, outcome);
       if (flow == Flow::Stop) return outcome;
       if (flow == Flow::Proceed && diverging()) return IpmOutcome::NumericalFailure;
       report();
@@ -139,7 +144,8 @@ class InteriorPoint {
     IpmOutcome outcome = IpmOutcome::MaxIterations;
     if (settings.max_iterations > 0) {
       outcome = solve(nlp, start, settings, objective_scale, deadline);
-      if (outcome != IpmOutcome::Converged && outcome != IpmOutcome::Acceptable && outcome != IpmOutcome::MaxIterations)
+      if (outcome != IpmOutcome::Converged && outcome != IpmOutcome::Acceptable &&
+          outcome != IpmOutcome::MaxIterations)
         return outcome;
     } else {
       begin(nlp, start, settings, objective_scale, deadline);
@@ -149,8 +155,10 @@ class InteriorPoint {
     // The iterate's derivatives are at hand (solve() evaluates every accepted point); the
     // NLP's point may be a rejected trial point, so it is set again.
     nlp.set_point(data_.it.x.data());
-    if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data())) return IpmOutcome::EvaluationError;
-    if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true)) return IpmOutcome::NumericalFailure;
+    if (!nlp.hessian(data_.scale, data_.it.lambda.data(), data_.hess.data()))
+      return IpmOutcome::EvaluationError;
+    if (!direction_.compute(data_, data_.hess.data(), /*objective=*/true))
+      return IpmOutcome::NumericalFailure;
     prepared_ = true;
     return outcome;
   }
@@ -166,7 +174,8 @@ class InteriorPoint {
     if (!prepared_) return 0.0;
     prepared_ = false;
     for (int r = 0; r < data_.m(); ++r)
-      shifted_residual_[ipm::idx(r)] = data_.problem.residual(r, data_.g.data(), data_.it.s.data()) + constraint_shift[r];
+      shifted_residual_[ipm::idx(r)] =
+          data_.problem.residual(r, data_.g.data(), data_.it.s.data()) + constraint_shift[r];
     direction_.resolve(data_, shifted_residual_.data());
     const double tau = ipm::fraction_to_boundary_tau(data_.mu);
     const double alpha = ipm::primal_step_max(data_.problem, data_.it, data_.d, tau);
@@ -198,7 +207,8 @@ class InteriorPoint {
  private:
   enum class Flow { Proceed, Recentred, Stop };
 
-  void begin(Nlp& nlp, const IpmStart& start, const IpmSettings& settings, double objective_scale, Clock::time_point deadline) {
+  void begin(Nlp& nlp, const IpmStart& start, const IpmSettings& settings, double objective_scale,
+             Clock::time_point deadline) {
     settings_ = settings;
     reporting_ = callback_ != nullptr || settings.print_level > 0;
     elastic_allowed_ = start.lambda == nullptr;
@@ -235,7 +245,8 @@ class InteriorPoint {
     // seldom reached: Fiacco–McCormick's last update lands between it and tol.) A wrong
     // guess costs time, never accuracy.
     const bool converging = data_.mu <= settings_.tolerance && error <= std::sqrt(settings_.tolerance);
-    if (!data_.evaluate(nlp, /*hessian_expected=*/!converging)) return stop(outcome, IpmOutcome::EvaluationError);
+    if (!data_.evaluate(nlp, /*hessian_expected=*/!converging))
+      return stop(outcome, IpmOutcome::EvaluationError);
     if constexpr (kNested) {
       if (nlp.accepted_by_outer()) return stop(outcome, IpmOutcome::Converged);
     }
@@ -252,7 +263,8 @@ class InteriorPoint {
     summary_.event = IterationEvent::TinyStepRestoration;
     save_iterate();
     const ipm::RestorationOutcome restoration = restore(nlp);
-    if (restoration == ipm::RestorationOutcome::TimeLimit || restoration == ipm::RestorationOutcome::MaxIterations)
+    if (restoration == ipm::RestorationOutcome::TimeLimit ||
+        restoration == ipm::RestorationOutcome::MaxIterations)
       return stop(outcome, ipm::to_ipm_outcome(restoration));
     if (restoration != ipm::RestorationOutcome::Restored) {
       escape_crawl_ = false;
@@ -272,7 +284,8 @@ class InteriorPoint {
       // the multipliers instead of taking the slow restoration path.
       ++recentrings_;
       summary_.event = IterationEvent::Recentring;
-      recentre(std::max(P::recentre_mu_factor * data_.mu, std::min(P::recentre_mu_max, data_.max_violation())));
+      recentre(
+          std::max(P::recentre_mu_factor * data_.mu, std::min(P::recentre_mu_max, data_.max_violation())));
       // The NLP still holds the last rejected trial point: back to x, so that the next
       // Hessian is taken where the step starts.
       if (!data_.evaluate(nlp)) return stop(outcome, IpmOutcome::EvaluationError);
@@ -280,7 +293,8 @@ class InteriorPoint {
     }
     summary_.event = IterationEvent::Restoration;
     const ipm::RestorationOutcome restoration = restore(nlp);  // leaves the point evaluated
-    if (restoration != ipm::RestorationOutcome::Restored) return stop(outcome, ipm::to_ipm_outcome(restoration));
+    if (restoration != ipm::RestorationOutcome::Restored)
+      return stop(outcome, ipm::to_ipm_outcome(restoration));
     return Flow::Proceed;
   }
 
@@ -296,7 +310,8 @@ class InteriorPoint {
       (void)nlp;
       return ipm::RestorationOutcome::Infeasible;
     } else {
-      const ipm::RestorationOutcome r = restoration_.restore(nlp, data_, direction_, settings_, elastic_allowed_);
+      const ipm::RestorationOutcome r =
+          restoration_.restore(nlp, data_, direction_, settings_, elastic_allowed_);
       summary_.elastic_restoration = restoration_.used_elastic();
       line_search_.reset_watchdog();  // a new point: shortened steps before it do not count
       return r;
@@ -333,7 +348,8 @@ class InteriorPoint {
     if (!reporting_) return;
     summary_.step_x = norm_inf(data_.d.x);
     summary_.step_lambda = norm_inf(data_.d.lambda);
-    summary_.alpha_max = ipm::primal_step_max(data_.problem, data_.it, data_.d, ipm::fraction_to_boundary_tau(data_.mu));
+    summary_.alpha_max =
+        ipm::primal_step_max(data_.problem, data_.it, data_.d, ipm::fraction_to_boundary_tau(data_.mu));
   }
 
   void report() {
@@ -382,10 +398,10 @@ class InteriorPoint {
   IterationCallback callback_ = nullptr;
   void* callback_context_ = nullptr;
   int recentrings_ = 0, tiny_steps_ = 0;
-  bool escape_crawl_ = true;     ///< the crawl's restoration not yet failed in this solve
-  bool elastic_allowed_ = true;  ///< not in a primal-dual warm start (see restoration_phase.hpp)
-  bool reporting_ = false;       ///< a callback or the default printer wants the summaries
-  bool prepared_ = false;        ///< a factorised Newton system waits for feedback()
+  bool escape_crawl_ = true;              ///< the crawl's restoration not yet failed in this solve
+  bool elastic_allowed_ = true;           ///< not in a primal-dual warm start (see restoration_phase.hpp)
+  bool reporting_ = false;                ///< a callback or the default printer wants the summaries
+  bool prepared_ = false;                 ///< a factorised Newton system waits for feedback()
   std::vector<double> shifted_residual_;  ///< feedback()'s constraint residual (preallocated)
 };
 

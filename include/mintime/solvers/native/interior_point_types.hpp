@@ -40,7 +40,8 @@ struct IpmSettings {
   double acceptable_tolerance = 1e-6;
   int acceptable_iterations = 15;
   int max_iterations = 3000;
-  int print_level = 0;  ///< default printer on stderr: 1 one line per iteration, 2 also the step, 3 also the error's parts
+  int print_level =
+      0;  ///< default printer on stderr: 1 one line per iteration, 2 also the step, 3 also the error's parts
 };
 
 }  // namespace mintime

@@ -33,10 +33,10 @@ struct IpmData {
   std::vector<double> hess, zero_hess;    ///< W's values; zeros (the restoration step's W)
   std::vector<int> jac_rows, jac_cols;
 
-  double mu = 0.0;     ///< barrier parameter
-  double scale = 1.0;  ///< objective scale: the method sees scale·f
+  double mu = 0.0;                          ///< barrier parameter
+  double scale = 1.0;                       ///< objective scale: the method sees scale·f
   double theta_min = 0.0, theta_max = 0.0;  ///< the filter's θ_min and θ_max, from θ at the starting point
-  double alpha_last = 0.0;  ///< primal step of the last accepted line-search point
+  double alpha_last = 0.0;                  ///< primal step of the last accepted line-search point
   int iterations = 0;
   int second_order_corrections = 0;  ///< accepted corrected steps in this solve
   int watched_steps = 0;             ///< full steps the watchdog took unchecked in this solve
@@ -89,7 +89,8 @@ struct IpmData {
   /// Jᵀλ for the current λ.
   void update_jtl() {
     std::fill(jtl.begin(), jtl.end(), 0.0);
-    for (std::size_t k = 0; k < jac.size(); ++k) jtl[idx(jac_cols[k])] += jac[k] * it.lambda[idx(jac_rows[k])];
+    for (std::size_t k = 0; k < jac.size(); ++k)
+      jtl[idx(jac_cols[k])] += jac[k] * it.lambda[idx(jac_rows[k])];
   }
 
   /// trial = (x + αΔx, s + αΔs); fixed variables stay where they are.

@@ -118,7 +118,8 @@ struct BoundBlock {
   }
 
   /// Σ_i = z_L/(v - l) + z_U/(u - v) of an entry in the barrier (primal-dual Hessian of the barrier).
-  double sigma(int i, const std::vector<double>& v, const std::vector<double>& zl, const std::vector<double>& zu) const {
+  double sigma(int i, const std::vector<double>& v, const std::vector<double>& zl,
+               const std::vector<double>& zu) const {
     double sigma = 0.0;
     if (finite_bound(lower[idx(i)])) sigma += zl[idx(i)] / (v[idx(i)] - lower[idx(i)]);
     if (finite_bound(upper[idx(i)])) sigma += zu[idx(i)] / (upper[idx(i)] - v[idx(i)]);
@@ -127,8 +128,9 @@ struct BoundBlock {
 
   /// Entry i's part of the optimality error: max |z·slack - μ| into `worst`, z into `sum`
   /// (lower before upper) and its number of bounds into `count` (for the error's scaling).
-  void complementarity(int i, const std::vector<double>& v, const std::vector<double>& zl, const std::vector<double>& zu,
-                       double mu, double& worst, double& sum, int& count) const {
+  void complementarity(int i, const std::vector<double>& v, const std::vector<double>& zl,
+                       const std::vector<double>& zu, double mu, double& worst, double& sum,
+                       int& count) const {
     const std::size_t k = idx(i);
     if (finite_bound(lower[k])) {
       worst = std::max(worst, std::abs(zl[k] * (v[k] - lower[k]) - mu));
@@ -143,8 +145,9 @@ struct BoundBlock {
   }
 
   /// The multiplier steps of the primal-dual equations z·slack = μ linearised at v along dv.
-  void multiplier_step(const std::vector<double>& v, const std::vector<double>& dv, const std::vector<double>& zl,
-                       const std::vector<double>& zu, double mu, std::vector<double>& dzl, std::vector<double>& dzu) const {
+  void multiplier_step(const std::vector<double>& v, const std::vector<double>& dv,
+                       const std::vector<double>& zl, const std::vector<double>& zu, double mu,
+                       std::vector<double>& dzl, std::vector<double>& dzu) const {
     for (int i = 0; i < size(); ++i) {
       const std::size_t k = idx(i);
       dzl[k] = has_lower(i) ? (mu - zl[k] * dv[k]) / (v[k] - lower[k]) - zl[k] : 0.0;
@@ -154,7 +157,8 @@ struct BoundBlock {
 
   /// Keeps each multiplier within a factor κ_Σ of its primal-dual value μ / slack (W&B eq. 16):
   /// the primal-dual Σ may not drift arbitrarily far from the primal one.
-  void clamp_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu, double mu) const {
+  void clamp_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu,
+                         double mu) const {
     auto clamp = [&](double& z, double slack) {
       const double target = mu / std::max(slack, P::tiny_slack);
       z = std::clamp(z, target / P::kappa_sigma, target * P::kappa_sigma);
@@ -166,14 +170,16 @@ struct BoundBlock {
   }
 
   /// Primal-dual centred multipliers z = μ / slack.
-  void centre_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu, double mu) const {
+  void centre_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu,
+                          double mu) const {
     for (int i = 0; i < size(); ++i) {
       if (has_lower(i)) zl[idx(i)] = mu / (v[idx(i)] - lower[idx(i)]);
       if (has_upper(i)) zu[idx(i)] = mu / (upper[idx(i)] - v[idx(i)]);
     }
   }
   /// Multipliers raised to at least μ / slack (kept where larger).
-  void raise_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu, double mu) const {
+  void raise_multipliers(const std::vector<double>& v, std::vector<double>& zl, std::vector<double>& zu,
+                         double mu) const {
     for (int i = 0; i < size(); ++i) {
       if (has_lower(i)) zl[idx(i)] = std::max(zl[idx(i)], mu / (v[idx(i)] - lower[idx(i)]));
       if (has_upper(i)) zu[idx(i)] = std::max(zu[idx(i)], mu / (upper[idx(i)] - v[idx(i)]));

@@ -17,11 +17,11 @@ namespace mintime {
 /// What happened in an iteration besides a plain line-search step.
 enum class IterationEvent {
   None,
-  SecondOrderCorrection,   ///< the step taken is a second-order correction
-  Recentring,              ///< the line search failed: μ raised, multipliers re-centred
-  Restoration,             ///< the line search failed: feasibility restoration
-  TinyStepRestoration,     ///< crawling (tiny accepted steps far from feasibility): restoration
-  WatchdogStep,            ///< a full step taken without the filter's verdict (watchdog.hpp)
+  SecondOrderCorrection,  ///< the step taken is a second-order correction
+  Recentring,             ///< the line search failed: μ raised, multipliers re-centred
+  Restoration,            ///< the line search failed: feasibility restoration
+  TinyStepRestoration,    ///< crawling (tiny accepted steps far from feasibility): restoration
+  WatchdogStep,           ///< a full step taken without the filter's verdict (watchdog.hpp)
 };
 
 inline const char* to_string(IterationEvent e) {
@@ -37,8 +37,8 @@ inline const char* to_string(IterationEvent e) {
 }
 
 struct IterationSummary {
-  int iteration = 0;                ///< this iteration's number
-  int iterations = 0;               ///< iterations so far, its restoration steps included
+  int iteration = 0;                 ///< this iteration's number
+  int iterations = 0;                ///< iterations so far, its restoration steps included
   bool restoration_problem = false;  ///< from the nested solver of the elastic restoration problem
   IterationEvent event = IterationEvent::None;
   bool elastic_restoration = false;  ///< the restoration went on to the elastic problem
@@ -66,20 +66,21 @@ inline void print_iteration(std::FILE* out, const IterationSummary& s, int print
   if (print_level <= 0) return;
   const char* who = s.restoration_problem ? "native resto" : "native";
   if (s.event == IterationEvent::Restoration || s.event == IterationEvent::TinyStepRestoration)
-    std::fprintf(out, "%s it %3d  %s (theta %.3e)%s\n", who, s.iteration, to_string(s.event), s.restoration_theta,
-                 s.elastic_restoration ? ", elastic" : "");
+    std::fprintf(out, "%s it %3d  %s (theta %.3e)%s\n", who, s.iteration, to_string(s.event),
+                 s.restoration_theta, s.elastic_restoration ? ", elastic" : "");
   else if (s.event == IterationEvent::Recentring)
     std::fprintf(out, "%s it %3d  %s\n", who, s.iteration, to_string(s.event));
   if (print_level > 1)
-    std::fprintf(out, "%s step: dx %.2e dlambda %.2e alpha_max %.2e%s\n", who, s.step_x, s.step_lambda, s.alpha_max,
+    std::fprintf(out, "%s step: dx %.2e dlambda %.2e alpha_max %.2e%s\n", who, s.step_x, s.step_lambda,
+                 s.alpha_max,
                  s.event == IterationEvent::SecondOrderCorrection ? " (second-order correction taken)"
                  : s.event == IterationEvent::WatchdogStep        ? " (watchdog: full step unchecked)"
                                                                   : "");
-  std::fprintf(out, "%s it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", who, s.iterations, s.mu,
-               s.theta, s.objective, s.optimality_error, s.delta_w, s.alpha);
+  std::fprintf(out, "%s it %3d  mu %.1e  theta %.3e  f %.8e  err %.2e  dw %.1e  alpha %.2e\n", who,
+               s.iterations, s.mu, s.theta, s.objective, s.optimality_error, s.delta_w, s.alpha);
   if (print_level > 2)
-    std::fprintf(out, "  error parts: dual %.2e (s_d %.2e) primal %.2e compl %.2e (s_c %.2e)\n", s.dual_infeasibility, s.s_d,
-                 s.primal_infeasibility, s.complementarity, s.s_c);
+    std::fprintf(out, "  error parts: dual %.2e (s_d %.2e) primal %.2e compl %.2e (s_c %.2e)\n",
+                 s.dual_infeasibility, s.s_d, s.primal_infeasibility, s.complementarity, s.s_c);
 }
 
 }  // namespace mintime

@@ -103,7 +103,8 @@ class FilterLineSearch {
       watchdog_.give_up(data);
       // First derivatives suffice: the step from here is re-evaluated once accepted, and the
       // next Hessian is taken there.
-      if (!data.evaluate(nlp, /*hessian_expected=*/false)) return LineSearchResult::Failed;  // evaluated there before
+      if (!data.evaluate(nlp, /*hessian_expected=*/false))
+        return LineSearchResult::Failed;  // evaluated there before
       if (data.deadline_passed()) return LineSearchResult::TimedOut;
       test = watchdog_.reference();
       alpha_max = primal_step_max(data.problem, data.it, data.d, tau);
@@ -118,12 +119,14 @@ class FilterLineSearch {
   /// The backtracking from alpha_max (from half of it with `skip_full_step`). The first trial
   /// is tried even below α_min and counts as a full step, as in Ipopt.
   template <class Nlp>
-  LineSearchResult backtrack(Nlp& nlp, IpmData& data, SearchDirection& direction, const FilterAcceptance& test,
-                             double alpha_max, double tau, bool skip_full_step) {
+  LineSearchResult backtrack(Nlp& nlp, IpmData& data, SearchDirection& direction,
+                             const FilterAcceptance& test, double alpha_max, double tau,
+                             bool skip_full_step) {
     const double alpha_dual = dual_step_max(data.it, data.d, tau);
     const double alpha_min = test.alpha_min();
     double alpha = skip_full_step ? P::alpha_red_factor * alpha_max : alpha_max;
-    for (bool first = true; (first && skip_full_step) || alpha >= alpha_min; alpha *= P::alpha_red_factor, first = false) {
+    for (bool first = true; (first && skip_full_step) || alpha >= alpha_min;
+         alpha *= P::alpha_red_factor, first = false) {
       // A long backtracking (each trial integrating every interval) can outlast a real-time
       // budget on its own: the deadline is checked between trial points too.
       if (!first && data.deadline_passed()) return LineSearchResult::TimedOut;
@@ -187,7 +190,8 @@ class FilterLineSearch {
     for (int i = 0; i < data.n(); ++i)
       slope += (data.grad[idx(i)] + xb.barrier_gradient(i, data.it.x[idx(i)], data.mu)) * data.d.x[idx(i)];
     for (int r = 0; r < data.m(); ++r)
-      if (data.problem.inequality(r)) slope += sb.barrier_gradient(r, data.it.s[idx(r)], data.mu) * data.d.s[idx(r)];
+      if (data.problem.inequality(r))
+        slope += sb.barrier_gradient(r, data.it.s[idx(r)], data.mu) * data.d.s[idx(r)];
     return slope;
   }
 
@@ -201,8 +205,8 @@ class FilterLineSearch {
   /// c_soc = α₀·c(x) + c(x_trial), then c_soc <- α_soc·c_soc + c(x_soc) while θ keeps
   /// falling by κ_soc.
   template <class Nlp>
-  SocResult second_order_correction(Nlp& nlp, IpmData& data, SearchDirection& direction, const FilterAcceptance& test,
-                                    double alpha0, double tau) {
+  SocResult second_order_correction(Nlp& nlp, IpmData& data, SearchDirection& direction,
+                                    const FilterAcceptance& test, double alpha0, double tau) {
     using std::swap;
     swap(data.d, kept_);  // keeps the search direction for the backtracking that follows a failure
     const double* g = data.g.data();
@@ -230,13 +234,14 @@ class FilterLineSearch {
       if (th_soc > P::kappa_soc * theta_old) break;
       theta_old = th_soc;
       for (int r = 0; r < data.m(); ++r)
-        c_soc_[idx(r)] = alpha_soc * c_soc_[idx(r)] + data.problem.residual(r, data.trial.g.data(), data.trial.s.data());
+        c_soc_[idx(r)] =
+            alpha_soc * c_soc_[idx(r)] + data.problem.residual(r, data.trial.g.data(), data.trial.s.data());
     }
     swap(data.d, kept_);
     return outcome;
   }
 
-  Direction kept_;            ///< the search direction while a correction is in data.d
+  Direction kept_;             ///< the search direction while a correction is in data.d
   std::vector<double> c_soc_;  ///< the correction's constraint residual
   Watchdog watchdog_;
   FilterReset filter_reset_;

@@ -46,9 +46,12 @@ inline const char* describe_native(IpmOutcome outcome) {
     case IpmOutcome::Acceptable: return "native: solved to acceptable level";
     case IpmOutcome::MaxIterations: return "native: maximum number of iterations exceeded";
     case IpmOutcome::TimeLimit: return "wall-clock budget max_wall_seconds exhausted";
-    case IpmOutcome::Infeasible: return "native: converged to a point of local infeasibility (target not reachable with these intervals and bounds?)";
+    case IpmOutcome::Infeasible:
+      return "native: converged to a point of local infeasibility (target not reachable with these intervals "
+             "and bounds?)";
     case IpmOutcome::EvaluationError: return "native: the plant produced NaN or Inf at the current iterate";
-    case IpmOutcome::NumericalFailure: return "native: KKT system singular beyond regularisation, or iterates diverging";
+    case IpmOutcome::NumericalFailure:
+      return "native: KKT system singular beyond regularisation, or iterates diverging";
   }
   return "native: internal error";
 }
@@ -85,7 +88,8 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       if (!ensure_nlp(problem, sol)) return finish(t0, sol);
       const IpmStart start = make_start(problem, warm);
       const double scale = objective_scale(*nlp_, x0_.data(), options_.normalize_objective);
-      const IpmOutcome outcome = ipm_.solve(*nlp_, start, options_, scale, deadline_after(t0, options_.max_wall_seconds));
+      const IpmOutcome outcome =
+          ipm_.solve(*nlp_, start, options_, scale, deadline_after(t0, options_.max_wall_seconds));
       write_solution(problem, outcome, options_.verification, sol);
     } catch (const std::exception& e) {
       fail_with(e, sol);
@@ -113,8 +117,8 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   /// feedback can follow.
   /// `verify` false skips the re-simulation of `prepared` (the dominant cost of a preparation
   /// without iterations on short grids).
-  bool prepare_into(const Problem<Plant>& predicted, const Solution<Plant>* warm, int iterations, Solution<Plant>& prepared,
-                    bool verify = true) {
+  bool prepare_into(const Problem<Plant>& predicted, const Solution<Plant>* warm, int iterations,
+                    Solution<Plant>& prepared, bool verify = true) {
     const auto t0 = std::chrono::steady_clock::now();
     ready_ = false;
     if (!begin_solve(predicted, options_, prepared)) {
@@ -130,13 +134,15 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       const double scale = objective_scale(*nlp_, x0_.data(), options_.normalize_objective);
       IpmSettings settings = InteriorPoint<ShootingNlp<Plant>>::settings_of(options_);
       settings.max_iterations = std::max(0, iterations);
-      const IpmOutcome outcome = ipm_.prepare(*nlp_, start, settings, scale, deadline_after(t0, options_.max_wall_seconds));
+      const IpmOutcome outcome =
+          ipm_.prepare(*nlp_, start, settings, scale, deadline_after(t0, options_.max_wall_seconds));
       ready_ = ipm_.prepared() && nlp_->start_sensitivity(start_sensitivity_);
       predicted_start_ = predicted.start;
       VerificationOptions verification = options_.verification;
       verification.enabled = verification.enabled && verify;
       write_solution(predicted, outcome, verification, prepared);
-      if (outcome == IpmOutcome::MaxIterations) prepared.message = "native: real-time iteration prepared (iterations capped)";
+      if (outcome == IpmOutcome::MaxIterations)
+        prepared.message = "native: real-time iteration prepared (iterations capped)";
     } catch (const std::exception& e) {
       fail_with(e, prepared);
       ready_ = false;
@@ -198,8 +204,8 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   /// The NLP for `problem`: the kept one updated in place when the structure allows, else
   /// built anew with the KKT analysis. False (status set) if the backend refuses the pattern.
   bool ensure_nlp(const Problem<Plant>& problem, Solution<Plant>& sol) {
-    const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && backend_ == options_.native.linear_solver &&
-                       nlp_->same_structure(problem);
+    const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives &&
+                       backend_ == options_.native.linear_solver && nlp_->same_structure(problem);
     if (reuse) {
       nlp_->update(problem);
     } else {
@@ -223,7 +229,9 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   /// multipliers where the layout matches.
   IpmStart make_start(const Problem<Plant>& problem, const Solution<Plant>* warm) {
     ShootingNlp<Plant>& nlp = *nlp_;
-    const WarmStart kind = warm == nullptr ? WarmStart::None : warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+    const WarmStart kind = warm == nullptr
+                               ? WarmStart::None
+                               : warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
     IpmStart start;
     start.x = x0_.data();
     if (kind == WarmStart::None || warm == nullptr) {  // the second test for GCC 12's -Warray-bounds
@@ -245,7 +253,9 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
       // one re-centred off its bounds) is asked for the last digits first and crawls: the
       // controller's continuations then never converge.
       const double mu_max = std::max(options_.warm_start_mu_init, options_.mu_init);
-      start.mu = is_interrupted(warm->status) ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max) : options_.warm_start_mu_init;
+      start.mu = is_interrupted(warm->status)
+                     ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max)
+                     : options_.warm_start_mu_init;
       start.bound_push = options_.warm_start_bound_push;
     }
     return start;
@@ -266,8 +276,8 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     }
   }
 
-  void write_solution(const Problem<Plant>& problem, IpmOutcome outcome, const VerificationOptions& verification,
-                      Solution<Plant>& sol) {
+  void write_solution(const Problem<Plant>& problem, IpmOutcome outcome,
+                      const VerificationOptions& verification, Solution<Plant>& sol) {
     sol.status = status_from_native(outcome);
     sol.message = describe_native(outcome);
     sol.iterations = ipm_.iterations();
@@ -285,7 +295,7 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   bool ready_ = false;
   StateOf<Plant> predicted_start_ = StateOf<Plant>::Zero();
   Eigen::Matrix<double, Eigen::Dynamic, Plant::nx> start_sensitivity_;  ///< ∂g/∂s_0, first interval's rows
-  std::vector<double> constraint_shift_;                                 ///< its product with the prediction error
+  std::vector<double> constraint_shift_;  ///< its product with the prediction error
 };
 
 }  // namespace mintime

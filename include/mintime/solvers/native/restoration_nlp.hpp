@@ -122,7 +122,9 @@ class RestorationNlp {
   /// constraint values and objective) ends it; called after every accepted step.
   using Acceptance = bool (*)(void* context, const double* x, const double* g, double f);
   void set_acceptance(Acceptance accept, void* context) { accept_ = accept, context_ = context; }
-  bool accepted_by_outer() const { return accept_ != nullptr && accept_(context_, x_.data(), g_original_.data(), nlp_->objective()); }
+  bool accepted_by_outer() const {
+    return accept_ != nullptr && accept_(context_, x_.data(), g_original_.data(), nlp_->objective());
+  }
 
   bool jacobian(double* values) {
     if (!nlp_->jacobian(values)) return false;

@@ -88,7 +88,8 @@ class RestorationPhase {
     const double theta_entry = data.theta();
     data.filter.add(theta_entry, data.barrier());
     const RestorationOutcome quick = gauss_newton(nlp, data, direction, settings, theta_entry);
-    if (!elastic_allowed || (quick != RestorationOutcome::Infeasible && quick != RestorationOutcome::NumericalFailure))
+    if (!elastic_allowed ||
+        (quick != RestorationOutcome::Infeasible && quick != RestorationOutcome::NumericalFailure))
       return quick;
     used_elastic_ = true;
     return elastic(nlp, data, direction.workspace(), settings, theta_entry);
@@ -97,19 +98,22 @@ class RestorationPhase {
  private:
   /// Gauss–Newton steps until θ <= κ_resto·θ_entry at a point the filter accepts. Infeasible:
   /// these steps cannot reduce θ.
-  RestorationOutcome gauss_newton(Nlp& nlp, IpmData& data, SearchDirection& direction, const IpmSettings& settings,
-                                  double theta_entry) {
+  RestorationOutcome gauss_newton(Nlp& nlp, IpmData& data, SearchDirection& direction,
+                                  const IpmSettings& settings, double theta_entry) {
     for (int k = 0; k < P::gauss_newton_max_steps; ++k) {
       if (data.iterations >= settings.max_iterations) return RestorationOutcome::MaxIterations;
       if (data.deadline_passed()) return RestorationOutcome::TimeLimit;
       ++data.iterations;
-      if (!direction.compute(data, data.zero_hess.data(), /*objective=*/false)) return RestorationOutcome::NumericalFailure;
+      if (!direction.compute(data, data.zero_hess.data(), /*objective=*/false))
+        return RestorationOutcome::NumericalFailure;
       const GaussNewtonStep step = gauss_newton_step(nlp, data);
       if (step == GaussNewtonStep::TimedOut) return RestorationOutcome::TimeLimit;
       if (step == GaussNewtonStep::Blocked)
-        return data.theta() > settings.constraint_tolerance ? RestorationOutcome::Infeasible : RestorationOutcome::NumericalFailure;
+        return data.theta() > settings.constraint_tolerance ? RestorationOutcome::Infeasible
+                                                            : RestorationOutcome::NumericalFailure;
       const double theta_now = data.theta();
-      const bool done = theta_now <= P::kappa_resto * theta_entry && data.filter.acceptable(theta_now, data.barrier());
+      const bool done =
+          theta_now <= P::kappa_resto * theta_entry && data.filter.acceptable(theta_now, data.barrier());
       if (!data.evaluate(nlp)) return RestorationOutcome::EvaluationError;
       if (done) {
         reset_multipliers_after_restoration(data, direction.workspace());
@@ -144,7 +148,8 @@ class RestorationPhase {
 
   /// The elastic problem, solved by the nested interior point. Infeasible: it converged to a
   /// point the filter does not accept.
-  RestorationOutcome elastic(Nlp& nlp, IpmData& data, KktWorkspace& w, const IpmSettings& settings, double theta_entry) {
+  RestorationOutcome elastic(Nlp& nlp, IpmData& data, KktWorkspace& w, const IpmSettings& settings,
+                             double theta_entry) {
     if (!built_) {  // allocates, once per NLP structure (see setup)
       built_ = true;
       nlp_.setup(nlp);
@@ -171,7 +176,8 @@ class RestorationPhase {
     data.iterations += solver_.iterations();
     const bool interrupted = result == IpmOutcome::TimeLimit || result == IpmOutcome::MaxIterations;
     if (!accepted_ && !interrupted)
-      return result == IpmOutcome::EvaluationError ? RestorationOutcome::EvaluationError : RestorationOutcome::Infeasible;
+      return result == IpmOutcome::EvaluationError ? RestorationOutcome::EvaluationError
+                                                   : RestorationOutcome::Infeasible;
     // Back to the NLP at the accepted point, with slacks inside their bounds, centred bound
     // multipliers and least-squares λ (the old ones belong to the blocked iterate). An
     // interrupted restoration hands over its point too: a solve continued from the returned
@@ -183,7 +189,8 @@ class RestorationPhase {
     data.update_jtl();
     data.alpha_last = 1.0;
     if (!interrupted) return RestorationOutcome::Restored;
-    return result == IpmOutcome::TimeLimit ? RestorationOutcome::TimeLimit : RestorationOutcome::MaxIterations;
+    return result == IpmOutcome::TimeLimit ? RestorationOutcome::TimeLimit
+                                           : RestorationOutcome::MaxIterations;
   }
 
   /// The nested solve's stopping test: θ at most the target and acceptable to the outer

@@ -36,7 +36,8 @@ struct KktWorkspace {
 
 class SearchDirection {
  public:
-  bool setup(int n, int m, const SparsityPattern& hessian, const SparsityPattern& jacobian, KktBackend backend) {
+  bool setup(int n, int m, const SparsityPattern& hessian, const SparsityPattern& jacobian,
+             KktBackend backend) {
     w_.kkt = KktSolver(backend);
     if (!w_.kkt.build(n, m, hessian, jacobian)) return false;
     for (auto* v : {&sigma_x_, &r_x_, &w_.primal_diag}) v->assign(idx(n), 0.0);
@@ -60,7 +61,9 @@ class SearchDirection {
       for (int i = 0; i < data.n(); ++i) w_.primal_diag[idx(i)] = sigma_x_[idx(i)] + p.delta_w + zeta;
       for (int r = 0; r < m; ++r)
         w_.dual_diag[idx(r)] =
-            -(p.delta_c + (data.problem.inequality(r) ? 1.0 / std::max(sigma_s_[idx(r)] + p.delta_w + zeta, P::sigma_min) : 0.0));
+            -(p.delta_c + (data.problem.inequality(r)
+                               ? 1.0 / std::max(sigma_s_[idx(r)] + p.delta_w + zeta, P::sigma_min)
+                               : 0.0));
       w_.kkt.matrix().assemble(hessian, data.jac.data(), w_.primal_diag.data(), w_.dual_diag.data());
       int negative = 0;
       const bool factored = w_.kkt.factorize(negative);
@@ -103,7 +106,9 @@ class SearchDirection {
         continue;
       }
       sigma_x_[idx(i)] = xb.sigma(i, it.x, it.z_L, it.z_U);
-      r_x_[idx(i)] = objective ? data.grad[idx(i)] + data.jtl[idx(i)] + xb.barrier_gradient(i, it.x[idx(i)], data.mu) : 0.0;
+      r_x_[idx(i)] =
+          objective ? data.grad[idx(i)] + data.jtl[idx(i)] + xb.barrier_gradient(i, it.x[idx(i)], data.mu)
+                    : 0.0;
     }
     for (int r = 0; r < data.m(); ++r) {
       if (!data.problem.inequality(r)) continue;
@@ -119,16 +124,19 @@ class SearchDirection {
     Direction& d = data.d;
     for (int i = 0; i < n; ++i) w_.rhs[idx(i)] = -r_x_[idx(i)];
     for (int r = 0; r < m; ++r) {
-      const double c = constraint_residual != nullptr ? constraint_residual[r] : data.problem.residual(r, data.g.data(), it.s.data());
-      w_.rhs[idx(n + r)] =
-          -(data.problem.inequality(r) ? c + r_s_[idx(r)] / std::max(sigma_s_[idx(r)] + primal_shift, P::sigma_min) : c);
+      const double c = constraint_residual != nullptr ? constraint_residual[r]
+                                                      : data.problem.residual(r, data.g.data(), it.s.data());
+      w_.rhs[idx(n + r)] = -(data.problem.inequality(r)
+                                 ? c + r_s_[idx(r)] / std::max(sigma_s_[idx(r)] + primal_shift, P::sigma_min)
+                                 : c);
     }
     w_.kkt.solve(w_.rhs.data(), w_.step.data());
     for (int i = 0; i < n; ++i) d.x[idx(i)] = w_.step[idx(i)];
     for (int r = 0; r < m; ++r) {
       d.lambda[idx(r)] = w_.step[idx(n + r)];
-      d.s[idx(r)] = data.problem.inequality(r)
-                        ? (d.lambda[idx(r)] - r_s_[idx(r)]) / std::max(sigma_s_[idx(r)] + primal_shift, P::sigma_min) : 0.0;
+      d.s[idx(r)] = data.problem.inequality(r) ? (d.lambda[idx(r)] - r_s_[idx(r)]) /
+                                                     std::max(sigma_s_[idx(r)] + primal_shift, P::sigma_min)
+                                               : 0.0;
     }
     const double mu = objective ? data.mu : 0.0;
     data.problem.x_bounds.multiplier_step(it.x, d.x, it.z_L, it.z_U, mu, d.z_L, d.z_U);

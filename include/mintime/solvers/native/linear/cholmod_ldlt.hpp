@@ -16,8 +16,8 @@
 //
 // Licence: CHOLMOD's Core and Cholesky modules used here are LGPL-2.1+ (SuiteSparse 5.x).
 
-#include <Eigen/SparseCore>
 #include <cholmod.h>
+#include <Eigen/SparseCore>
 #include <cmath>
 
 namespace mintime {
@@ -34,12 +34,15 @@ class CholmodLdlt {
     common_.method[0].ordering = CHOLMOD_NATURAL;
     common_.postorder = 0;
     common_.supernodal = CHOLMOD_SIMPLICIAL;
-    common_.final_ll = 0;    // keep LDLᵀ
+    common_.final_ll = 0;  // keep LDLᵀ
     common_.final_asis = 1;
     common_.quick_return_if_not_posdef = 0;
     common_.print = 0;
   }
-  ~CholmodLdlt() { release(); cholmod_finish(&common_); }
+  ~CholmodLdlt() {
+    release();
+    cholmod_finish(&common_);
+  }
   CholmodLdlt(const CholmodLdlt&) = delete;
   CholmodLdlt& operator=(const CholmodLdlt&) = delete;
 
@@ -84,7 +87,7 @@ class CholmodLdlt {
       for (int k = p[j] + 1; k < p[j] + nz[j]; ++k) out[i[k]] -= x[k] * yj;
     }
     for (int j = 0; j < n; ++j) out[j] /= x[p[j]];  // D z = y
-    for (int j = n - 1; j >= 0; --j) {  // Lᵀ x = z
+    for (int j = n - 1; j >= 0; --j) {              // Lᵀ x = z
       double xj = out[j];
       for (int k = p[j] + 1; k < p[j] + nz[j]; ++k) xj -= x[k] * out[i[k]];
       out[j] = xj;

@@ -20,7 +20,7 @@ namespace mintime {
 class EigenLdlt {
  public:
   using Matrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
-  static constexpr bool full_storage = false;   ///< wants the upper triangle only
+  static constexpr bool full_storage = false;  ///< wants the upper triangle only
   static constexpr bool reports_inertia = true;
 
   bool analyze(const Matrix& a) {

@@ -31,7 +31,8 @@ constexpr bool kkt_backend_available(KktBackend b) {
 #ifdef MINTIME_WITHOUT_GPL_SUITESPARSE
   return b == KktBackend::EigenLdlt || b == KktBackend::Klu;
 #else
-  return b == KktBackend::EigenLdlt || b == KktBackend::Klu || b == KktBackend::Cholmod || b == KktBackend::Umfpack;
+  return b == KktBackend::EigenLdlt || b == KktBackend::Klu || b == KktBackend::Cholmod ||
+         b == KktBackend::Umfpack;
 #endif
 }
 

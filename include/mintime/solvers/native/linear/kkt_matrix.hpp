@@ -19,8 +19,9 @@
 // the order of a Riccati recursion: the factor is banded, so fill and work grow linearly
 // with the number of nodes, and the pivots keep their signs without numerical pivoting —
 // a row is pivoted after the variables it shares with the past (negative pivot), the new
-// node component right after its row (positive pivot, even where W and Σ vanish). The permuted matrix is assembled directly, through position maps
-// computed at set-up, so assembly is a loop of additions with no search and no allocation.
+// node component right after its row (positive pivot, even where W and Σ vanish). The permuted matrix is
+// assembled directly, through position maps computed at set-up, so assembly is a loop of additions with no
+// search and no allocation.
 
 #include <Eigen/SparseCore>
 #include <algorithm>
@@ -73,7 +74,9 @@ class KktMatrix {
     hessian_mirror_.resize(idx(hessian.nonzeros()));
     for (int k = 0; k < hessian.nonzeros(); ++k) {
       hessian_slot_[idx(k)] = slot(hessian.rows[idx(k)], hessian.cols[idx(k)]);
-      hessian_mirror_[idx(k)] = hessian.rows[idx(k)] == hessian.cols[idx(k)] ? -1 : mirror(hessian.rows[idx(k)], hessian.cols[idx(k)]);
+      hessian_mirror_[idx(k)] = hessian.rows[idx(k)] == hessian.cols[idx(k)]
+                                    ? -1
+                                    : mirror(hessian.rows[idx(k)], hessian.cols[idx(k)]);
     }
     jacobian_slot_.resize(idx(jacobian.nonzeros()));
     jacobian_mirror_.resize(idx(jacobian.nonzeros()));

@@ -31,11 +31,14 @@ class KktSolver {
   explicit KktSolver(KktBackend backend = KktBackend::EigenLdlt) : backend_(backend) {}
 
   KktBackend backend() const { return backend_; }
-  bool reports_inertia() const { return backend_ == KktBackend::EigenLdlt || backend_ == KktBackend::Cholmod; }
+  bool reports_inertia() const {
+    return backend_ == KktBackend::EigenLdlt || backend_ == KktBackend::Cholmod;
+  }
 
   /// Pattern, ordering and symbolic analysis; once per NLP structure. False if the backend
   /// refuses the pattern.
-  bool build(int variables, int constraints, const SparsityPattern& hessian, const SparsityPattern& jacobian) {
+  bool build(int variables, int constraints, const SparsityPattern& hessian,
+             const SparsityPattern& jacobian) {
     const bool full = backend_ == KktBackend::Klu || backend_ == KktBackend::Umfpack;
     matrix_.build(variables, constraints, hessian, jacobian, full);
     rhs_.setZero(matrix_.size());
@@ -50,11 +53,17 @@ class KktSolver {
     umfpack_.reset();
 #endif
     switch (backend_) {
-      case KktBackend::EigenLdlt: eigen_ = std::make_unique<EigenLdlt>(); return eigen_->analyze(matrix_.matrix());
+      case KktBackend::EigenLdlt:
+        eigen_ = std::make_unique<EigenLdlt>();
+        return eigen_->analyze(matrix_.matrix());
       case KktBackend::Klu: klu_ = std::make_unique<KluLu>(); return klu_->analyze(matrix_.matrix());
 #ifndef MINTIME_WITHOUT_GPL_SUITESPARSE
-      case KktBackend::Cholmod: cholmod_ = std::make_unique<CholmodLdlt>(); return cholmod_->analyze(matrix_.matrix());
-      case KktBackend::Umfpack: umfpack_ = std::make_unique<UmfpackLu>(); return umfpack_->analyze(matrix_.matrix());
+      case KktBackend::Cholmod:
+        cholmod_ = std::make_unique<CholmodLdlt>();
+        return cholmod_->analyze(matrix_.matrix());
+      case KktBackend::Umfpack:
+        umfpack_ = std::make_unique<UmfpackLu>();
+        return umfpack_->analyze(matrix_.matrix());
 #endif
       default: return false;
     }
@@ -69,7 +78,8 @@ class KktSolver {
     // A local maximum: accumulating into the member would go through memory every entry.
     const double* values = matrix_.matrix().valuePtr();
     double norm = 0.0;
-    for (Eigen::Index k = 0, nonzeros = matrix_.matrix().nonZeros(); k < nonzeros; ++k) norm = std::max(norm, std::abs(values[k]));
+    for (Eigen::Index k = 0, nonzeros = matrix_.matrix().nonZeros(); k < nonzeros; ++k)
+      norm = std::max(norm, std::abs(values[k]));
     matrix_norm_ = norm;
     switch (backend_) {
       case KktBackend::EigenLdlt: return eigen_->factorize(matrix_.matrix(), negative);
@@ -108,7 +118,9 @@ class KktSolver {
     const double scale = rhs_.lpNorm<Eigen::Infinity>();
     for (int k = 0; k < max_refinements && scale > 0.0; ++k) {
       residual(solution_, residual_);  // rhs - K·solution
-      if (!(residual_.lpNorm<Eigen::Infinity>() > 1e-14 * (scale + matrix_norm_ * solution_.lpNorm<Eigen::Infinity>()))) break;
+      if (!(residual_.lpNorm<Eigen::Infinity>() >
+            1e-14 * (scale + matrix_norm_ * solution_.lpNorm<Eigen::Infinity>())))
+        break;
       backend_solve(residual_, correction_);
       solution_ += correction_;
     }

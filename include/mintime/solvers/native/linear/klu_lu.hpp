@@ -14,8 +14,8 @@
 //
 // Licence: KLU is LGPL-2.1+ (SuiteSparse 5.x).
 
-#include <Eigen/SparseCore>
 #include <klu.h>
+#include <Eigen/SparseCore>
 
 namespace mintime {
 
@@ -33,7 +33,8 @@ class KluLu {
   bool analyze(const Matrix& a) {
     release();
     n_ = static_cast<int>(a.rows());
-    symbolic_ = klu_analyze(n_, const_cast<int*>(a.outerIndexPtr()), const_cast<int*>(a.innerIndexPtr()), &common_);
+    symbolic_ =
+        klu_analyze(n_, const_cast<int*>(a.outerIndexPtr()), const_cast<int*>(a.innerIndexPtr()), &common_);
     return symbolic_ != nullptr;
   }
   bool factorize(const Matrix& a, int& negative) {

@@ -14,8 +14,8 @@
 // distributed under the GPL; the library links it only because the user asked for all
 // SuiteSparse backends (see the README).
 
-#include <Eigen/SparseCore>
 #include <umfpack.h>
+#include <Eigen/SparseCore>
 #include <vector>
 
 namespace mintime {
@@ -36,20 +36,21 @@ class UmfpackLu {
     const int n = static_cast<int>(a.rows());
     work_i_.assign(static_cast<std::size_t>(n), 0);
     work_.assign(static_cast<std::size_t>(5 * n), 0.0);
-    return umfpack_di_symbolic(n, n, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), &symbolic_, control_, info_) ==
-           UMFPACK_OK;
+    return umfpack_di_symbolic(n, n, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), &symbolic_, control_,
+                               info_) == UMFPACK_OK;
   }
   bool factorize(const Matrix& a, int& negative) {
     negative = -1;
     if (symbolic_ == nullptr) return false;
     if (numeric_) umfpack_di_free_numeric(&numeric_);
-    return umfpack_di_numeric(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), symbolic_, &numeric_, control_, info_) ==
-           UMFPACK_OK;  // UMFPACK_WARNING_singular_matrix counts as failure
+    return umfpack_di_numeric(a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), symbolic_, &numeric_,
+                              control_,
+                              info_) == UMFPACK_OK;  // UMFPACK_WARNING_singular_matrix counts as failure
   }
   void solve(const Matrix& a, const Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
     x.resize(rhs.size());
-    umfpack_di_wsolve(UMFPACK_A, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), x.data(), rhs.data(), numeric_,
-                      control_, info_, work_i_.data(), work_.data());
+    umfpack_di_wsolve(UMFPACK_A, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), x.data(), rhs.data(),
+                      numeric_, control_, info_, work_i_.data(), work_.data());
   }
 
  private:
