@@ -193,7 +193,7 @@ bool plot_solution(const std::string& png, const ExampleInfo& info, const std::s
   add_control_panels(series, problem, u);
   std::string data =
       datablock("$fine", fine_t, fine_x) + datablock("$nodes", t, solution.s) + datablock("$u", t, u);
-  if constexpr (mintime::path_count < Plant >> 0) {
+  if constexpr (mintime::path_count<Plant> != 0) {
     // h(x(t), u(t)) along the fine re-simulation; at a node the interval that ends there.
     std::vector<Eigen::Matrix<double, mintime::path_count<Plant>, 1>> h;
     mintime::PathPoint<Plant> at;

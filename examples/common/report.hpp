@@ -107,8 +107,7 @@ void print_solution(const ExampleInfo& info, const mintime::Problem<Plant>& prob
       "\n\nindependent re-simulation (RK4, >= 1000 steps per interval):\n"
       "  target error     %.3g\n  bound violation  %.3g\n  node error       %.3g\n",
       check.target_error, check.bound_violation, check.node_error);
-  if (mintime::path_count < Plant >> 0)
-    std::cout << format("  path violation   %.3g\n", check.path_violation);
+  if (mintime::path_count<Plant> != 0) std::cout << format("  path violation   %.3g\n", check.path_violation);
 }
 
 }  // namespace detail

@@ -350,7 +350,7 @@ class ShootingNlp {
       row += edges_.back().rows();
     }
     terminals_.clear();
-    if (terminal_count < Plant >> 0) {
+    if (terminal_count<Plant> != 0) {
       terminals_.emplace_back(&states_[idx(K)], row);
       row += terminals_.back().rows();
     }

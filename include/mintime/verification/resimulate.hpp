@@ -50,7 +50,7 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   auto check_state = [&](const State& x) {
     for (int i = 0; i < Plant::nx; ++i)
       violation = std::max({violation, problem.state_lower[i] - x[i], x[i] - problem.state_upper[i]});
-    if constexpr (path_count < Plant >> 0) {
+    if constexpr (path_count<Plant> != 0) {
       if (!held) return;
       path_finite = evaluate_path(problem.plant, x, *held, false, at) && path_finite;
       for (int r = 0; r < path_count<Plant>; ++r)
@@ -73,7 +73,7 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
     x = integrate_interval(problem.plant, method, x, u, dt, substeps, problem.interior_checks,
                            [&](int, const State& xi) { check_state(xi); });
     finite = finite && x.allFinite();
-    if (path_count < Plant >> 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
+    if (path_count<Plant> != 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
   }
   check_state(x);
   node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
@@ -81,7 +81,7 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   for (int i = 0; i < Plant::nx; ++i)
     if (!problem.target_free[static_cast<std::size_t>(i)])
       target_error = std::max(target_error, std::abs(x[i] - problem.target[i]) - problem.target_tolerance[i]);
-  if constexpr (terminal_count < Plant >> 0) {
+  if constexpr (terminal_count<Plant> != 0) {
     Eigen::Matrix<double, terminal_count<Plant>, 1> r;
     problem.plant.terminal(x, r);
     finite = finite && r.allFinite();
