@@ -35,6 +35,7 @@
 #include "../graph/terminal_edge.hpp"
 #include "../graph/time_cost_edge.hpp"
 #include "../problem.hpp"
+#include "../support/chunked_for.hpp"
 #include "../support/parallel_for.hpp"
 
 namespace mintime {
@@ -200,9 +201,10 @@ class ShootingNlp {
     const int sweep_stages =
         IntervalEdge<Plant>::kAdjointHessians && mode_ == Derivatives::Exact ? stage_evaluations() : 1;
     std::atomic<bool> finite{true};
-    for_each_chunk(static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk, [&](int k) {
-      if (!edges_[idx(k)].compute_hessian(lambda)) finite.store(false, std::memory_order_relaxed);
-    });
+    chunked_for(pool_, static_cast<int>(edges_.size()), sweep_stages, kMinDerivativeStagesPerChunk,
+                [&](int k) {
+                  if (!edges_[idx(k)].compute_hessian(lambda)) finite.store(false, std::memory_order_relaxed);
+                });
     for (const auto& e : edges_) e.add_hessian(values);
     for (const auto& c : control_costs_) c.add_hessian(objective_factor, values);
     for (auto& t : terminals_) {
@@ -312,14 +314,24 @@ class ShootingNlp {
       }
   }
 
+  /// The hypergraph of problem (6), in the order its parts depend on each other.
   void build() {
+    number_variables();
+    choose_checked_states();
+    connect_constraint_edges();
+    connect_cost_edges();
+    declare_patterns();
+    size_scratch();
+  }
+
+  /// The vertices and their places in the decision vector. The order follows time (u_k, ΔT_k,
+  /// s_{k+1}) so the KKT matrix is banded; the start node and the fixed target components are
+  /// not variables, and the uniform grid's shared length comes last.
+  void number_variables() {
     const int K = problem_.intervals;
     states_.resize(idx(K + 1));
     controls_.resize(idx(K));
     lengths_.resize(problem_.grid == Grid::Dynamic ? idx(K) : 1);
-
-    // Decision-vector order follows time (u_k, ΔT_k, s_{k+1}) so the KKT matrix is banded;
-    // the start node is fixed and the uniform grid's shared length comes last.
     int next = 0;
     states_[0].value = problem_.start;
     for (int k = 0; k < K; ++k) {
@@ -335,12 +347,20 @@ class ShootingNlp {
     }
     if (problem_.grid == Grid::Uniform) lengths_[0].index[0] = next++;
     variables_ = next;
+  }
 
+  /// The state components with a finite bound: the ones the interior check points watch.
+  void choose_checked_states() {
     checked_.clear();
     for (int i = 0; i < nx; ++i)
       if (std::isfinite(problem_.state_lower[i]) || std::isfinite(problem_.state_upper[i]))
         checked_.push_back(i);
+  }
 
+  /// The constraint rows: one IntervalEdge per interval (continuity, checks, path rows), then
+  /// the terminal constraints.
+  void connect_constraint_edges() {
+    const int K = problem_.intervals;
     edges_.clear();
     edges_.reserve(idx(K));
     int row = 0;
@@ -355,23 +375,31 @@ class ShootingNlp {
       row += terminals_.back().rows();
     }
     constraints_ = row;
+  }
 
+  /// The objective: Σ ΔT_k (or K·ΔT), the control cost and the final-state cost.
+  void connect_cost_edges() {
+    const int K = problem_.intervals;
     costs_.clear();
     if (problem_.grid == Grid::Dynamic)
       for (int k = 0; k < K; ++k) costs_.emplace_back(&lengths_[idx(k)], 1.0);
     else costs_.emplace_back(&lengths_[0], double(K));
-
     control_costs_.clear();
     for (int k = 0; k < K; ++k)
       control_costs_.emplace_back(&controls_[idx(k)], &problem_.control_weight, &problem_.control_reference);
-
     final_state_cost_ = FinalStateCostEdge<nx>(&states_[idx(K)], &problem_.final_state_weight);
     start_evaluation_ = IntervalEvaluation<Plant>(problem_.interior_checks);
+  }
 
+  /// The sparsity patterns of the constraint Jacobian and the Lagrangian Hessian.
+  void declare_patterns() {
     for (auto& e : edges_) e.declare(jacobian_, hessian_);
     for (auto& t : terminals_) t.declare(jacobian_, hessian_);
     for (auto& c : control_costs_) c.declare(hessian_);
+  }
 
+  /// Scratch for max_violation(), sized once so that no evaluation allocates.
+  void size_scratch() {
     for (auto* v : {&scratch_g_, &scratch_glo_, &scratch_ghi_}) v->assign(idx(constraints_), 0.0);
     for (auto* v : {&scratch_xlo_, &scratch_xhi_}) v->assign(idx(variables_), 0.0);
   }
@@ -391,15 +419,16 @@ class ShootingNlp {
     if (order == DerivativeOrder::Values) {
       // The line search's trial points: intervals in lockstep groups (bit-identical values).
       const int groups = (count + kLockstepLanes - 1) / kLockstepLanes;
-      for_each_chunk(groups, kLockstepLanes * stage_evaluations(), kMinValueStagesPerChunk, [&](int group) {
-        const int first = group * kLockstepLanes;
-        if (!IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator, problem_.substeps,
-                                                  &edges_[idx(first)],
-                                                  std::min(kLockstepLanes, count - first)))
-          finite.store(false, std::memory_order_relaxed);
-      });
+      chunked_for(pool_, groups, kLockstepLanes * stage_evaluations(), kMinValueStagesPerChunk,
+                  [&](int group) {
+                    const int first = group * kLockstepLanes;
+                    if (!IntervalEdge<Plant>::evaluate_values(problem_.plant, problem_.integrator,
+                                                              problem_.substeps, &edges_[idx(first)],
+                                                              std::min(kLockstepLanes, count - first)))
+                      finite.store(false, std::memory_order_relaxed);
+                  });
     } else {
-      for_each_chunk(count, stage_evaluations(), kMinDerivativeStagesPerChunk, [&](int k) {
+      chunked_for(pool_, count, stage_evaluations(), kMinDerivativeStagesPerChunk, [&](int k) {
         if (!edges_[idx(k)].evaluate(problem_.plant, problem_.integrator, problem_.substeps, order, mode_))
           finite.store(false, std::memory_order_relaxed);
       });
@@ -412,31 +441,11 @@ class ShootingNlp {
   /// Plant evaluations per interval (sub-steps × stages): the unit of work below.
   int stage_evaluations() const { return problem_.substeps * stages_of(problem_.integrator); }
 
-  // A chunk must be worth a hand-over to another core, which costs about ten derivative
-  // stages or a hundred value stages. Smaller jobs stay on the calling thread, e.g. the
-  // 76-node Euler grid (one stage per interval) and the lockstep values of a 4-node grid.
+  // A chunk must be worth a hand-over to another core (support/chunked_for.hpp). Smaller jobs
+  // stay on the calling thread, e.g. the 76-node Euler grid (one stage per interval) and the
+  // lockstep values of a 4-node grid.
   static constexpr int kMinDerivativeStagesPerChunk = 100;
   static constexpr int kMinValueStagesPerChunk = 2000;
-
-  /// body(i) for i in [0, count), on the pool in contiguous chunks of at least `min_stages`
-  /// stage evaluations (`stages_per_item` each), at most 4 per thread.
-  template <class Body>
-  void for_each_chunk(int count, int stages_per_item, int min_stages, Body&& body) {
-    const long long total = static_cast<long long>(count) * std::max(1, stages_per_item);
-    const int chunks =
-        pool_ == nullptr
-            ? 1
-            : static_cast<int>(std::min<long long>({count, 4LL * pool_->threads(), total / min_stages}));
-    if (chunks < 2) {
-      for (int i = 0; i < count; ++i) body(i);
-      return;
-    }
-    pool_->run(chunks, [&](int chunk) {
-      const int first = static_cast<int>(static_cast<long long>(count) * chunk / chunks);
-      const int last = static_cast<int>(static_cast<long long>(count) * (chunk + 1) / chunks);
-      for (int i = first; i < last; ++i) body(i);
-    });
-  }
 
   Problem<Plant> problem_;
   Derivatives mode_;

@@ -37,6 +37,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <type_traits>
@@ -220,5 +221,21 @@ class ParallelFor {
   std::atomic<std::uint64_t> ticket_{0};  // generation (32 bits) | front (16) | back (16)
   std::atomic<int> done_{0};
 };
+
+/// The pool for `threads` evaluation threads in `pool`, (re)built when the count or the spin
+/// changes (at set-up, never inside a solve that keeps its options); null for one thread.
+/// More threads than the process may use are clamped (effective_threads). A single thread
+/// asks the system nothing: reading the affinity mask is a system call, and this runs at
+/// every solve and every real-time preparation.
+inline ParallelFor* evaluation_pool(std::unique_ptr<ParallelFor>& pool, int threads, int spin_microseconds) {
+  if (threads > 1) threads = effective_threads(threads);
+  if (threads <= 1) {
+    pool.reset();
+    return nullptr;
+  }
+  if (!pool || pool->threads() != threads || pool->spin_microseconds() != spin_microseconds)
+    pool = std::make_unique<ParallelFor>(threads, spin_microseconds);
+  return pool.get();
+}
 
 }  // namespace mintime

@@ -6,8 +6,9 @@
 //   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
 //   std::cout << mintime::to_string(warm.status) << " T=" << warm.T << "\n";
 //
-// solve() never throws for bad input or solver failure: it validates the problem, maps
-// Ipopt's return code to mintime::Status and fills Solution::message. A warm start is used
+// solve() never throws for bad input or solver failure: the solve is SolveFrame's
+// (solve_frame.hpp), which validates the problem; this backend's run maps Ipopt's return
+// code to mintime::Status and fills Solution::message. A warm start is used
 // primal-dual when its layout matches the problem (same grid, intervals and checks), as a
 // primal guess when only its number of intervals matches, and ignored otherwise (the paper's
 // guess is used instead).
@@ -29,7 +30,7 @@
 #include "../../solution.hpp"
 #include "../../status.hpp"
 #include "../../support/foreign_code.hpp"
-#include "../solve_common.hpp"
+#include "../solve_frame.hpp"
 #include "../solver_options.hpp"
 #include "ipopt_tnlp.hpp"
 #include "mumps_serialization.hpp"
@@ -82,115 +83,79 @@ inline const char* describe_ipopt(Ipopt::ApplicationReturnStatus code) {
 }
 
 template <class Plant>
-class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
- public:
-  /// `options.backend` is ignored: this is the Ipopt backend.
-  explicit IpoptSolver(SolverOptions options = {}) { set_options(std::move(options)); }
+class IpoptSolver : public SolveFrame<IpoptSolver<Plant>, Plant> {
+  using Frame = SolveFrame<IpoptSolver<Plant>, Plant>;
+  friend Frame;
 
-  const SolverOptions& options() const { return options_; }
-  /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode changes.
-  void set_options(SolverOptions options) {
-    options_ = std::move(options);
-    options_.backend = SolverBackend::Ipopt;
-  }
+ public:
+  static constexpr SolverBackend kBackend = SolverBackend::Ipopt;
+
+  /// `options.backend` is ignored: this is the Ipopt backend. The kept NLP is dropped when
+  /// the derivative mode changes.
+  explicit IpoptSolver(SolverOptions options = {}) : Frame(std::move(options)) {}
+
   /// Two Ipopt solves may overlap only while MUMPS's calls are serialised (MUMPS keeps
   /// process-wide state; see mumps_serialization.hpp).
   static bool concurrent_solves_safe() { return mumps_calls_serialized(); }
-  /// The per-solve wall-clock budget and iteration cap (the controller's steps change them).
-  void set_budget(double max_wall_seconds, int max_iterations) {
-    options_.max_wall_seconds = max_wall_seconds;
-    options_.max_iterations = max_iterations;
-  }
 
-  // solve(problem) and solve(problem, warm_start): see SolveByValue.
-
-  /// The same solve, writing into `sol` and reusing its buffers: once `sol` has held a
-  /// solution of this size, a successful solve of the same structure allocates nothing in
-  /// the library's code (Ipopt still allocates internally). `warm` may be null and must not
-  /// be `&sol`.
-  void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto finish = [&]() {
-      sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    };
-    if (!begin_solve(problem, options_, sol)) return finish();
-    try {
-      const bool reuse = prepare_nlp(problem);
-      const WarmStart kind = set_start_point(problem, warm);
-      if (IsNull(app_)) {
-        const ForeignCodeScope ipopt;
-        create_application();
-      }
-      const double scale =
-          objective_scale(*nlp_, tnlp_->start_point().x.data(), options_.normalize_objective);
-      if (!configure(kind == WarmStart::PrimalDual, kind == WarmStart::Primal, scale, sol)) return finish();
-      optimize(reuse, t0, sol);
-      const OwnCodeScope own;
-      if (tnlp_->finalized()) {
-        const IpoptStartPoint& fin = tnlp_->final_point();
-        sol.primal = fin.x;
-        sol.constraint_multipliers = fin.lambda;
-        sol.lower_bound_multipliers = fin.z_lower;
-        sol.upper_bound_multipliers = fin.z_upper;
-        finish_solution(*nlp_, fin.x.data(), problem, options_.verification, sol);
-      }
-    } catch (const std::exception& e) {
-      sol.status = Status::SolverError;
-      sol.message = std::string("exception during solve: ") + e.what();
-      drop_cache();
-    } catch (...) {
-      sol.status = Status::SolverError;
-      sol.message = "unknown exception during solve";
-      drop_cache();
-    }
-    finish();
-  }
+  // solve(problem), solve(problem, warm_start) and solve_into(): see SolveFrame. Once `sol`
+  // has held a solution of this size, a successful solve of the same structure allocates
+  // nothing in the library's code (Ipopt still allocates internally).
 
  private:
-  /// Reuses the NLP, its patterns and Ipopt's algorithm objects while the structure stays the
-  /// same (the closed-loop case: only values change, and Ipopt re-optimises). True if reused.
-  bool prepare_nlp(const Problem<Plant>& problem) {
-    const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives && nlp_->same_structure(problem);
-    if (reuse) {
-      nlp_->update(problem);
-    } else {
-      tnlp_ = nullptr;
-      nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
-      tnlp_ = new IpoptTnlp<Plant>(*nlp_);
-    }
-    // Between callbacks Ipopt works for hundreds of microseconds, and MUMPS may start OpenMP
-    // threads of its own: a spinning helper would only compete with them.
-    nlp_->set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/0));
-    return reuse;
+  // ---- the frame's backend interface (solve_frame.hpp) ---------------------------------------
+  // Between callbacks Ipopt works for hundreds of microseconds, and MUMPS may start OpenMP
+  // threads of its own: a spinning helper would only compete with them.
+  static constexpr int kPoolSpinMicroseconds = 0;
+
+  bool keeps_setup() const { return true; }
+
+  /// A new NLP: the TNLP that shows it to Ipopt. A reused NLP keeps its TNLP, the sparsity
+  /// patterns and Ipopt's algorithm objects (the closed-loop case: only values change).
+  bool bind(ShootingNlp<Plant>& nlp, Solution<Plant>&) {
+    tnlp_ = new IpoptTnlp<Plant>(nlp);
+    return true;
   }
 
-  /// Ipopt's starting point: the warm start's trajectories (and multipliers, primal-dual) or
-  /// the paper's guess.
-  WarmStart set_start_point(const Problem<Plant>& problem, const Solution<Plant>* warm) {
-    ShootingNlp<Plant>& nlp = *nlp_;
+  void unbind(bool after_failure) {
+    tnlp_ = nullptr;
+    if (after_failure) optimized_once_ = false;
+  }
+
+  /// Ipopt from the frame's start: the point (and multipliers, primal-dual) into the TNLP,
+  /// the options, the optimisation; the final point into `sol` if Ipopt reached one.
+  bool run(const Problem<Plant>&, const RunStart<Plant>& from, std::chrono::steady_clock::time_point deadline,
+           Solution<Plant>& sol) {
     IpoptStartPoint& start = tnlp_->start_point();
-    start.x.resize(static_cast<std::size_t>(nlp.variables()));
-    const WarmStart kind = warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
-    if (kind != WarmStart::None && warm != nullptr) {  // the second test for GCC 14's -Warray-bounds
-      // The primal point comes from the trajectories, so a shifted plan (the controller's
-      // warm start) keeps the multipliers of the previous solve but starts from its new nodes.
-      nlp.from_trajectory(warm->s, warm->u, warm->dt, start.x.data());
-    } else {
-      nlp.initial_guess(start.x.data());
+    start.x.assign(from.x, from.x + this->nlp().variables());
+    if (from.kind == WarmStart::PrimalDual && from.warm != nullptr) {
+      start.lambda = from.warm->constraint_multipliers;
+      start.z_lower = from.warm->lower_bound_multipliers;
+      start.z_upper = from.warm->upper_bound_multipliers;
     }
-    if (kind == WarmStart::PrimalDual && warm != nullptr) {
-      start.lambda = warm->constraint_multipliers;
-      start.z_lower = warm->lower_bound_multipliers;
-      start.z_upper = warm->upper_bound_multipliers;
+    if (IsNull(app_)) {
+      const ForeignCodeScope ipopt;
+      create_application();
     }
-    return kind;
+    if (!configure(from.kind == WarmStart::PrimalDual, from.kind == WarmStart::Primal, from.objective_scale,
+                   sol))
+      return false;
+    optimize(from.nlp_reused, deadline, sol);
+    const OwnCodeScope own;
+    if (!tnlp_->finalized()) return false;
+    const IpoptStartPoint& fin = tnlp_->final_point();
+    sol.primal = fin.x;
+    sol.constraint_multipliers = fin.lambda;
+    sol.lower_bound_multipliers = fin.z_lower;
+    sol.upper_bound_multipliers = fin.z_upper;
+    return true;
   }
 
   /// Runs Ipopt (re-optimising a reused NLP) and maps its return code; the wall-clock budget
   /// ends it through the TNLP's intermediate callback.
-  void optimize(bool reuse, std::chrono::steady_clock::time_point t0, Solution<Plant>& sol) {
+  void optimize(bool reuse, std::chrono::steady_clock::time_point deadline, Solution<Plant>& sol) {
     const ForeignCodeScope ipopt;  // until the end of the solve; the callbacks are marked as ours
-    tnlp_->begin(deadline_after(t0, options_.max_wall_seconds));
+    tnlp_->begin(deadline);
     const Ipopt::SmartPtr<Ipopt::TNLP> as_tnlp(GetRawPtr(tnlp_));
     const Ipopt::ApplicationReturnStatus code =
         (reuse && optimized_once_) ? app_->ReOptimizeTNLP(as_tnlp) : app_->OptimizeTNLP(as_tnlp);
@@ -206,18 +171,12 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     if (IsValid(stats)) sol.iterations = stats->IterationCount();
   }
 
-  void drop_cache() {
-    tnlp_ = nullptr;
-    nlp_.reset();
-    optimized_once_ = false;
-  }
-
   void create_application() {
     app_ = IpoptApplicationFactory();
     app_->RethrowNonIpoptException(false);
     auto& o = *app_->Options();
     o.SetStringValue("sb", "yes");  // no banner
-    o.SetIntegerValue("print_level", options_.ipopt.print_level);
+    o.SetIntegerValue("print_level", this->options_.ipopt.print_level);
     // Initialize(std::string) with an empty name reads no ipopt.opt from the working directory.
     initialized_ = app_->Initialize(std::string()) == Ipopt::Solve_Succeeded;
   }
@@ -232,39 +191,45 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     }
     auto& o = *app_->Options();
     bool ok = true;
-    ok &= o.SetNumericValue("tol", options_.tolerance);
-    ok &= o.SetNumericValue("constr_viol_tol", options_.constraint_tolerance);
-    ok &= o.SetNumericValue("acceptable_tol", options_.acceptable_tolerance);
-    ok &= o.SetIntegerValue("acceptable_iter", options_.acceptable_iterations);
-    ok &= o.SetIntegerValue("max_iter", options_.max_iterations);
-    ok &= o.SetNumericValue("max_cpu_time", options_.ipopt.max_cpu_seconds);
-    ok &= o.SetIntegerValue("print_level", options_.ipopt.print_level);
-    ok &= o.SetStringValue("linear_solver", options_.ipopt.linear_solver);
-    ok &= o.SetStringValue("mu_strategy", options_.ipopt.mu_strategy);
-    ok &= o.SetStringValue("hessian_approximation",
-                           options_.derivatives == Derivatives::LimitedMemory ? "limited-memory" : "exact");
+    ok &= o.SetNumericValue("tol", this->options_.tolerance);
+    ok &= o.SetNumericValue("constr_viol_tol", this->options_.constraint_tolerance);
+    ok &= o.SetNumericValue("acceptable_tol", this->options_.acceptable_tolerance);
+    ok &= o.SetIntegerValue("acceptable_iter", this->options_.acceptable_iterations);
+    ok &= o.SetIntegerValue("max_iter", this->options_.max_iterations);
+    ok &= o.SetNumericValue("max_cpu_time", this->options_.ipopt.max_cpu_seconds);
+    ok &= o.SetIntegerValue("print_level", this->options_.ipopt.print_level);
+    ok &= o.SetStringValue("linear_solver", this->options_.ipopt.linear_solver);
+    ok &= o.SetStringValue("mu_strategy", this->options_.ipopt.mu_strategy);
+    ok &= o.SetStringValue("hessian_approximation", this->options_.derivatives == Derivatives::LimitedMemory
+                                                        ? "limited-memory"
+                                                        : "exact");
     ok &= o.SetNumericValue("obj_scaling_factor", objective_scale);
     ok &= o.SetStringValue("warm_start_init_point", primal_dual ? "yes" : "no");
     if (primal_dual) {
-      ok &= o.SetNumericValue("warm_start_bound_push", options_.warm_start_bound_push);
-      ok &= o.SetNumericValue("warm_start_bound_frac", options_.ipopt.warm_start_bound_frac);
-      ok &= o.SetNumericValue("warm_start_mult_bound_push", options_.ipopt.warm_start_mult_bound_push);
-      ok &= o.SetNumericValue("warm_start_slack_bound_push", options_.ipopt.warm_start_slack_bound_push);
-      ok &= o.SetNumericValue("warm_start_slack_bound_frac", options_.ipopt.warm_start_slack_bound_frac);
-      ok &= o.SetNumericValue("mu_init", options_.warm_start_mu_init);
+      ok &= o.SetNumericValue("warm_start_bound_push", this->options_.warm_start_bound_push);
+      ok &= o.SetNumericValue("warm_start_bound_frac", this->options_.ipopt.warm_start_bound_frac);
+      ok &= o.SetNumericValue("warm_start_mult_bound_push", this->options_.ipopt.warm_start_mult_bound_push);
+      ok &=
+          o.SetNumericValue("warm_start_slack_bound_push", this->options_.ipopt.warm_start_slack_bound_push);
+      ok &=
+          o.SetNumericValue("warm_start_slack_bound_frac", this->options_.ipopt.warm_start_slack_bound_frac);
+      ok &= o.SetNumericValue("mu_init", this->options_.warm_start_mu_init);
     } else {
       // A trajectory guess is near a solution, and a large barrier would first push it away
       // from its active bounds.
-      ok &= o.SetNumericValue("mu_init", primal_only ? options_.trajectory_mu_init : options_.mu_init);
+      ok &= o.SetNumericValue("mu_init",
+                              primal_only ? this->options_.trajectory_mu_init : this->options_.mu_init);
     }
     // A trajectory guess (a resized or shifted plan) is kept close: Ipopt's default push of
     // 1e-2 off the bounds would move zero-length intervals and saturated controls far enough
     // to land in another local minimum.
-    ok &= o.SetNumericValue("bound_push", primal_only ? options_.trajectory_bound_push : options_.bound_push);
-    ok &= o.SetNumericValue("bound_frac", primal_only ? options_.trajectory_bound_push : options_.bound_push);
-    for (const auto& [k, v] : options_.ipopt.extra_string) ok &= o.SetStringValue(k, v);
-    for (const auto& [k, v] : options_.ipopt.extra_integer) ok &= o.SetIntegerValue(k, v);
-    for (const auto& [k, v] : options_.ipopt.extra_numeric) ok &= o.SetNumericValue(k, v);
+    ok &= o.SetNumericValue("bound_push",
+                            primal_only ? this->options_.trajectory_bound_push : this->options_.bound_push);
+    ok &= o.SetNumericValue("bound_frac",
+                            primal_only ? this->options_.trajectory_bound_push : this->options_.bound_push);
+    for (const auto& [k, v] : this->options_.ipopt.extra_string) ok &= o.SetStringValue(k, v);
+    for (const auto& [k, v] : this->options_.ipopt.extra_integer) ok &= o.SetIntegerValue(k, v);
+    for (const auto& [k, v] : this->options_.ipopt.extra_numeric) ok &= o.SetNumericValue(k, v);
     if (!ok) {
       sol.status = Status::SolverError;
       sol.message = "Ipopt: an option was rejected (see SolverOptions::ipopt)";
@@ -272,10 +237,7 @@ class IpoptSolver : public SolveByValue<IpoptSolver<Plant>, Plant> {
     return ok;
   }
 
-  SolverOptions options_;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
-  std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
-  std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only
   Ipopt::SmartPtr<IpoptTnlp<Plant>> tnlp_;
   bool initialized_ = false;
   bool optimized_once_ = false;

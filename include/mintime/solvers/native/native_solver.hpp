@@ -6,7 +6,8 @@
 //   mintime::Solution<Rocket> warm = solver.solve(problem, cold);  // primal-dual warm start
 //
 // The same contract as IpoptSolver (same Problem, Solution, Status, warm-start rules and
-// verification; plans from one warm-start the other), with the interior-point method of
+// verification; plans from one warm-start the other): the solve is SolveFrame's
+// (solve_frame.hpp), and this backend's run is the interior-point method of
 // interior_point.hpp on the KKT backends of linear/. The NLP, the KKT pattern and its
 // symbolic analysis are kept while the problem's structure stays the same, so a closed-loop
 // step only assembles, factorises and solves; with solve_into() and the default LDLᵀ
@@ -21,7 +22,8 @@
 
 #include "../../solution.hpp"
 #include "../../status.hpp"
-#include "../solve_common.hpp"
+#include "../finish_solution.hpp"
+#include "../solve_frame.hpp"
 #include "../solver_options.hpp"
 #include "interior_point.hpp"
 
@@ -57,45 +59,21 @@ inline const char* describe_native(IpmOutcome outcome) {
 }
 
 template <class Plant>
-class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
- public:
-  /// `options.backend` is ignored: this is the native backend.
-  explicit NativeSolver(SolverOptions options = {}) { set_options(std::move(options)); }
+class NativeSolver : public SolveFrame<NativeSolver<Plant>, Plant> {
+  using Frame = SolveFrame<NativeSolver<Plant>, Plant>;
+  friend Frame;
 
-  const SolverOptions& options() const { return options_; }
-  /// Takes effect at the next solve; the cached NLP is kept unless the derivative mode or
-  /// the KKT backend changes.
-  void set_options(SolverOptions options) {
-    options_ = std::move(options);
-    options_.backend = SolverBackend::Native;
-  }
+ public:
+  static constexpr SolverBackend kBackend = SolverBackend::Native;
+
+  /// `options.backend` is ignored: this is the native backend. The kept NLP is dropped when
+  /// the derivative mode or the KKT backend changes.
+  explicit NativeSolver(SolverOptions options = {}) : Frame(std::move(options)) {}
+
   /// Native solvers share no state: any number may solve at once on separate threads.
   static bool concurrent_solves_safe() { return true; }
-  /// The per-solve wall-clock budget and iteration cap (the controller's steps change them).
-  void set_budget(double max_wall_seconds, int max_iterations) {
-    options_.max_wall_seconds = max_wall_seconds;
-    options_.max_iterations = max_iterations;
-  }
 
-  // solve(problem) and solve(problem, warm_start): see SolveByValue.
-
-  /// The same solve into `sol`, reusing its buffers (see IpoptSolver::solve_into). `warm`
-  /// may be null and must not be `&sol`.
-  void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!begin_solve(problem, options_, sol)) return finish(t0, sol);
-    try {
-      if (!ensure_nlp(problem, sol)) return finish(t0, sol);
-      const IpmStart start = make_start(problem, warm);
-      const double scale = objective_scale(*nlp_, x0_.data(), options_.normalize_objective);
-      const IpmOutcome outcome =
-          ipm_.solve(*nlp_, start, options_, scale, deadline_after(t0, options_.max_wall_seconds));
-      write_solution(problem, outcome, options_.verification, sol);
-    } catch (const std::exception& e) {
-      fail_with(e, sol);
-    }
-    finish(t0, sol);
-  }
+  // solve(problem), solve(problem, warm_start) and solve_into(): see SolveFrame.
 
   // ---- real-time iteration -----------------------------------------------------------------
   //
@@ -121,33 +99,30 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
                     Solution<Plant>& prepared, bool verify = true) {
     const auto t0 = std::chrono::steady_clock::now();
     ready_ = false;
-    if (!begin_solve(predicted, options_, prepared)) {
-      finish(t0, prepared);
-      return false;
-    }
-    try {
-      if (!ensure_nlp(predicted, prepared)) {
-        finish(t0, prepared);
-        return false;
+    if (begin_solve(predicted, this->options_, prepared)) {
+      try {
+        RunStart<Plant> start;
+        if (this->ensure_nlp(predicted, start.nlp_reused, prepared)) {
+          this->choose_start(predicted, warm, start);
+          IpmSettings settings = InteriorPoint<ShootingNlp<Plant>>::settings_of(this->options_);
+          settings.max_iterations = std::max(0, iterations);
+          const IpmOutcome outcome =
+              ipm_.prepare(this->nlp(), ipm_start(start), settings, start.objective_scale,
+                           deadline_after(t0, this->options_.max_wall_seconds));
+          ready_ = ipm_.prepared() && this->nlp().start_sensitivity(start_sensitivity_);
+          predicted_start_ = predicted.start;
+          VerificationOptions verification = this->options_.verification;
+          verification.enabled = verification.enabled && verify;
+          write_outcome(outcome, prepared);
+          finish_solution(this->nlp(), prepared.primal.data(), predicted, verification, prepared);
+          if (outcome == IpmOutcome::MaxIterations)
+            prepared.message = "native: real-time iteration prepared (iterations capped)";
+        }
+      } catch (const std::exception& e) {
+        this->fail(std::string("exception during solve: ") + e.what(), prepared);
       }
-      const IpmStart start = make_start(predicted, warm);
-      const double scale = objective_scale(*nlp_, x0_.data(), options_.normalize_objective);
-      IpmSettings settings = InteriorPoint<ShootingNlp<Plant>>::settings_of(options_);
-      settings.max_iterations = std::max(0, iterations);
-      const IpmOutcome outcome =
-          ipm_.prepare(*nlp_, start, settings, scale, deadline_after(t0, options_.max_wall_seconds));
-      ready_ = ipm_.prepared() && nlp_->start_sensitivity(start_sensitivity_);
-      predicted_start_ = predicted.start;
-      VerificationOptions verification = options_.verification;
-      verification.enabled = verification.enabled && verify;
-      write_solution(predicted, outcome, verification, prepared);
-      if (outcome == IpmOutcome::MaxIterations)
-        prepared.message = "native: real-time iteration prepared (iterations capped)";
-    } catch (const std::exception& e) {
-      fail_with(e, prepared);
-      ready_ = false;
     }
-    finish(t0, prepared);
+    prepared.solve_ms = milliseconds_since(t0);
     return ready_;
   }
 
@@ -166,104 +141,99 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
   double feedback_into(const StateOf<Plant>& measured, Solution<Plant>& sol) {
     const auto t0 = std::chrono::steady_clock::now();
     clear_keeping_capacity(sol);
-    if (!ready_ || !nlp_) {
+    if (!ready_ || !this->has_nlp()) {
       sol.message = "native: feedback without a preparation";
-      finish(t0, sol);
+      sol.solve_ms = milliseconds_since(t0);
       return 0.0;
     }
     ready_ = false;
-    const Problem<Plant>& problem = nlp_->problem();
+    ShootingNlp<Plant>& nlp = this->nlp();
+    const Problem<Plant>& problem = nlp.problem();
     sol.grid = problem.grid;
     const StateOf<Plant> start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
     const StateOf<Plant> change = start - predicted_start_;
-    for (int r = 0, rows = nlp_->start_rows(); r < rows; ++r)
+    for (int r = 0, rows = nlp.start_rows(); r < rows; ++r)
       constraint_shift_[static_cast<std::size_t>(r)] = start_sensitivity_.row(r).dot(change);
     sol.status = Status::MaxIterations;
     sol.message = "native: one real-time iteration";
     sol.iterations = 1;
     const double alpha = ipm_.feedback(constraint_shift_.data());
     copy_iterate(sol);
-    nlp_->to_trajectory(ipm_.x().data(), sol.s, sol.u, sol.dt);
+    nlp.to_trajectory(ipm_.x().data(), sol.s, sol.u, sol.dt);
     sol.s.front() = start;
     set_time_and_cost(problem, sol);
-    finish(t0, sol);
+    sol.solve_ms = milliseconds_since(t0);
     return alpha;
   }
 
  private:
-  static void finish(std::chrono::steady_clock::time_point t0, Solution<Plant>& sol) {
-    sol.solve_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  }
+  // ---- the frame's backend interface (solve_frame.hpp) ---------------------------------------
+  static constexpr int kPoolSpinMicroseconds = 200;
 
-  void fail_with(const std::exception& e, Solution<Plant>& sol) {
-    sol.status = Status::SolverError;
-    sol.message = std::string("exception during solve: ") + e.what();
-    nlp_.reset();
-  }
+  /// The KKT analysis belongs to one linear solver: another one needs a new NLP and analysis.
+  bool keeps_setup() const { return backend_ == this->options_.native.linear_solver; }
 
-  /// The NLP for `problem`: the kept one updated in place when the structure allows, else
-  /// built anew with the KKT analysis. False (status set) if the backend refuses the pattern.
-  bool ensure_nlp(const Problem<Plant>& problem, Solution<Plant>& sol) {
-    const bool reuse = nlp_ && nlp_->derivatives() == options_.derivatives &&
-                       backend_ == options_.native.linear_solver && nlp_->same_structure(problem);
-    if (reuse) {
-      nlp_->update(problem);
-    } else {
-      nlp_ = std::make_unique<ShootingNlp<Plant>>(problem, options_.derivatives);
-      backend_ = options_.native.linear_solver;
-      if (!ipm_.setup(*nlp_, backend_)) {
-        nlp_.reset();
-        sol.status = Status::SolverError;
-        sol.message = "native: the KKT backend rejected the pattern";
-        return false;
-      }
-      x0_.assign(static_cast<std::size_t>(nlp_->variables()), 0.0);
-      constraint_shift_.assign(static_cast<std::size_t>(nlp_->constraints()), 0.0);
-      start_sensitivity_.setZero(nlp_->start_rows(), Plant::nx);
+  /// A new NLP: the KKT pattern's symbolic analysis and the real-time iteration's buffers.
+  bool bind(ShootingNlp<Plant>& nlp, Solution<Plant>& sol) {
+    backend_ = this->options_.native.linear_solver;
+    if (!ipm_.setup(nlp, backend_)) {
+      sol.status = Status::SolverError;
+      sol.message = "native: the KKT backend rejected the pattern";
+      return false;
     }
-    nlp_->set_parallel(parallel_for(pool_, options_.threads, /*spin_microseconds=*/200));
+    constraint_shift_.assign(static_cast<std::size_t>(nlp.constraints()), 0.0);
+    start_sensitivity_.setZero(nlp.start_rows(), Plant::nx);
     return true;
   }
 
-  /// The starting point in x0_: the paper's guess, the warm start's trajectory, and its
-  /// multipliers where the layout matches.
-  IpmStart make_start(const Problem<Plant>& problem, const Solution<Plant>* warm) {
-    ShootingNlp<Plant>& nlp = *nlp_;
-    const WarmStart kind = warm == nullptr
-                               ? WarmStart::None
-                               : warm_start_kind(warm, problem, nlp, options_.warm_start_multipliers);
+  void unbind(bool after_failure) {
+    if (after_failure) ready_ = false;
+  }
+
+  /// The interior point from the frame's start, to convergence, a cap or the deadline.
+  bool run(const Problem<Plant>&, const RunStart<Plant>& start,
+           std::chrono::steady_clock::time_point deadline, Solution<Plant>& sol) {
+    const IpmOutcome outcome =
+        ipm_.solve(this->nlp(), ipm_start(start), this->options_, start.objective_scale, deadline);
+    write_outcome(outcome, sol);
+    return true;
+  }
+
+  /// The interior point's start: the frame's point, its barrier parameter and bound push,
+  /// and the warm start's multipliers where the layout matches.
+  IpmStart ipm_start(const RunStart<Plant>& from) const {
+    const SolverOptions& options = this->options_;
     IpmStart start;
-    start.x = x0_.data();
-    if (kind == WarmStart::None || warm == nullptr) {  // the second test for GCC 12's -Warray-bounds
-      nlp.initial_guess(x0_.data());
-      start.mu = options_.mu_init;
-      start.bound_push = options_.bound_push;
+    start.x = from.x;
+    if (from.kind == WarmStart::None) {
+      start.mu = options.mu_init;
+      start.bound_push = options.bound_push;
     } else {
-      nlp.from_trajectory(warm->s, warm->u, warm->dt, x0_.data());
-      start.mu = options_.trajectory_mu_init;
-      start.bound_push = options_.trajectory_bound_push;
+      start.mu = options.trajectory_mu_init;
+      start.bound_push = options.trajectory_bound_push;
       start.centred_bound_multipliers = true;
     }
-    if (kind == WarmStart::PrimalDual && warm != nullptr) {
-      start.lambda = warm->constraint_multipliers.data();
-      start.z_lower = warm->lower_bound_multipliers.data();
-      start.z_upper = warm->upper_bound_multipliers.data();
+    if (from.kind == WarmStart::PrimalDual && from.warm != nullptr) {
+      const Solution<Plant>& warm = *from.warm;
+      start.lambda = warm.constraint_multipliers.data();
+      start.z_lower = warm.lower_bound_multipliers.data();
+      start.z_upper = warm.upper_bound_multipliers.data();
       // An interrupted solve resumes at its own barrier parameter (at most the cold start's).
       // Restarted at the warm start's tiny μ, a far-from-optimal iterate (a cold solve's, or
       // one re-centred off its bounds) is asked for the last digits first and crawls: the
       // controller's continuations then never converge.
-      const double mu_max = std::max(options_.warm_start_mu_init, options_.mu_init);
-      start.mu = is_interrupted(warm->status)
-                     ? std::clamp(warm->barrier_parameter, options_.warm_start_mu_init, mu_max)
-                     : options_.warm_start_mu_init;
-      start.bound_push = options_.warm_start_bound_push;
+      const double mu_max = std::max(options.warm_start_mu_init, options.mu_init);
+      start.mu = is_interrupted(warm.status)
+                     ? std::clamp(warm.barrier_parameter, options.warm_start_mu_init, mu_max)
+                     : options.warm_start_mu_init;
+      start.bound_push = options.warm_start_bound_push;
     }
     return start;
   }
 
   /// The iterate, its multipliers (in the problem's objective units) and μ into sol.
-  void copy_iterate(Solution<Plant>& sol) const {
-    const int n = nlp_->variables(), m = nlp_->constraints();
+  void copy_iterate(Solution<Plant>& sol) {
+    const int n = this->nlp().variables(), m = this->nlp().constraints();
     sol.barrier_parameter = ipm_.mu();
     sol.primal.assign(ipm_.x().begin(), ipm_.x().end());
     sol.constraint_multipliers.resize(static_cast<std::size_t>(m));
@@ -276,21 +246,16 @@ class NativeSolver : public SolveByValue<NativeSolver<Plant>, Plant> {
     }
   }
 
-  void write_solution(const Problem<Plant>& problem, IpmOutcome outcome,
-                      const VerificationOptions& verification, Solution<Plant>& sol) {
+  /// Status, message, iterations and the final iterate into sol.
+  void write_outcome(IpmOutcome outcome, Solution<Plant>& sol) {
     sol.status = status_from_native(outcome);
     sol.message = describe_native(outcome);
     sol.iterations = ipm_.iterations();
     copy_iterate(sol);
-    finish_solution(*nlp_, ipm_.x().data(), problem, verification, sol);
   }
 
-  SolverOptions options_;
-  std::unique_ptr<ShootingNlp<Plant>> nlp_;  // kept between solves of the same structure
-  std::unique_ptr<ParallelFor> pool_;        // options_.threads > 1 only
   InteriorPoint<ShootingNlp<Plant>> ipm_;
   KktBackend backend_ = KktBackend::EigenLdlt;
-  std::vector<double> x0_;
   // Real-time iteration (prepare_into / feedback_into).
   bool ready_ = false;
   StateOf<Plant> predicted_start_ = StateOf<Plant>::Zero();
