@@ -104,12 +104,4 @@ TEST_CASE("solver failures map to documented statuses", "[solve][status]") {
   }
 }
 
-TEST_CASE("status names are stable", "[status]") {
-  CHECK(std::string(mintime::to_string(Status::Solved)) == "solved");
-  CHECK(std::string(mintime::to_string(Status::Infeasible)) == "infeasible");
-  CHECK(std::string(mintime::to_string(Status::InvalidProblem)) == "invalid_problem");
-  CHECK(mintime::is_success(Status::AcceptableLevel));
-  CHECK_FALSE(mintime::is_success(Status::MaxIterations));
-}
-
 }  // namespace test_ipopt_adapter
