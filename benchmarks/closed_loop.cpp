@@ -131,11 +131,11 @@ bench::Json servo_case(const char* name, SolverBackend solver, double rate_hz, d
   const int per_target = static_cast<int>(std::lround(2.5 * rate_hz));
   for (int r = 0; r < runs; ++r) {
     mintime::ControllerOptions<Servo> options(solver);
-    options.state_scale << 1.0, 5.0;
+    options.regulation.state_scale << 1.0, 5.0;
     options.sample_time = period;
-    options.step_budget_seconds = budget;
-    options.multi_stage_every = multi_stage_every;  // in the background (the default)
-    options.real_time_iteration = real_time_iteration;
+    options.budgets.step_seconds = budget;
+    options.multi_stage.every = multi_stage_every;  // in the background (the default)
+    options.real_time.enabled = real_time_iteration;
     mintime::Problem<Servo> model = mintime::plants::servo_controller_problem();
     if (substeps > 0) model.substeps = substeps;
     mintime::Controller<Servo> controller(model, options);
@@ -187,9 +187,9 @@ bench::Json rocket_case(const char* name, SolverBackend solver, double budget, i
   for (int r = 0; r < runs; ++r) {
     const auto problem = mintime::plants::rocket_controller_problem();
     mintime::ControllerOptions<Rocket> options(solver);
-    options.state_scale << 10.0, 1.7, 1.0;
+    options.regulation.state_scale << 10.0, 1.7, 1.0;
     options.sample_time = 0.1;
-    options.step_budget_seconds = budget;
+    options.budgets.step_seconds = budget;
     mintime::Controller<Rocket> controller(problem, options);
     mintime::ClosedLoopOptions<Rocket> sim;
     sim.sample_time = 0.1;

@@ -194,9 +194,9 @@ template <class Plant>
 void loop(Digest& d, const mintime::Problem<Plant>& problem, mintime::ControllerOptions<Plant> options,
           const std::vector<mintime::TargetCommand<Plant>>& targets, double duration, double sample_time,
           const mintime::StateOf<Plant>& noise) {
-  options.step_budget_seconds = 10.0;
-  options.cold_budget_seconds = 60.0;
-  options.restart_budget_seconds = 60.0;
+  options.budgets.step_seconds = 10.0;
+  options.budgets.cold_seconds = 60.0;
+  options.budgets.restart_seconds = 60.0;
   options.solver.max_wall_seconds = 60.0;
   options.sample_time = sample_time;
   mintime::Controller<Plant> controller(problem, options);
@@ -233,11 +233,11 @@ std::string closed_loops() {
   for (SolverBackend backend : backends()) {
     mintime::ControllerOptions<Servo> options(backend);
     loop(d, servo, options, servo_targets, 8.0, 0.005, servo_noise);
-    options.multi_stage_every = 20;
+    options.multi_stage.every = 20;
     loop(d, servo, options, servo_targets, 8.0, 0.005, servo_noise);
   }
   mintime::ControllerOptions<Servo> rti(SolverBackend::Native);
-  rti.real_time_iteration = true;
+  rti.real_time.enabled = true;
   loop(d, servo, rti, servo_targets, 8.0, 0.001, servo_noise);
 
   const auto rocket = rocket_controller_problem();

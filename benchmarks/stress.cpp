@@ -112,7 +112,7 @@ bench::Json closed_loop(const char* name, Make make, int runs, std::mt19937& rng
       auto setup = make(rng);  // {problem, options, truth, sim, x0, commands, tolerance}
       setup.options.solver = mintime::ControllerOptions<Plant>::realtime_solver(solver_options.backend);
       if (solver_options.backend == mintime::SolverBackend::Native)  // the native real-time budgets
-        setup.options.step_budget_seconds = setup.options.cold_budget_seconds = 0.8e-3;
+        setup.options.budgets.step_seconds = setup.options.budgets.cold_seconds = 0.8e-3;
       mintime::Controller<Plant> controller(setup.problem, setup.options);
       const auto log =
           mintime::simulate_closed_loop(setup.truth, controller, setup.x0, setup.commands, setup.sim);
@@ -260,7 +260,7 @@ int main(int argc, char** argv) {
       [](std::mt19937& g) {
         ClosedLoopSetup<Servo> s{servo_controller_problem(),      {}, Servo{}, {},
                                  mintime::StateOf<Servo>::Zero(), {}, 0.01};
-        s.options.state_scale << 1.0, 5.0;
+        s.options.regulation.state_scale << 1.0, 5.0;
         s.options.sample_time = 0.005;
         s.truth.J *= uniform(g, 0.9, 1.2);
         s.truth.Fc *= uniform(g, 0.8, 1.1);
@@ -280,9 +280,9 @@ int main(int argc, char** argv) {
       [](std::mt19937& g) {
         ClosedLoopSetup<Rocket> s{rocket_controller_problem(),       {}, Rocket{}, {},
                                   mintime::StateOf<Rocket>(0, 0, 1), {}, 0.02};
-        s.options.state_scale << 10.0, 1.7, 1.0;
+        s.options.regulation.state_scale << 10.0, 1.7, 1.0;
         s.options.sample_time = 0.1;
-        s.options.step_budget_seconds = 0.05;
+        s.options.budgets.step_seconds = 0.05;
         s.sim.sample_time = 0.1;
         s.sim.duration = 14.0;
         s.sim.substeps = 20;

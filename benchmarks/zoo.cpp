@@ -120,7 +120,7 @@ bench::Json closed_loop(const mintime::plants::ZooProblem<Plant>& z, SolverBacke
   mintime::ControllerOptions<Plant> options(backend);
   const double period = z.optimal_time / 200.0;
   options.sample_time = period;
-  options.step_budget_seconds = std::min(0.8 * period, 5e-3);
+  options.budgets.step_seconds = std::min(0.8 * period, 5e-3);
   z.regulation.apply_to(options);
   mintime::Controller<Plant> controller(p, options);
   mintime::ClosedLoopOptions<Plant> sim;

@@ -58,9 +58,9 @@ int closed_loop(const examples::Flags& flags) {
       mintime::plants::dc_motor_problem(6);  // 7 nodes: the voltage arc needs several
   mintime::ControllerOptions<DcMotor> options(flags.solver.backend);
   options.solver.threads = flags.solver.threads;
-  options.state_scale << 10.0, 3.0;
+  options.regulation.state_scale << 10.0, 3.0;
   options.sample_time = 0.02;
-  options.step_budget_seconds = 0.01;
+  options.budgets.step_seconds = 0.01;
   mintime::ClosedLoopOptions<DcMotor> simulation;
   simulation.sample_time = 0.02;
   simulation.substeps = 20;

@@ -50,9 +50,9 @@ int closed_loop(const examples::Flags& flags) {
   options.solver.threads = flags.solver.threads;
   // Distance to the target in "full-scale" units (10 m, the velocity bound, the mass), for
   // the regulation near the target.
-  options.state_scale << 10.0, 1.7, 1.0;
-  options.sample_time = 0.1;           // u_0 is held 0.1 s: the plan's first interval too
-  options.step_budget_seconds = 0.05;  // half the sampling period
+  options.regulation.state_scale << 10.0, 1.7, 1.0;
+  options.sample_time = 0.1;            // u_0 is held 0.1 s: the plan's first interval too
+  options.budgets.step_seconds = 0.05;  // half the sampling period
 
   mintime::ClosedLoopOptions<Rocket> simulation;
   simulation.sample_time = 0.1;

@@ -102,15 +102,15 @@ int main(int argc, char** argv) {
   const double sample_time = 1.0 / rate_hz;
   mintime::ControllerOptions<Servo> options(flags.solver.backend);
   options.solver.threads = flags.solver.threads;
-  options.state_scale << 1.0, 5.0;    // 1 rad, the velocity bound
-  options.sample_time = sample_time;  // u_0 is held one period: the plan's first interval too
-  options.multi_stage_every = multi_stage_every;
-  options.real_time_iteration = real_time_iteration;
-  options.preparation_iterations = preparation_iterations;
+  options.regulation.state_scale << 1.0, 5.0;  // 1 rad, the velocity bound
+  options.sample_time = sample_time;           // u_0 is held one period: the plan's first interval too
+  options.multi_stage.every = multi_stage_every;
+  options.real_time.enabled = real_time_iteration;
+  options.real_time.preparation_iterations = preparation_iterations;
   // 60% of the sampling period: the library's default 3 ms at 200 Hz (one Ipopt iteration
   // of ~1 ms may run past the budget, and the max step must stay under the period). The
   // native solver's iterations take ~30 us here: 80% of the period.
-  options.step_budget_seconds =
+  options.budgets.step_seconds =
       flags.solver.backend == mintime::SolverBackend::Native ? 0.8 * sample_time : 3.0e-3 * (200.0 / rate_hz);
 
   // The plant: the same structure with the deliberately wrong parameters.

@@ -47,8 +47,8 @@ int closed_loop(const examples::Flags& flags) {
   mintime::ControllerOptions<VanDerPol> options(flags.solver.backend);
   options.solver.derivatives = flags.solver.derivatives;
   options.solver.threads = flags.solver.threads;
-  options.state_scale << 1.0, 0.8;     // position, velocity bound
-  options.step_budget_seconds = 0.01;  // half the 0.02 s sampling period
+  options.regulation.state_scale << 1.0, 0.8;  // position, velocity bound
+  options.budgets.step_seconds = 0.01;         // half the 0.02 s sampling period
   // sample_time stays 0 (the first interval's floor is the time since the previous step, i.e.
   // 0.02 s from the second step on): with the floor on the very first, cold solve, Ipopt ends
   // from the paper's guess in a T = 6.34 s local minimum (u = -0.05 first) instead of 2.26 s.
@@ -59,7 +59,7 @@ int closed_loop(const examples::Flags& flags) {
   // a long way round. Hence the regulation starts further out (0.3, scaled: ~0.24 in x', six
   // samples of full braking) so that the last braking pulse, shorter than a sampling period,
   // is not applied for a whole one.
-  options.regulation_radius = 0.3;
+  options.regulation.radius = 0.3;
 
   mintime::ClosedLoopOptions<VanDerPol> simulation;
   simulation.sample_time = 0.02;

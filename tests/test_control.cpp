@@ -1,9 +1,12 @@
-// The closed-loop controller: plan shifting, the servo of Section III-C with model mismatch and
-// target changes, the rocket in closed loop, bad input during the loop, and the servo at
-// 1 kHz on the native solver with its cold retries.
+// The closed-loop controller: plan shifting and anchoring, the regulation near the target and
+// the restart policy on their own, the servo of Section III-C with model mismatch and target
+// changes, the rocket in closed loop, bad input during the loop, and the servo at 1 kHz on
+// the native solver with its cold retries.
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mintime/control/regulation.hpp>
+#include <mintime/control/restart_policy.hpp>
 #include <mintime/mintime.hpp>
 #include <mintime/plants/paper_plants.hpp>
 #include <mintime/plants/zoo_plants.hpp>
@@ -23,8 +26,8 @@ namespace {
 template <class Plant>
 mintime::ControllerOptions<Plant> deterministic(mintime::ControllerOptions<Plant> o,
                                                 int iterations_per_step) {
-  o.step_budget_seconds = 10.0;
-  o.cold_budget_seconds = 10.0;
+  o.budgets.step_seconds = 10.0;
+  o.budgets.cold_seconds = 10.0;
   o.solver.max_iterations = iterations_per_step;
   return o;
 }
@@ -52,6 +55,254 @@ TEST_CASE("shift_plan drops expired intervals and shortens the current one", "[c
   mintime::shift_plan(p, 10.0);  // beyond the horizon: one interval of zero length is kept
   REQUIRE(p.intervals() == 1);
   CHECK(p.dt[0] == 0.0);
+}
+
+TEST_CASE("anchor_plan and changed_target leave the free target components alone", "[control]") {
+  mintime::Solution<Rocket> plan;
+  for (int k = 0; k < 3; ++k) plan.s.push_back(Eigen::Vector3d(k, 0.5, 1.0 - 0.1 * k));
+  const std::array<bool, 3> mass_free{false, false, true};
+  const Eigen::Vector3d start(0.1, 0.2, 0.9), target(10.0, 0.0, std::nan(""));
+  mintime::anchor_plan(plan, start, target, mass_free);
+  CHECK(plan.s.front() == start);
+  CHECK(plan.s[1] == Eigen::Vector3d(1.0, 0.5, 0.9));  // the inner nodes are the plan's
+  CHECK(plan.s.back()(0) == 10.0);
+  CHECK(plan.s.back()(1) == 0.0);
+  CHECK(plan.s.back()(2) == 1.0 - 0.1 * 2);  // free: the plan's final mass, not the NaN
+  const std::array<bool, 3> all_fixed{};
+  mintime::anchor_plan(plan, start, Eigen::Vector3d(9.0, 0.0, 0.5), all_fixed);
+  CHECK(plan.s.back() == Eigen::Vector3d(9.0, 0.0, 0.5));
+
+  CHECK_FALSE(mintime::changed_target(target, target, mass_free));  // NaN in a free component
+  CHECK(mintime::changed_target(target, target, all_fixed));        // NaN != NaN where fixed
+  CHECK_FALSE(mintime::changed_target(target, Eigen::Vector3d(10.0, 0.0, 3.0), mass_free));
+  CHECK(mintime::changed_target(target, Eigen::Vector3d(10.0, 1e-12, 3.0), mass_free));
+  CHECK(mintime::fixed_components_finite(target, mass_free));
+  CHECK_FALSE(mintime::fixed_components_finite(target, all_fixed));
+}
+
+TEST_CASE("regulation: beta fades from 0 at the radius to 1 at the target as a C1 smoothstep",
+          "[control][regulation]") {
+  using mintime::plants::Pendulum;  // held at rest at angle q by u = g sin(q)
+  mintime::Problem<Pendulum> p;
+  p.plant.gravity = 2.0;
+  p.control_lower << -5.0;
+  p.control_upper << 5.0;
+  p.interval_min = 0.01;
+  p.interval_max = 1.0;
+  mintime::ControllerOptions<Pendulum> options;
+  options.regulation.radius = 0.5;
+  options.regulation.state_scale << 1.0, 4.0;  // 1 rad/s of speed counts a quarter
+  options.regulation.weight << 0.2;
+  options.regulation.min_interval = 0.08;
+  mintime::Regulation<Pendulum> regulation(options.regulation, p.interval_min);
+  CHECK(regulation.target_control()(0) == 0.0);  // NaN (the holding control) and nothing posed yet
+  const Eigen::Vector2d target(0.3, 0.0);
+  auto pose_at = [&](const Eigen::Vector2d& x) {
+    regulation.pose(p, x, target);
+    return p.control_weight(0) / 0.2;  // beta
+  };
+
+  // Far away (scaled distance >= radius): no regulation, the problem's own interval floor.
+  CHECK(pose_at(Eigen::Vector2d(0.3 + 0.5, 0.0)) == 0.0);
+  CHECK(p.control_weight(0) == 0.0);
+  CHECK(p.interval_min == 0.01);
+  CHECK(pose_at(Eigen::Vector2d(0.3, 3.0)) == 0.0);  // 3 rad/s / 4 = 0.75 > 0.5
+  // At the target: the full weight, the regulation's floor, and the holding control u = g sin(q).
+  CHECK(pose_at(target) == 1.0);
+  CHECK(p.control_weight(0) == 0.2);
+  CHECK(p.interval_min == 0.08);
+  CHECK(p.control_reference(0) == Approx(2.0 * std::sin(0.3)).margin(1e-12));
+  CHECK(regulation.target_control()(0) == p.control_reference(0));
+  // Half the radius: s = 1 - 0.25 / 0.5 = 0.5, beta = s²(3 - 2s) = 0.25 · 2 = 0.5 exactly; the
+  // floor beta · 0.08 = 0.04. A quarter of the radius (1 rad/s scaled by 4 is 0.25, the larger
+  // of the two components counts: d = max(0.125, 0.25)): the same.
+  CHECK(pose_at(Eigen::Vector2d(0.3 - 0.25, 0.0)) == 0.5);
+  CHECK(p.interval_min == 0.04);
+  CHECK(pose_at(Eigen::Vector2d(0.3 + 0.125, 1.0)) == 0.5);
+  // d = 0.125: s = 0.75, beta = 0.5625 · 1.5 = 0.84375; d = 0.375: s = 0.25, beta = 0.15625.
+  CHECK(pose_at(Eigen::Vector2d(0.3 + 0.125, 0.0)) == 0.84375);
+  CHECK(pose_at(Eigen::Vector2d(0.3 - 0.375, 0.0)) == 0.15625);
+  // C1 at the radius: beta grows quadratically from it (3 s² for small s).
+  const double s = 1e-3;
+  CHECK(pose_at(Eigen::Vector2d(0.3 + 0.5 * (1.0 - s), 0.0)) == Approx(3.0 * s * s).epsilon(1e-2));
+  // The floor is capped at interval_max.
+  p.interval_max = 0.05;
+  pose_at(target);
+  CHECK(p.interval_min == 0.05);
+  // The regulation's own floor never lowers the problem's.
+  mintime::Regulation<Pendulum> high_floor(options.regulation, 0.2);
+  p.interval_max = 1.0;
+  high_floor.pose(p, target, target);
+  CHECK(p.interval_min == 0.2);
+  CHECK(high_floor.weight_fraction(target, target, p.target_free) == 1.0);
+}
+
+TEST_CASE("regulation: the holding control is cached per target, free components ignored",
+          "[control][regulation]") {
+  using mintime::plants::Pendulum;
+  mintime::Problem<Pendulum> p;
+  p.plant.gravity = 2.0;
+  p.control_lower << -5.0;
+  p.control_upper << 5.0;
+  mintime::ControllerOptions<Pendulum> options;
+  mintime::Regulation<Pendulum> regulation(options.regulation, p.interval_min);
+  const Eigen::Vector2d x(0.0, 0.0), target(0.3, 0.0);
+  regulation.pose(p, x, target);
+  const double held = p.control_reference(0);
+  CHECK(held == Approx(2.0 * std::sin(0.3)).margin(1e-12));
+
+  // A model changed behind the regulation's back: the same target keeps the cached control...
+  p.plant.gravity = 4.0;
+  regulation.pose(p, x, target);
+  CHECK(p.control_reference(0) == held);
+  // ...a new target recomputes it (with the new model)...
+  regulation.pose(p, x, Eigen::Vector2d(0.2, 0.0));
+  CHECK(p.control_reference(0) == Approx(4.0 * std::sin(0.2)).margin(1e-12));
+  // ...and so does model_changed() at the same target.
+  p.plant.gravity = 1.0;
+  regulation.model_changed();
+  regulation.pose(p, x, Eigen::Vector2d(0.2, 0.0));
+  CHECK(p.control_reference(0) == Approx(std::sin(0.2)).margin(1e-12));
+
+  // A free component (the speed) counts neither in the distance nor for the cache: even NaN.
+  p.target_free = {false, true};
+  const double cached = p.control_reference(0);
+  p.plant.gravity = 3.0;  // not seen unless the control is recomputed
+  regulation.pose(p, Eigen::Vector2d(0.2, 100.0), Eigen::Vector2d(0.2, std::nan("")));
+  CHECK(p.control_reference(0) == cached);
+  CHECK(p.control_weight(0) == options.regulation.weight(0));  // at the target in the fixed component
+  regulation.pose(p, Eigen::Vector2d(0.2, -7.0), Eigen::Vector2d(0.2, 5.0));
+  CHECK(p.control_reference(0) == cached);
+
+  // A finite target_control is the reference from the start, whatever the target.
+  options.regulation.target_control << -0.5;
+  mintime::Regulation<Pendulum> fixed(options.regulation, 0.0);
+  CHECK(fixed.target_control()(0) == -0.5);
+  fixed.pose(p, x, target);
+  CHECK(p.control_reference(0) == -0.5);
+}
+
+TEST_CASE("restart policy: failures, early terminations and stalled steps restart the plan",
+          "[control][restart]") {
+  using Policy = mintime::RestartPolicy<Servo>;
+  const mintime::ControllerOptions<Servo> defaults;
+  REQUIRE(defaults.restart.after_failures == 3);
+  REQUIRE(defaults.restart.after_stalled_steps == 3);
+  REQUIRE(defaults.restart.after_early_terminations == 200);
+
+  SECTION("three failed steps in a row; a converged step clears the count") {
+    Policy policy(defaults);
+    CHECK_FALSE(policy.failed());
+    CHECK_FALSE(policy.failed());
+    policy.converged();
+    CHECK(policy.failures() == 0);
+    CHECK_FALSE(policy.failed());
+    CHECK_FALSE(policy.failed());
+    CHECK(policy.failed());
+    CHECK(policy.failures() == 3);
+    policy.restart();
+    CHECK(policy.failures() == 0);
+    CHECK(policy.restarting());
+  }
+  SECTION("a real-time iteration clears failures and early terminations, not stalled steps") {
+    Policy policy(defaults);
+    policy.failed();
+    policy.failed();
+    CHECK_FALSE(policy.interrupted(false));
+    CHECK_FALSE(policy.interrupted(false));
+    policy.real_time_iteration();
+    CHECK(policy.failures() == 0);
+    CHECK(policy.early_terminations() == 0);
+    CHECK(policy.stalled_steps() == 2);
+    CHECK(policy.interrupted(false));  // the third stalled step
+  }
+  SECTION("stalled steps count only when the iterate was not applied and no cold solve goes on") {
+    Policy policy(defaults);
+    CHECK_FALSE(policy.interrupted(false));
+    CHECK_FALSE(policy.interrupted(false));
+    CHECK_FALSE(policy.interrupted(true));  // applied: the count starts again
+    CHECK(policy.stalled_steps() == 0);
+    CHECK(policy.early_terminations() == 3);
+    policy.begin_cold_solve();  // the following interrupted steps continue a cold solve
+    CHECK(policy.continuing_cold());
+    for (int k = 0; k < 5; ++k) CHECK_FALSE(policy.interrupted(false));
+    CHECK(policy.stalled_steps() == 0);
+    policy.converged();  // the cold solve has converged: warm steps from here on
+    CHECK_FALSE(policy.continuing_cold());
+    CHECK_FALSE(policy.interrupted(false));
+    CHECK_FALSE(policy.interrupted(false));
+    CHECK(policy.interrupted(false));
+    // A failure in between does not clear the count.
+    Policy other(defaults);
+    other.interrupted(false);
+    other.interrupted(false);
+    other.failed();
+    CHECK(other.interrupted(false));
+    // So does a cold retry of a failed warm solve: its continuation is not a stall.
+    Policy retried(defaults);
+    REQUIRE(retried.retry_cold(mintime::Status::Infeasible, 1.0, 1e-3, 5));
+    for (int k = 0; k < 5; ++k) CHECK_FALSE(retried.interrupted(false));
+  }
+  SECTION("after_early_terminations interrupted steps, applied or not") {
+    Policy policy(defaults);
+    for (int k = 0; k < 199; ++k) {
+      CHECK(policy.may_continue(false) == (k + 1 < 200));
+      REQUIRE_FALSE(policy.interrupted(true));
+    }
+    CHECK(policy.may_continue(true));         // with a plan to fall back on: always
+    CHECK_FALSE(policy.may_continue(false));  // without: the 200th would end the run anyway
+    CHECK(policy.interrupted(true));
+  }
+  SECTION("an interrupted iterate is applied within early_termination_max_violation") {
+    Policy policy(defaults);
+    CHECK(policy.applicable(1e-3));
+    CHECK(policy.applicable(0.0));
+    CHECK_FALSE(policy.applicable(1.1e-3));
+    CHECK_FALSE(policy.applicable(std::nan("")));
+  }
+}
+
+TEST_CASE("restart policy: the cold budgets and the cold retry", "[control][restart]") {
+  using Policy = mintime::RestartPolicy<Servo>;
+  mintime::ControllerOptions<Servo> options;
+  options.budgets.step_seconds = 2e-3;
+  options.budgets.cold_seconds = 0.7;
+
+  SECTION("the cold budget first; the restart budget once after an in-loop restart") {
+    Policy policy(options);
+    CHECK(policy.begin_cold_solve() == 0.7);
+    CHECK(policy.continuing_cold());
+    policy.restart();
+    CHECK(policy.begin_cold_solve() == 2e-3);  // restart_seconds unset: the step budget
+    CHECK_FALSE(policy.restarting());
+    CHECK(policy.begin_cold_solve() == 0.7);  // only once
+    options.budgets.restart_seconds = 0.05;
+    Policy with_restart_budget(options);
+    with_restart_budget.restart();
+    CHECK(with_restart_budget.begin_cold_solve() == 0.05);
+    CHECK(with_restart_budget.begin_cold_solve() == 0.7);
+  }
+  SECTION("an explicit reset gives the cold budget") {
+    Policy policy(options);
+    policy.restart();
+    policy.reset();
+    CHECK_FALSE(policy.restarting());
+    CHECK_FALSE(policy.continuing_cold());
+    CHECK(policy.begin_cold_solve() == 0.7);
+  }
+  SECTION("a cold retry: a failure, room for three iterations and one iteration left") {
+    Policy policy(options);
+    CHECK_FALSE(policy.retry_cold(mintime::Status::MaxIterations, 1.0, 1e-3, 5));  // a budget limit
+    CHECK_FALSE(policy.retry_cold(mintime::Status::Solved, 1.0, 1e-3, 5));
+    CHECK_FALSE(policy.retry_cold(mintime::Status::Infeasible, 3e-3, 1e-3, 5));  // not more than 3 x
+    CHECK_FALSE(policy.retry_cold(mintime::Status::Infeasible, 1.0, 1e-3, 0));
+    CHECK_FALSE(policy.continuing_cold());
+    CHECK(policy.retry_cold(mintime::Status::NumericalFailure, 3.1e-3, 1e-3, 1));
+    CHECK(policy.continuing_cold());
+    options.restart.cold_retry_on_failure = false;
+    Policy no_retry(options);
+    CHECK_FALSE(no_retry.retry_cold(mintime::Status::Infeasible, 1.0, 1e-3, 5));
+  }
 }
 
 TEST_CASE("lengthen_first_interval keeps a shifted plan consistent when u_0 must be held a sample",
@@ -164,7 +415,7 @@ TEST_CASE("servo at 200 Hz with model mismatch reaches four targets in sequence 
           "[control][servo]") {
   const auto problem = mintime::plants::servo_controller_problem();  // 4 nodes, RK5
   mintime::ControllerOptions<Servo> options;
-  options.state_scale << 1.0, 5.0;
+  options.regulation.state_scale << 1.0, 5.0;
   mintime::Controller<Servo> controller(problem, deterministic(options, 8));  // ~5 ms of Ipopt here
 
   Servo truth;  // the "real" drive: 15% more inertia, 15% less Coulomb friction than the model
@@ -206,7 +457,7 @@ TEST_CASE("rocket in closed loop (0.1 s sampling) reaches s = 10, v = 0 within t
           "[control][rocket]") {
   const auto problem = mintime::plants::rocket_controller_problem();
   mintime::ControllerOptions<Rocket> options;
-  options.state_scale << 10.0, 1.7, 1.0;
+  options.regulation.state_scale << 10.0, 1.7, 1.0;
   mintime::Controller<Rocket> controller(problem, deterministic(options, 40));  // 0.1 s leaves room
   mintime::ClosedLoopOptions<Rocket> sim;
   sim.sample_time = 0.1;
@@ -269,7 +520,7 @@ TEST_CASE("closed loop is deterministic: the same inputs give bit-identical cont
   auto run = [] {
     const auto problem = mintime::plants::servo_controller_problem();
     mintime::ControllerOptions<Servo> options;
-    options.state_scale << 1.0, 5.0;
+    options.regulation.state_scale << 1.0, 5.0;
     options.sample_time = 0.005;
     mintime::Controller<Servo> controller(problem, deterministic(options, 8));
     mintime::ClosedLoopOptions<Servo> sim;
@@ -293,8 +544,8 @@ namespace {
 /// run is deterministic on a loaded machine), through the first `target_count` set points.
 mintime::ClosedLoopLog<Servo> servo_with_mismatch(mintime::ControllerOptions<Servo> options, double rate_hz,
                                                   int target_count) {
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = 10.0;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Servo truth;
   truth.J *= 1.15;
@@ -344,7 +595,7 @@ TEST_CASE("real-time iteration: the servo at 1 kHz on one Newton step per sample
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 8;
   options.sample_time = 1e-3;
-  options.real_time_iteration = true;
+  options.real_time.enabled = true;
   const auto log = servo_with_mismatch(options, 1000.0, 2);
   check_first_targets_reached(log, 2, 2500);
   for (const auto& s : log) {
@@ -361,18 +612,29 @@ TEST_CASE("real-time iteration: the servo at 1 kHz on one Newton step per sample
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Eigen::Vector2d x(0.0, 0.0);
   const Eigen::Vector2d first(1.0, 0.0), second(-1.0, 0.0);
+  CHECK(controller.prepare() == 0.0);  // no feedback() yet: nothing to prepare
   for (int k = 0; k < 20; ++k) {
     const auto step = controller.feedback(x, first, k * 1e-3);
-    CHECK(controller.prepare() >= 0.0);
+    // Each step's plan is prepared for the next sample (which the next step's status shows),
+    // and prepare() returns the time that took; a second call has nothing left to do.
+    CHECK(controller.prepare() > 0.0);
+    CHECK(controller.prepare() == 0.0);
     if (k >= 2) CHECK(step.status == mintime::StepStatus::RealTimeIteration);
     x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
   }
   const auto changed = controller.feedback(x, second, 20e-3);
   CHECK(changed.status != mintime::StepStatus::RealTimeIteration);
-  CHECK(controller.prepare() >= 0.0);
+  CHECK(controller.prepare() > 0.0);   // the full solve's plan is prepared too
   CHECK(controller.prepare() == 0.0);  // already prepared
   // A late sample (two periods on) is answered by a full solve too.
   CHECK(controller.feedback(x, second, 22e-3).status != mintime::StepStatus::RealTimeIteration);
+
+  // Without real-time iteration prepare() has nothing to do, after a step or not.
+  auto full_solves = options;
+  full_solves.real_time.enabled = false;
+  mintime::Controller<Servo> plain(mintime::plants::servo_controller_problem(), full_solves);
+  CHECK(plain.feedback(Eigen::Vector2d(0.0, 0.0), first, 0.0).status == mintime::StepStatus::Optimal);
+  CHECK(plain.prepare() == 0.0);
 }
 
 TEST_CASE("a warm start that ends infeasible is retried cold within the same step", "[native][control]") {
@@ -381,10 +643,10 @@ TEST_CASE("a warm start that ends infeasible is retried cold within the same ste
   // old plan (Fallback) until three failures in a row force a restart.
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 15;
-  options.reinit_after_stalled_steps = 1 << 30;  // the retry alone (the stall restart ends such runs too)
-  options.cold_retry_on_failure = false;
+  options.restart.after_stalled_steps = 1 << 30;  // the retry alone (the stall restart ends such runs too)
+  options.restart.cold_retry_on_failure = false;
   const auto without = servo_with_mismatch(options, 200.0, 4);
-  options.cold_retry_on_failure = true;
+  options.restart.cold_retry_on_failure = true;
   const auto with = servo_with_mismatch(options, 200.0, 4);
   const int fallback_without = count_steps(without, mintime::StepStatus::Fallback);
   const int fallback_with = count_steps(with, mintime::StepStatus::Fallback);
@@ -416,14 +678,14 @@ TEST_CASE("stalled continuations restart cold: the servo at 10 kHz past its swit
   // Past a switch under model mismatch the plan's first intervals collapse and the state has
   // crossed the model's switching curve. Warm solves from there stay too infeasible to apply
   // (fraction-to-boundary steps of 1e-4 from bounds the new optimum leaves), and the loop
-  // runs open on its old plan until reinit_after_early_terminations (200 steps) ends it.
+  // runs open on its old plan until restart.after_early_terminations (200 steps) ends it.
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.sample_time = 1e-4;
-  options.real_time_iteration = true;
+  options.real_time.enabled = true;
   options.solver.max_iterations = 3;  // an iteration budget: the loop is deterministic
-  options.reinit_after_stalled_steps = 1 << 30;
+  options.restart.after_stalled_steps = 1 << 30;
   const auto without = servo_with_mismatch(options, 1e4, 2);
-  options.reinit_after_stalled_steps = 3;
+  options.restart.after_stalled_steps = 3;
   const auto with = servo_with_mismatch(options, 1e4, 2);
   auto longest_interrupted_run = [](const mintime::ClosedLoopLog<Servo>& log) {
     int longest = 0, run = 0;
@@ -527,7 +789,7 @@ TEST_CASE("near a target held by a non-zero control the loop settles at the targ
   p.intervals = 1;
   p.time_guess = 2.0;
   mintime::ControllerOptions<FirstOrderLag> options(mintime::SolverBackend::Native);
-  options.step_budget_seconds = 10.0;
+  options.budgets.step_seconds = 10.0;
   options.solver.max_iterations = 30;
   options.sample_time = 0.02;
   mintime::ClosedLoopOptions<FirstOrderLag> sim;
@@ -541,7 +803,7 @@ TEST_CASE("near a target held by a non-zero control the loop settles at the targ
   const auto held = final_state(options);
   CHECK(std::abs(held.x(0) - 0.8) < 1e-4);
   CHECK(held.step.u(0) == Approx(0.8).margin(1e-3));
-  options.target_control << 0.0;  // an explicit reference overrides the holding control
+  options.regulation.target_control << 0.0;  // an explicit reference overrides the holding control
   const auto pulled = final_state(options);
   CHECK(pulled.x(0) < 0.8 - 1e-3);
 }
@@ -555,12 +817,12 @@ TEST_CASE("multi-stage steps beside the loop: the grid changes, the targets are 
   // move ended at 0.078 rad/s in one run of two).
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
   options.solver.max_iterations = 15;
-  options.multi_stage_every = 20;
+  options.multi_stage.every = 20;
   auto problem = mintime::plants::servo_controller_problem();
   problem.intervals = 7;
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = options.cold_budget_seconds = 10.0;  // no wall-clock budget binds
-  options.restart_budget_seconds = 10.0;
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = options.budgets.cold_seconds = 10.0;  // no wall-clock budget binds
+  options.budgets.restart_seconds = 10.0;
   Servo truth;
   truth.J *= 1.15;
   truth.Fc *= 0.85;

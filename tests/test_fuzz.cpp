@@ -155,8 +155,8 @@ TEST_CASE("fuzz: hostile controller inputs keep the control finite and within bo
       problem.intervals = 3;
       mintime::ControllerOptions<mintime::plants::DoubleIntegrator> options(backend);
       options.sample_time = 0.02;
-      options.step_budget_seconds = 5e-3;
-      options.cold_budget_seconds = 0.2;
+      options.budgets.step_seconds = 5e-3;
+      options.budgets.cold_seconds = 0.2;
       mintime::Controller<mintime::plants::DoubleIntegrator> controller(problem, options);
       double now = 0.0;
       for (int i = 0; i < 120; ++i) {
@@ -184,8 +184,8 @@ TEST_CASE("fuzz: a controller built on a problem with inconsistent bounds never 
         auto problem = hostile_pendulum(h);
         mintime::ControllerOptions<mintime::plants::Pendulum> options(backend);
         options.sample_time = 0.05;
-        options.step_budget_seconds = 5e-3;
-        options.cold_budget_seconds = 0.1;
+        options.budgets.step_seconds = 5e-3;
+        options.budgets.cold_seconds = 0.1;
         mintime::Controller<mintime::plants::Pendulum> controller(problem, options);
         for (int k = 0; k < 3; ++k) {
           const auto step =

@@ -139,8 +139,8 @@ namespace {
 /// Budgets by iterations, not wall time: the same steps on a loaded machine or under a sanitizer.
 template <class Plant>
 void deterministic(mintime::ControllerOptions<Plant>& o) {
-  o.step_budget_seconds = 10.0;
-  o.cold_budget_seconds = 10.0;
+  o.budgets.step_seconds = 10.0;
+  o.budgets.cold_seconds = 10.0;
   o.solver.max_iterations = 30;
 }
 }  // namespace

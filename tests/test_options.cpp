@@ -162,41 +162,42 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   };
   const Case cases[] = {
       {"solver.threads", [](Options& o) { o.solver.threads = 0; }},
-      {"step_budget_seconds", [](Options& o) { o.step_budget_seconds = 0.0; }},
-      {"cold_budget_seconds", [](Options& o) { o.cold_budget_seconds = std::nan(""); }},
-      {"cold_max_iterations", [](Options& o) { o.cold_max_iterations = 0; }},
-      {"restart_budget_seconds", [](Options& o) { o.restart_budget_seconds = -1.0; }},
-      {"multi_stage_every", [](Options& o) { o.multi_stage_every = -1; }},
-      {"multi_stage.detection_starts",
-       [](Options& o) {
-         o.multi_stage_every = 10;
-         o.multi_stage.detection_starts = 0;
-       }},
       {"sample_time", [](Options& o) { o.sample_time = -0.001; }},
-      {"reinit_after_failures", [](Options& o) { o.reinit_after_failures = 0; }},
-      {"reinit_after_early_terminations", [](Options& o) { o.reinit_after_early_terminations = 0; }},
-      {"reinit_after_stalled_steps", [](Options& o) { o.reinit_after_stalled_steps = -3; }},
-      {"early_termination_max_violation",
-       [](Options& o) { o.early_termination_max_violation = std::nan(""); }},
-      {"regulation_weight", [](Options& o) { o.regulation_weight(0) = -0.1; }},
-      {"target_control", [](Options& o) { o.target_control(0) = std::numeric_limits<double>::infinity(); }},
-      {"state_scale", [](Options& o) { o.state_scale(1) = 0.0; }},
-      {"regulation_radius", [](Options& o) { o.regulation_radius = 0.0; }},
-      {"regulation_min_interval",
-       [](Options& o) { o.regulation_min_interval = std::numeric_limits<double>::infinity(); }},
-      {"inaccurate_plan_tolerance", [](Options& o) { o.inaccurate_plan_tolerance = -1.0; }},
-      {"preparation_iterations", [](Options& o) { o.preparation_iterations = -1; }},
-      {"real_time_min_step", [](Options& o) { o.real_time_min_step = 1.5; }},
-      {"real_time_max_violation", [](Options& o) { o.real_time_max_violation = std::nan(""); }},
-      {"real_time_verify_every", [](Options& o) { o.real_time_verify_every = -1; }},
+      {"budgets.step_seconds", [](Options& o) { o.budgets.step_seconds = 0.0; }},
+      {"budgets.cold_seconds", [](Options& o) { o.budgets.cold_seconds = std::nan(""); }},
+      {"budgets.cold_max_iterations", [](Options& o) { o.budgets.cold_max_iterations = 0; }},
+      {"budgets.restart_seconds", [](Options& o) { o.budgets.restart_seconds = -1.0; }},
+      {"restart.after_failures", [](Options& o) { o.restart.after_failures = 0; }},
+      {"restart.after_early_terminations", [](Options& o) { o.restart.after_early_terminations = 0; }},
+      {"restart.after_stalled_steps", [](Options& o) { o.restart.after_stalled_steps = -3; }},
+      {"restart.early_termination_max_violation",
+       [](Options& o) { o.restart.early_termination_max_violation = std::nan(""); }},
+      {"restart.inaccurate_plan_tolerance", [](Options& o) { o.restart.inaccurate_plan_tolerance = -1.0; }},
+      {"regulation.weight", [](Options& o) { o.regulation.weight(0) = -0.1; }},
+      {"regulation.target_control",
+       [](Options& o) { o.regulation.target_control(0) = std::numeric_limits<double>::infinity(); }},
+      {"regulation.state_scale", [](Options& o) { o.regulation.state_scale(1) = 0.0; }},
+      {"regulation.radius", [](Options& o) { o.regulation.radius = 0.0; }},
+      {"regulation.min_interval",
+       [](Options& o) { o.regulation.min_interval = std::numeric_limits<double>::infinity(); }},
+      {"multi_stage.every", [](Options& o) { o.multi_stage.every = -1; }},
+      {"multi_stage.search.detection_starts",
+       [](Options& o) {
+         o.multi_stage.every = 10;
+         o.multi_stage.search.detection_starts = 0;
+       }},
+      {"real_time.preparation_iterations", [](Options& o) { o.real_time.preparation_iterations = -1; }},
+      {"real_time.min_step", [](Options& o) { o.real_time.min_step = 1.5; }},
+      {"real_time.max_violation", [](Options& o) { o.real_time.max_violation = std::nan(""); }},
+      {"real_time.verify_every", [](Options& o) { o.real_time.verify_every = -1; }},
       // Refused before the log's memory is reserved (reserving it threw std::length_error).
       {"log_capacity", [](Options& o) { o.log_capacity = std::numeric_limits<std::size_t>::max(); }},
   };
   for (const Case& c : cases) {
     INFO("field " << c.field);
     Options o(SolverBackend::Native);
-    const bool spoils_target_control = std::string(c.field) == "target_control";
-    if (!spoils_target_control) o.target_control(0) = 0.25;  // what a refused controller applies
+    const bool spoils_target_control = std::string(c.field) == "regulation.target_control";
+    if (!spoils_target_control) o.regulation.target_control(0) = 0.25;  // what a refused controller applies
     c.spoil(o);
     const std::string message = mintime::validate(o);
     INFO("message: " << message);
@@ -217,10 +218,10 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   // Infinity where it means "no limit" (or, for state_scale, "not counted"), and NaN in every
   // component of target_control, are valid.
   Options o(SolverBackend::Native);
-  o.step_budget_seconds = inf;
-  o.early_termination_max_violation = inf;
-  o.state_scale(1) = inf;
-  o.target_control(0) = nan;
+  o.budgets.step_seconds = inf;
+  o.restart.early_termination_max_violation = inf;
+  o.regulation.state_scale(1) = inf;
+  o.regulation.target_control(0) = nan;
   o.log_capacity = Options::max_log_capacity + 1;
   CHECK(mintime::validate(o).rfind("log_capacity", 0) == 0);
   o.log_capacity = Options::max_log_capacity;
@@ -232,6 +233,48 @@ TEST_CASE("a controller with a bad option names it and steps safely without solv
   CHECK(controller.step(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 0.0), 0.0).status ==
         mintime::StepStatus::Optimal);
   CHECK(controller.log().size() == 1);
+}
+
+TEST_CASE("a controller option's message names its group", "[options][validation][control]") {
+  using Plant = mintime::plants::DoubleIntegrator;
+  using Options = mintime::ControllerOptions<Plant>;
+  // The message for one example, in full.
+  Options o(SolverBackend::Native);
+  o.budgets.step_seconds = -1.0;
+  CHECK(mintime::validate(o) == "budgets.step_seconds must be positive (got -1)");
+  // One bad field in each group: the message starts with "group.field".
+  struct Case {
+    const char* group;
+    const char* field;
+    void (*spoil)(Options&);
+  };
+  const Case cases[] = {
+      {"solver", "max_iterations", [](Options& x) { x.solver.max_iterations = -1; }},
+      {"budgets", "cold_seconds", [](Options& x) { x.budgets.cold_seconds = 0.0; }},
+      {"restart", "after_failures", [](Options& x) { x.restart.after_failures = 0; }},
+      {"regulation", "radius", [](Options& x) { x.regulation.radius = -0.2; }},
+      {"multi_stage", "every", [](Options& x) { x.multi_stage.every = -2; }},
+      {"real_time", "verify_every", [](Options& x) { x.real_time.verify_every = -1; }},
+  };
+  for (const Case& c : cases) {
+    Options bad(SolverBackend::Native);
+    c.spoil(bad);
+    const std::string message = mintime::validate(bad);
+    INFO("group " << c.group << ", message: " << message);
+    CHECK(message.rfind(std::string(c.group) + "." + c.field + " ", 0) == 0);
+  }
+  // Two bad fields: the first in the order solver, sample_time, budgets, restart, regulation,
+  // multi_stage, real_time, log_capacity is named.
+  Options two(SolverBackend::Native);
+  two.real_time.min_step = 2.0;
+  two.restart.after_stalled_steps = 0;
+  CHECK(mintime::validate(two).rfind("restart.after_stalled_steps ", 0) == 0);
+  // The multi-stage search is validated only when it is used.
+  Options unused(SolverBackend::Native);
+  unused.multi_stage.search.detection_starts = 0;
+  CHECK(mintime::validate(unused).empty());
+  unused.multi_stage.every = 5;
+  CHECK(mintime::validate(unused).rfind("multi_stage.search.detection_starts ", 0) == 0);
 }
 
 }  // namespace test_options

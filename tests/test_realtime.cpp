@@ -102,8 +102,8 @@ TEST_CASE("the allocation counter sees the library's allocations", "[realtime]")
 #ifdef MINTIME_WITH_IPOPT
 TEST_CASE("warm-started servo controller steps allocate nothing in the library's code", "[realtime][servo]") {
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Ipopt);
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;  // iteration budgets: the same path on a loaded machine
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = 10.0;  // iteration budgets: the same path on a loaded machine
   options.solver.max_iterations = 8;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
 
@@ -147,7 +147,7 @@ TEST_CASE("warm-started rocket controller steps allocate nothing in the library'
           "[realtime][rocket]") {
   mintime::ControllerOptions<Rocket> options(mintime::SolverBackend::Ipopt);
   options.sample_time = 0.1;
-  options.step_budget_seconds = 10.0;
+  options.budgets.step_seconds = 10.0;
   options.solver.max_iterations = 20;
   mintime::Controller<Rocket> controller(mintime::plants::rocket_problem(3), options);
   Eigen::Vector3d x(0.0, 0.0, 1.0);
@@ -261,8 +261,8 @@ TEST_CASE("a warm-started native solve on two evaluation threads allocates nothi
 
 TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][native][servo]") {
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = 10.0;
   options.solver.max_iterations = 8;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Eigen::Vector2d x(0.0, 0.0);
@@ -288,11 +288,11 @@ TEST_CASE("native controller steps at 1 kHz allocate nothing", "[realtime][nativ
 
 TEST_CASE("real-time iteration steps at 1 kHz allocate nothing", "[realtime][native][servo][rti]") {
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = 10.0;
   options.solver.max_iterations = 8;
   options.sample_time = 1e-3;
-  options.real_time_iteration = true;
+  options.real_time.enabled = true;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Eigen::Vector2d x(0.0, 0.0);
   const Eigen::Vector2d target(1.0, 0.0);
@@ -309,7 +309,7 @@ TEST_CASE("real-time iteration steps at 1 kHz allocate nothing", "[realtime][nat
     rti += step.status == mintime::StepStatus::RealTimeIteration;
     x = mintime::integrate_interval(Servo{}, mintime::Integrator::RK5, x, step.u, 1e-3, 1);
   }
-  CHECK(rti > 800);  // the others are full solves where an active set changed (see real_time_min_step)
+  CHECK(rti > 800);  // the others are full solves where an active set changed (see real_time.min_step)
   CHECK(calls == 0);
   CHECK((x - target).cwiseAbs().maxCoeff() < 0.01);
 }
@@ -320,8 +320,8 @@ TEST_CASE("plant parameters changed between native steps take effect and allocat
   // (With 8 iterations per step a warm solve near the target fails once and the step after
   // that Fallback allocates inside the native solver: a known gap, see docs/reliability.md.)
   mintime::ControllerOptions<Servo> options(mintime::SolverBackend::Native);
-  options.state_scale << 1.0, 5.0;
-  options.step_budget_seconds = 10.0;
+  options.regulation.state_scale << 1.0, 5.0;
+  options.budgets.step_seconds = 10.0;
   options.solver.max_iterations = 15;
   mintime::Controller<Servo> controller(mintime::plants::servo_controller_problem(), options);
   Servo truth;

@@ -111,7 +111,7 @@ TEST_CASE("zoo: the stiff lag settles under a slower real actuator with the zoo'
   problem.interval_max = 2.0;
   mintime::ControllerOptions<Plant> options(SolverBackend::Native);
   options.sample_time = 0.01;
-  options.step_budget_seconds = options.cold_budget_seconds = 0.1;
+  options.budgets.step_seconds = options.budgets.cold_seconds = 0.1;
   z.regulation.apply_to(options);
   mintime::ClosedLoopOptions<Plant> sim;
   sim.sample_time = 0.01;

@@ -126,7 +126,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
       "budget %.4g ms",
       mintime::to_string(problem.grid), problem.nodes(), mintime::to_string(problem.integrator),
       problem.substeps, problem.interior_checks, mintime::to_string(options.solver.backend),
-      options.step_budget_seconds * 1e3, options.cold_budget_seconds * 1e3);
+      options.budgets.step_seconds * 1e3, options.budgets.cold_seconds * 1e3);
   std::string plant_setup =
       format("%s x %d substeps per %.4g ms sample (%.4g Hz), %.4g s, %d steps",
              mintime::to_string(simulation.integrator), simulation.substeps, sample_ms,
@@ -158,7 +158,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               {"sample_time", simulation.sample_time},
               {"rate_hz", 1.0 / simulation.sample_time},
               {"duration", simulation.duration},
-              {"step_budget_ms", options.step_budget_seconds * 1e3},
+              {"step_budget_ms", options.budgets.step_seconds * 1e3},
               {"step_ms_median", all.median_ms},
               {"step_ms_p99", all.p99_ms},
               {"step_ms_max", all.max_ms},
@@ -168,7 +168,7 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
               {"feedback_ms_median", latency_median},
               {"feedback_ms_p99", latency_p99},
               {"feedback_ms_max", latency_max},
-              {"real_time_iteration", options.real_time_iteration},
+              {"real_time_iteration", options.real_time.enabled},
               {"status_counts", status_counts},
               {"nodes_min", nodes_min},
               {"nodes_max", nodes_max},
@@ -207,12 +207,12 @@ int report_closed_loop(const ExampleInfo& info, const Flags& flags, const std::s
                log.front().step.step_ms, warm_max_ms, sample_ms, static_cast<int>(over_sample_time))
         << format("feedback latency    median %.4f, p99 %.4f, max %.4f ms (until u is known%s)\n",
                   latency_median, latency_p99, latency_max,
-                  options.real_time_iteration ? "; real-time iteration" : "")
+                  options.real_time.enabled ? "; real-time iteration" : "")
         << "step status        ";
     for (auto it = status_counts.begin(); it != status_counts.end(); ++it)
       std::cout << (it == status_counts.begin() ? " " : ", ") << it.key() << " " << it.value();
     std::cout << format("\nnodes               %d to %d", nodes_min, nodes_max)
-              << (options.multi_stage_every > 0
+              << (options.multi_stage.every > 0
                       ? format(" (%d grids adopted from multi-stage steps)", grids_adopted)
                       : "")
               << "\nfinal state         " << describe(to_vector(log.back().x)) << "\n"

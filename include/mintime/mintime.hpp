@@ -36,6 +36,8 @@
 #include "control/controller.hpp"
 #include "control/holding_control.hpp"
 #include "control/plan_shift.hpp"
+#include "control/regulation.hpp"
+#include "control/restart_policy.hpp"
 #include "grids/resize.hpp"
 #include "multistage/multi_stage.hpp"
 #include "simulation/closed_loop.hpp"

@@ -7,7 +7,7 @@
 //   double posed_at;
 //   if (search.collect(result, posed_at)) { /* result: the plan for the state at posed_at */ }
 //
-// The controller's multi-stage step (ControllerOptions::multi_stage_every) changes the grid
+// The controller's multi-stage step (ControllerOptions::multi_stage.every) changes the grid
 // by solving n-1 and n+1 besides n: two or three NLP solves, more than one sampling period
 // holds. Run here, on one worker thread of its own, it costs the loop nothing but the copy of
 // the problem and plan; the controller adopts the result at the first step after it is done

@@ -17,8 +17,8 @@ namespace mintime {
 
 /// Outcome of one controller step.
 enum class StepStatus {
-  Optimal,  ///< the solve succeeded (or converged within ControllerOptions::inaccurate_plan_tolerance of the
-            ///< verification); u is the first control of the new plan
+  Optimal,  ///< the solve succeeded (or converged within ControllerOptions::restart.inaccurate_plan_tolerance
+            ///< of the verification); u is the first control of the new plan
   EarlyTerminated,  ///< the step budget (wall time or iterations) ran out; u from the interrupted iterate if
                     ///< it nearly satisfies the dynamics, else from the previous shifted plan; the iterate
                     ///< warm-starts the next step
@@ -27,9 +27,9 @@ enum class StepStatus {
   NoPlan,    ///< no usable plan exists yet (the first solves failed); u is the target control
   InvalidInput,    ///< non-finite measurement or target, or time went backwards; the previous u is repeated
   InvalidOptions,  ///< the ControllerOptions were rejected (Controller::options_error() names the field):
-                   ///< nothing is solved; u is options.target_control if finite, else 0, clamped to the
-                   ///< control bounds
-  RealTimeIteration,  ///< ControllerOptions::real_time_iteration: u from one Newton step of the system
+                   ///< nothing is solved; u is options.regulation.target_control if finite, else 0, clamped
+                   ///< to the control bounds
+  RealTimeIteration,  ///< ControllerOptions::real_time.enabled: u from one Newton step of the system
                       ///< prepared at the previous step
 };
 

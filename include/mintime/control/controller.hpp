@@ -13,26 +13,31 @@
 // grown back to its size by splitting the longest interval. (2) s_0 and s_n are replaced by
 // the measured state and the current target. (3) the NLP is solved warm-started, within the
 // step's wall-clock budget. (4) u_0 of the new plan is returned.
+// In the code, feedback() runs these phases in order: input_valid, then either
+// real_time_feedback or shift_plans, adopt_search, pose_problem, solve_step, adopt, finish;
+// prepare() follows. The parts they use have headers of their own: plan_shift.hpp (shift and
+// anchor), regulation.hpp, restart_policy.hpp, background_search.hpp, real_time_iteration.hpp.
 //
-// Multi-stage steps (multi_stage_every = k): every k-th step hands the paper's MULTISTAGESTEP
+// Multi-stage steps (multi_stage.every = k): every k-th step hands the paper's MULTISTAGESTEP
 // to a worker thread (background_search.hpp) and solves as usual; the first step after the
 // search finishes starts from its grid, shifted to now. The grid returns to the configured
 // size at every new target and never drops below nx intervals.
 //
 // Near the target the time-optimal problem degenerates (T -> 0 leaves the controls free).
 // The controller therefore fades in a quadratic control cost (the paper's Section II-C) as
-// the scaled distance to the target falls below `regulation_radius`, so the plant settles
-// at the target control instead of chattering.
+// the scaled distance to the target falls below `regulation.radius`, so the plant settles
+// at the target control instead of chattering (regulation.hpp).
 //
 // Cold retry: a warm solve that fails outright (not a budget limit) is retried from the
 // paper's guess within the step's budget, continued by the next steps if it runs out.
 //
-// Re-initialisation policy: after `reinit_after_failures` consecutive failed steps (or
-// reinit_after_stalled_steps interrupted ones whose iterate could not be applied) the plan is
-// discarded and the next step starts from the paper's initial guess (a cold solve). Such a
-// restart runs within restart_budget_seconds (default: the step budget) and, if the budget
-// runs out, continues over the following steps; only the first step and steps after an
-// explicit reset() get cold_budget_seconds.
+// Re-initialisation policy (restart_policy.hpp): after `restart.after_failures` consecutive
+// failed steps (or restart.after_stalled_steps interrupted ones whose iterate could not be
+// applied) the plan is discarded and the next step starts from the paper's initial guess (a
+// cold solve). Such a restart runs within budgets.restart_seconds (default: the step budget)
+// and, if the budget runs out, continues over the following steps; the first step, steps
+// after an explicit reset() and the cold solve after a restart that failed outright get
+// budgets.cold_seconds.
 //
 // Real-time hygiene: after the first warm step a fixed-grid step allocates nothing in the
 // library's code (buffers reused and swapped, the log a preallocated ring); Ipopt allocates
@@ -54,9 +59,10 @@
 #include "background_search.hpp"
 #include "control_step.hpp"
 #include "controller_options.hpp"
-#include "holding_control.hpp"
 #include "plan_shift.hpp"
 #include "real_time_iteration.hpp"
+#include "regulation.hpp"
+#include "restart_policy.hpp"
 
 namespace mintime {
 
@@ -72,17 +78,17 @@ class Controller {
       : problem_(std::move(problem)),
         options_(std::move(options)),
         solver_(with_budget(options_)),
-        multi_stage_(with_budget(options_), options_.multi_stage),
+        multi_stage_(with_budget(options_), options_.multi_stage.search),
         intervals_(problem_.intervals),
-        base_interval_min_(problem_.interval_min),
+        regulation_(options_.regulation, problem_.interval_min),
+        policy_(options_),
         options_error_(validate(options_)),
         log_(options_error_.empty() ? options_.log_capacity : 1) {
-    if (options_.target_control.allFinite()) target_control_ = options_.target_control;
     if (!options_error_.empty()) return;  // every step reports StepStatus::InvalidOptions
     // The background search is bound by the solver's own budget only, not by the step's.
-    if (options_.multi_stage_every > 0 && options_.multi_stage_in_background &&
+    if (options_.multi_stage.every > 0 && options_.multi_stage.in_background &&
         solver_.concurrent_solves_safe())
-      background_ = std::make_unique<BackgroundSearch<Plant>>(options_.solver, options_.multi_stage);
+      background_ = std::make_unique<BackgroundSearch<Plant>>(options_.solver, options_.multi_stage.search);
     for (auto* buffer : {&plan_, &warm_, &shifted_, &result_, &rti_.prepared_buffer()})
       clear_keeping_capacity(*buffer);  // sizes the messages
   }
@@ -98,8 +104,8 @@ class Controller {
   /// multi-stage search already running finishes on the model it was given.
   void set_plant(const Plant& plant) {
     problem_.plant = plant;
-    held_known_ = false;  // the holding control depends on the model
-    rti_.discard();       // prepared on the old model
+    regulation_.model_changed();  // the holding control depends on the model
+    rti_.discard();               // prepared on the old model
   }
   /// Blocks until the background multi-stage step, if one runs, is done: an offline simulation
   /// that waits after every step does not depend on its speed (ClosedLoopOptions::wait_for_search).
@@ -116,9 +122,8 @@ class Controller {
     clear_keeping_capacity(plan_);  // the buffers are kept for reuse
     clear_keeping_capacity(warm_);
     has_plan_ = false;
-    restarting_ = false;
+    policy_.reset();
     rti_.discard();
-    failures_ = early_ = stalled_ = 0;
     ++search_generation_;  // a background search posed before the reset is dropped
   }
 
@@ -130,7 +135,7 @@ class Controller {
     return out;
   }
 
-  /// The control for this sample, as soon as it is known: with real_time_iteration the
+  /// The control for this sample, as soon as it is known: with real_time.enabled the
   /// feedback of the prepared system when it may be used, else the full step (1)-(4) above.
   /// Call prepare() after applying u and before the next sample.
   ControlStep<Plant> feedback(const State& measured, const State& target, double now) {
@@ -148,18 +153,8 @@ class Controller {
     prepare_pending_ = true;
     last_measured_ = measured;
     last_target_ = target;
-    if (solver_.native() != nullptr && rti_.usable(problem_, target, now, options_.sample_time)) {
-      rti_.feedback(*solver_.native(), measured, result_);
-      std::swap(plan_, result_);
-      warm_ = plan_;
-      has_plan_ = true;
-      failures_ = early_ = 0;  // not a converged solve: a stalled or cold continuation goes on
-      out.u = plan_.u.front();
-      out.solver_status = plan_.status;
-      out.iterations = 1;
-      ++steps_;
-      return finish(out, StepStatus::RealTimeIteration, t0);
-    }
+    if (solver_.native() != nullptr && rti_.usable(problem_, target, now, options_.sample_time))
+      return real_time_feedback(measured, out, t0);
     shift_plans(measured, target, elapsed);
     out.adopted_search = adopt_search(measured, target, now);
     pose_problem(measured, target, elapsed);
@@ -176,7 +171,7 @@ class Controller {
     prepare_pending_ = false;
     rti_.discard();
     NativeSolver<Plant>* native = solver_.native();
-    if (!options_.real_time_iteration || native == nullptr || !(options_.sample_time > 0.0) || !has_plan_ ||
+    if (!options_.real_time.enabled || native == nullptr || !(options_.sample_time > 0.0) || !has_plan_ ||
         !rti_.may_prepare(options_))
       return 0.0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -186,11 +181,7 @@ class Controller {
         RealTimeIteration<Plant>::predicted_start(problem_, last_measured_, last_u_, period, warm_);
     if (predicted.allFinite()) {
       shifted_ = warm_;
-      shift_plan(shifted_, period);
-      shifted_.s.front() = predicted;
-      for (int i = 0; i < Plant::nx; ++i)
-        if (!problem_.target_free[static_cast<std::size_t>(i)]) shifted_.s.back()[i] = last_target_[i];
-      while (shifted_.intervals() < intervals_) grow_in_place(shifted_);
+      move_plan(shifted_, period, predicted, last_target_, /*grow=*/true);
       pose_problem(predicted, last_target_, period);
       problem_.intervals = shifted_.intervals();
       shifted_.s.front() = problem_.start;  // the prediction clamped to the state bounds, as the NLP fixes it
@@ -206,9 +197,24 @@ class Controller {
  private:
   /// (0) A finite measurement and target, and time that does not go backwards.
   bool input_valid(const State& measured, const State& target, double now) const {
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)] && !std::isfinite(target[i])) return false;
-    return measured.allFinite() && std::isfinite(now) && !(started_ && now < last_time_);
+    return fixed_components_finite(target, problem_.target_free) && measured.allFinite() &&
+           std::isfinite(now) && !(started_ && now < last_time_);
+  }
+
+  /// (0b) Real-time iteration: the system prepared at the previous step, moved to the
+  /// measured state by one Newton step, is this step's plan.
+  ControlStep<Plant> real_time_feedback(const State& measured, ControlStep<Plant>& out,
+                                        std::chrono::steady_clock::time_point t0) {
+    rti_.feedback(*solver_.native(), measured, result_);
+    std::swap(plan_, result_);
+    warm_ = plan_;
+    has_plan_ = true;
+    policy_.real_time_iteration();
+    out.u = plan_.u.front();
+    out.solver_status = plan_.status;
+    out.iterations = 1;
+    ++steps_;
+    return finish(out, StepStatus::RealTimeIteration, t0);
   }
 
   /// (1) The previous plan and the warm start, shifted by the time elapsed and re-anchored
@@ -218,22 +224,12 @@ class Controller {
     // A new target is a new manoeuvre: with multi-stage steps the grid returns to the
     // configured size (the last one may have shrunk to a single interval at rest), and a
     // search posed for the old target is dropped.
-    bool new_target = false;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)] && target[i] != problem_.target[i])
-        new_target = true;
+    const bool new_target = changed_target(problem_.target, target, problem_.target_free);
     if (new_target) ++search_generation_;
-    auto shift = [&](Solution<Plant>& plan) {
-      shift_plan(plan, elapsed);
-      plan.s.front() = measured;
-      for (int i = 0; i < Plant::nx; ++i)
-        if (!problem_.target_free[static_cast<std::size_t>(i)]) plan.s.back()[i] = target[i];
-      if (options_.multi_stage_every == 0 || new_target)
-        while (plan.intervals() < intervals_) grow_in_place(plan);
-    };
+    const bool grow = options_.multi_stage.every == 0 || new_target;
     shifted_ = plan_;  // copy-assignment reuses shifted_'s buffers: no allocation once they held a plan
-    shift(shifted_);
-    shift(warm_);
+    move_plan(shifted_, elapsed, measured, target, grow);
+    move_plan(warm_, elapsed, measured, target, grow);
   }
 
   /// (1b) A finished background multi-stage step that changed the grid becomes this step's
@@ -250,10 +246,7 @@ class Controller {
     if (search_posed_generation_ != search_generation_ || !has_plan_ || !is_success(searched_.status) ||
         searched_.intervals() == warm_.intervals() || searched_.intervals() < fewest)
       return false;
-    shift_plan(searched_, std::max(0.0, now - posed_at));
-    searched_.s.front() = measured;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)]) searched_.s.back()[i] = target[i];
+    move_plan(searched_, std::max(0.0, now - posed_at), measured, target, /*grow=*/false);
     std::swap(warm_, searched_);
     return true;
   }
@@ -269,8 +262,7 @@ class Controller {
     problem_.first_interval_min = !has_plan_                   ? 0.0
                                   : options_.sample_time > 0.0 ? options_.sample_time
                                                                : elapsed;
-    update_target_control(target);
-    update_regulation(measured, target);
+    regulation_.pose(problem_, measured, target);
   }
 
   /// (3) The solve: a multi-stage step every k-th sample, a warm solve (retried cold within
@@ -278,83 +270,95 @@ class Controller {
   void solve_step(std::chrono::steady_clock::time_point t0, ControlStep<Plant>& out, Solution<Plant>& sol) {
     ++steps_;
     const bool multi =
-        options_.multi_stage_every > 0 && has_plan_ && steps_ % options_.multi_stage_every == 0;
+        options_.multi_stage.every > 0 && has_plan_ && steps_ % options_.multi_stage.every == 0;
     if (multi && !background_) {
       sol = multi_stage_.step(problem_, warm_);
     } else if (has_plan_) {
       if (multi && background_->start(problem_, warm_, last_time_))
         search_posed_generation_ = search_generation_;
-      solver_.solve_into(problem_, &warm_, sol);
-      // A failed warm start sits in the basin of a plan that no longer fits (see
-      // cold_retry_on_failure). The retry needs room for a few iterations at the warm
-      // solve's pace, and drops the first-interval floor like every cold solve (with the
-      // floor the stress suite's servo loop had no-plan steps and 2 ms steps).
-      const double left = options_.step_budget_seconds - seconds_since(t0);
-      const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
-      const int iterations_left = options_.solver.max_iterations - sol.iterations;
-      if (options_.cold_retry_on_failure && is_failure(sol.status) && left > 3.0 * per_iteration &&
-          iterations_left > 0) {
-        out.cold_retry = true;
-        continuing_cold_ = true;
-        problem_.first_interval_min = 0.0;
-        const int warm_iterations = sol.iterations;
-        cold_solve(left, iterations_left, ColdStart::PaperGuess, sol);
-        sol.iterations += warm_iterations;
-      }
+      warm_solve(t0, out, sol);
     } else {
-      const double budget = !restarting_
-                                ? options_.cold_budget_seconds
-                                : options_.restart_budget_seconds.value_or(options_.step_budget_seconds);
-      restarting_ = false;
-      continuing_cold_ = true;
-      cold_solve(budget, options_.cold_max_iterations, options_.solver.cold_start, sol);
+      cold_solve(policy_.begin_cold_solve(), options_.budgets.cold_max_iterations, options_.solver.cold_start,
+                 sol);
     }
     out.solver_status = sol.status;
     out.iterations = sol.iterations;
+  }
+
+  /// (3a) The warm solve from warm_, retried cold within the step if it fails outright.
+  void warm_solve(std::chrono::steady_clock::time_point t0, ControlStep<Plant>& out, Solution<Plant>& sol) {
+    solver_.solve_into(problem_, &warm_, sol);
+    // A failed warm start sits in the basin of a plan that no longer fits (see
+    // restart.cold_retry_on_failure). The retry needs room for a few iterations at the warm
+    // solve's pace, and drops the first-interval floor like every cold solve (with the
+    // floor the stress suite's servo loop had no-plan steps and 2 ms steps).
+    const double left = options_.budgets.step_seconds - seconds_since(t0);
+    const double per_iteration = 1e-3 * sol.solve_ms / std::max(1, sol.iterations);
+    const int iterations_left = options_.solver.max_iterations - sol.iterations;
+    if (!policy_.retry_cold(sol.status, left, per_iteration, iterations_left)) return;
+    out.cold_retry = true;
+    problem_.first_interval_min = 0.0;
+    const int warm_iterations = sol.iterations;
+    cold_solve(left, iterations_left, ColdStart::PaperGuess, sol);
+    sol.iterations += warm_iterations;
   }
 
   /// (4) What the solve's result means for the loop: a new plan (Optimal), an interrupted
   /// iterate that the next step continues (EarlyTerminated), or the previous plan kept
   /// (Fallback, NoPlan without one). Sets out.u.
   StepStatus adopt(Solution<Plant>& sol, ControlStep<Plant>& out) {
-    const bool close_enough = sol.status == Status::SolvedInaccurate && sol.verification.performed &&
-                              sol.verification.target_error <= options_.inaccurate_plan_tolerance &&
-                              sol.verification.bound_violation <= options_.inaccurate_plan_tolerance &&
-                              sol.verification.path_violation <= options_.inaccurate_plan_tolerance;
-    if ((is_success(sol.status) || close_enough) && !sol.u.empty() && sol.u.front().allFinite()) {
+    if (adoptable(sol)) {
       std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;
       has_plan_ = true;
-      failures_ = early_ = stalled_ = 0;
-      continuing_cold_ = false;
+      policy_.converged();
       out.u = plan_.u.front();
       return StepStatus::Optimal;
     }
-    const bool budget_hit = is_interrupted(sol.status);
-    if (budget_hit && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
-        sol.intervals() == problem_.intervals &&
-        (has_plan_ || early_ + 1 < options_.reinit_after_early_terminations)) {
-      // The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so
-      // the solve continues where it stopped. Its control is applied only if it nearly
-      // satisfies the dynamics: interior-point iterates far from feasibility can ask for full
-      // thrust the wrong way. Otherwise the previous plan, shifted, keeps supplying it.
-      ++early_;
-      const bool usable = sol.max_violation <= options_.early_termination_max_violation;
-      stalled_ = usable || continuing_cold_ ? 0 : stalled_ + 1;
-      if (usable || !has_plan_) {
-        plan_ = sol;
-      } else {
-        std::swap(plan_, shifted_);
-      }
-      std::swap(warm_, sol);
-      has_plan_ = true;
-      out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
-      if (early_ >= options_.reinit_after_early_terminations ||
-          (stalled_ > 0 && stalled_ >= options_.reinit_after_stalled_steps))
-        restart();
-      return StepStatus::EarlyTerminated;
+    if (continuable(sol)) return adopt_interrupted(sol, out);
+    return adopt_failure(out);
+  }
+
+  /// A converged plan, or one that converged and misses the verification by less than
+  /// restart.inaccurate_plan_tolerance, with a finite first control.
+  bool adoptable(const Solution<Plant>& sol) const {
+    const double tolerance = options_.restart.inaccurate_plan_tolerance;
+    const bool close_enough = sol.status == Status::SolvedInaccurate && sol.verification.performed &&
+                              sol.verification.target_error <= tolerance &&
+                              sol.verification.bound_violation <= tolerance &&
+                              sol.verification.path_violation <= tolerance;
+    return (is_success(sol.status) || close_enough) && !sol.u.empty() && sol.u.front().allFinite();
+  }
+
+  /// An iterate interrupted by the budget that the next step can continue.
+  bool continuable(const Solution<Plant>& sol) const {
+    return is_interrupted(sol.status) && !sol.u.empty() && sol.u.front().allFinite() && !sol.primal.empty() &&
+           sol.intervals() == problem_.intervals && policy_.may_continue(has_plan_);
+  }
+
+  /// (4b) The budget ran out mid-solve. The interrupted iterate warm-starts the next step, so
+  /// the solve continues where it stopped. Its control is applied only if it nearly
+  /// satisfies the dynamics: interior-point iterates far from feasibility can ask for full
+  /// thrust the wrong way. Otherwise the previous plan, shifted, keeps supplying it.
+  StepStatus adopt_interrupted(Solution<Plant>& sol, ControlStep<Plant>& out) {
+    const bool usable = policy_.applicable(sol.max_violation);
+    const bool restart_due = policy_.interrupted(usable);
+    if (usable || !has_plan_) {
+      plan_ = sol;
+    } else {
+      std::swap(plan_, shifted_);
     }
-    ++failures_;
+    std::swap(warm_, sol);
+    has_plan_ = true;
+    out.u = (usable || plan_.T > 0.0) ? plan_.u.front() : safe_target_control();
+    if (restart_due) restart();
+    return StepStatus::EarlyTerminated;
+  }
+
+  /// (4c) The solve failed: the previous plan, shifted, is followed (Fallback), or without
+  /// one the target control is held (NoPlan).
+  StepStatus adopt_failure(ControlStep<Plant>& out) {
+    const bool restart_due = policy_.failed();
     if (has_plan_) {
       std::swap(plan_, shifted_);  // keep following the previous plan
       warm_ = plan_;
@@ -364,7 +368,7 @@ class Controller {
       out.u = safe_target_control();
     }
     const StepStatus status = has_plan_ ? StepStatus::Fallback : StepStatus::NoPlan;
-    if (failures_ >= options_.reinit_after_failures) restart();
+    if (restart_due) restart();
     return status;
   }
 
@@ -383,17 +387,26 @@ class Controller {
     return out;
   }
 
+  /// `plan` moved on by `elapsed` and re-anchored at `start` and `target`; `grow`: split back
+  /// to the configured grid size.
+  void move_plan(Solution<Plant>& plan, double elapsed, const State& start, const State& target, bool grow) {
+    shift_plan(plan, elapsed);
+    anchor_plan(plan, start, target, problem_.target_free);
+    if (grow)
+      while (plan.intervals() < intervals_) grow_in_place(plan);
+  }
+
   /// A reset inside the loop: the next cold solve gets the restart budget.
   void restart() {
     reset();
-    restarting_ = true;
+    policy_.restart();
   }
 
   void cold_solve(double budget_seconds, int max_iterations, ColdStart how, Solution<Plant>& sol) {
     solver_.set_budget(budget_seconds, max_iterations);
     solver_.solve_cold(problem_, how, sol);
     const SolverOptions& step = options_.solver;
-    solver_.set_budget(std::min(step.max_wall_seconds, options_.step_budget_seconds), step.max_iterations);
+    solver_.set_budget(std::min(step.max_wall_seconds, options_.budgets.step_seconds), step.max_iterations);
   }
 
   static double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -402,42 +415,12 @@ class Controller {
 
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {
     SolverOptions s = o.solver;
-    s.max_wall_seconds = std::min(s.max_wall_seconds, o.step_budget_seconds);
+    s.max_wall_seconds = std::min(s.max_wall_seconds, o.budgets.step_seconds);
     return s;
   }
 
   Control safe_target_control() const {
-    return target_control_.cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
-  }
-
-  /// The regulation's reference: the user's target_control, or the control holding the plant
-  /// at this target (recomputed only when the target changes; no allocation).
-  void update_target_control(const State& target) {
-    if (!options_.target_control.hasNaN()) {
-      target_control_ = options_.target_control;
-      return;
-    }
-    State fixed = target;  // a free component may be anything (even NaN); 0 keeps the cache valid
-    for (int i = 0; i < Plant::nx; ++i)
-      if (problem_.target_free[static_cast<std::size_t>(i)]) fixed[i] = 0.0;
-    if (held_known_ && fixed == held_target_) return;
-    target_control_ =
-        holding_control(problem_.plant, fixed, problem_.control_lower, problem_.control_upper).u;
-    held_target_ = fixed;
-    held_known_ = true;
-  }
-
-  void update_regulation(const State& x, const State& target) {
-    double d = 0.0;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem_.target_free[static_cast<std::size_t>(i)])
-        d = std::max(d, std::abs(x[i] - target[i]) / options_.state_scale[i]);
-    const double s = std::clamp(1.0 - d / options_.regulation_radius, 0.0, 1.0);
-    const double beta = s * s * (3.0 - 2.0 * s);  // smoothstep: the switch is C1 in the state
-    problem_.control_weight = beta * options_.regulation_weight;
-    problem_.control_reference = target_control_;
-    problem_.interval_min = std::min(std::max(base_interval_min_, beta * options_.regulation_min_interval),
-                                     problem_.interval_max);
+    return regulation_.target_control().cwiseMax(problem_.control_lower).cwiseMin(problem_.control_upper);
   }
 
   Problem<Plant> problem_;
@@ -448,21 +431,15 @@ class Controller {
   Solution<Plant> searched_;                             ///< a collected background result
   long search_generation_ = 0, search_posed_generation_ = -1;
   int intervals_;
-  double base_interval_min_;
-  Solution<Plant> plan_;     ///< the plan whose first control is applied (shifted every step)
-  Solution<Plant> warm_;     ///< the next warm start: the plan, or an interrupted iterate
-  Solution<Plant> shifted_;  ///< the previous plan shifted to now (the fallback)
-  Solution<Plant> result_;   ///< this step's solve
+  Regulation<Plant> regulation_;  ///< the control cost near the target, and the target control
+  RestartPolicy<Plant> policy_;   ///< when the plan is dropped, and a cold solve's budget
+  Solution<Plant> plan_;          ///< the plan whose first control is applied (shifted every step)
+  Solution<Plant> warm_;          ///< the next warm start: the plan, or an interrupted iterate
+  Solution<Plant> shifted_;       ///< the previous plan shifted to now (the fallback)
+  Solution<Plant> result_;        ///< this step's solve
   bool has_plan_ = false, started_ = false;
-  bool restarting_ = false;  ///< the next cold solve is a restart inside the loop
   double last_time_ = 0.0;
   Control last_u_ = Control::Zero();
-  Control target_control_ = Control::Zero();  ///< the regulation's reference (see update_target_control)
-  State held_target_ = State::Zero();         ///< the target target_control_ was computed for
-  bool held_known_ = false;
-  int failures_ = 0, early_ = 0,
-      stalled_ = 0;               ///< consecutive failed, early-stopped, stalled (iterate not applied) steps
-  bool continuing_cold_ = false;  ///< the warm start continues an interrupted cold solve
   long steps_ = 0;
   // Real-time iteration (prepare() and feedback()).
   RealTimeIteration<Plant> rti_;

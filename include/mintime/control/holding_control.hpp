@@ -7,8 +7,8 @@
 //   // held.u = 0.8, held.residual = 0: the target is an equilibrium, held there by u = 0.8
 //
 // Near the target the controller regulates towards this control (ControllerOptions::
-// target_control, when left unset): a plant held at its target by a non-zero control (a lag
-// at a set point, Van der Pol at x = 1) otherwise settles where the regulation cost and the
+// regulation.target_control, when left unset; regulation.hpp): a plant held at its target by a non-zero
+// control (a lag at a set point, Van der Pol at x = 1) otherwise settles where the regulation cost and the
 // time cost balance, short of the target. A target that no admissible control holds (a car
 // that cannot stop) gives the control with the smallest residual |f(x, u)|, clipped to the
 // bounds, and says so by a residual above zero.

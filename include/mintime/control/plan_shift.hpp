@@ -2,14 +2,21 @@
 // mintime/control/plan_shift.hpp — moving a plan forward in time (FEEDBACKCONTROLSTEP, line 2).
 //
 //   mintime::shift_plan(plan, /*elapsed=*/0.005);   // drop expired intervals, shorten the first
-//   plan.s[0] = measured_state;
+//   mintime::anchor_plan(plan, measured_state, target, problem.target_free);  // s_0, fixed s_n
 //   mintime::lengthen_first_interval(plan, problem, /*minimum=*/0.001);  // u_0 is held a sample
+//   if (mintime::changed_target(problem.target, target, problem.target_free)) { /* a new move */ }
 //
 // Intervals that have fully expired are erased together with their node and control, as in
 // the paper; the first remaining interval is shortened by the time already spent in it. At
 // least one interval is always kept (its length may reach zero), so the plan stays usable.
+//
+// A target component marked free (Problem::target_free) is not the target's: the plan keeps
+// its own final value there, a change of it is no new target, and it may even be NaN.
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
 
 #include "../integrators/integrator.hpp"
 #include "../problem.hpp"
@@ -34,6 +41,34 @@ int shift_plan(Solution<Plant>& plan, double elapsed) {
   for (double d : plan.dt) plan.T += d;
   plan.cost = plan.T + final_state_cost;
   return dropped;
+}
+
+/// Re-anchors `plan` at `start` (its first node) and at the fixed components of `target` (its
+/// last node); the free components of the last node keep the plan's values.
+template <class Plant>
+void anchor_plan(Solution<Plant>& plan, const StateOf<Plant>& start, const StateOf<Plant>& target,
+                 const std::array<bool, Plant::nx>& target_free) {
+  plan.s.front() = start;
+  for (int i = 0; i < Plant::nx; ++i)
+    if (!target_free[static_cast<std::size_t>(i)]) plan.s.back()[i] = target[i];
+}
+
+/// Whether `target` differs from `previous` in a fixed component (a free one may be anything).
+template <class State, std::size_t n>
+bool changed_target(const State& previous, const State& target, const std::array<bool, n>& target_free) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    if (!target_free[i] && target[k] != previous[k]) return true;
+  }
+  return false;
+}
+
+/// Whether every fixed component of `target` is finite.
+template <class State, std::size_t n>
+bool fixed_components_finite(const State& target, const std::array<bool, n>& target_free) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!target_free[i] && !std::isfinite(target[static_cast<Eigen::Index>(i)])) return false;
+  return true;
 }
 
 /// The next problem holds u_0 for at least `minimum` (its first_interval_min; the NLP's

@@ -15,10 +15,10 @@
 // measurement.
 //
 // The safeguards that keep it honest: a preparation whose point is a failed solve or
-// violates the constraints by more than real_time_max_violation, or whose re-simulation
-// (every real_time_verify_every-th) fails by more than inaccurate_plan_tolerance, is not
-// used; neither is one for another target, or for a time more than a quarter period from
-// now; and a feedback step cut below real_time_min_step (the measurement far from the
+// violates the constraints by more than real_time.max_violation, or whose re-simulation
+// (every real_time.verify_every-th) fails by more than restart.inaccurate_plan_tolerance, is
+// not used; neither is one for another target, or for a time more than a quarter period from
+// now; and a feedback step cut below real_time.min_step (the measurement far from the
 // prediction) lets no preparation follow.
 // The controller then runs its full step (a warm solve) and prepares again after it.
 
@@ -31,6 +31,7 @@
 #include "../solvers/native/native_solver.hpp"
 #include "../status.hpp"
 #include "controller_options.hpp"
+#include "plan_shift.hpp"
 
 namespace mintime {
 
@@ -61,21 +62,20 @@ class RealTimeIteration {
 
   /// Whether a preparation may follow the last step: the feedback step was not cut short.
   bool may_prepare(const ControllerOptions<Plant>& options) const {
-    return alpha_ >= options.real_time_min_step;
+    return alpha_ >= options.real_time.min_step;
   }
 
   /// The preparation phase for the sample at `time`: `problem` posed at the predicted start,
   /// `shifted` the plan moved on by a period. Sizes its buffers on the first call.
   void prepare(NativeSolver<Plant>& native, const Problem<Plant>& problem, const Solution<Plant>& shifted,
                double time, const ControllerOptions<Plant>& options) {
-    const bool verify =
-        options.real_time_verify_every > 0 && ++preparations_ % options.real_time_verify_every == 0;
-    const bool ready =
-        native.prepare_into(problem, &shifted, options.preparation_iterations, prepared_, verify);
+    const auto& rt = options.real_time;
+    const bool verify = rt.verify_every > 0 && ++preparations_ % rt.verify_every == 0;
+    const bool ready = native.prepare_into(problem, &shifted, rt.preparation_iterations, prepared_, verify);
     const auto& v = prepared_.verification;
-    const double tolerance = options.inaccurate_plan_tolerance;
+    const double tolerance = options.restart.inaccurate_plan_tolerance;
     const bool degraded =
-        is_failure(prepared_.status) || !(prepared_.max_violation <= options.real_time_max_violation) ||
+        is_failure(prepared_.status) || !(prepared_.max_violation <= rt.max_violation) ||
         (v.performed && !v.passed &&
          !(v.target_error <= tolerance && v.bound_violation <= tolerance && v.path_violation <= tolerance));
     ready_ = ready && !degraded;
@@ -85,9 +85,7 @@ class RealTimeIteration {
 
   /// Whether the prepared system may answer the sample at `now` for `target`.
   bool usable(const Problem<Plant>& problem, const State& target, double now, double sample_time) const {
-    if (!ready_) return false;
-    for (int i = 0; i < Plant::nx; ++i)
-      if (!problem.target_free[static_cast<std::size_t>(i)] && target[i] != target_[i]) return false;
+    if (!ready_ || changed_target(target_, target, problem.target_free)) return false;
     return std::abs(now - time_) <= 0.25 * sample_time;
   }
 

@@ -35,8 +35,8 @@ struct ZooProblem {
   bool settles = true;        ///< the target is an equilibrium: a closed loop can rest there
   std::string features;       ///< what makes it hard, for reports
   /// The controller's regulation near the target where its defaults do not settle the plant
-  /// under noise (ControllerOptions::regulation_weight, regulation_radius,
-  /// regulation_min_interval, state_scale); radius zero: the defaults.
+  /// under noise (ControllerOptions::regulation: weight, radius, min_interval, state_scale);
+  /// radius zero: the defaults.
   struct Regulation {
     double weight = 0.0, radius = 0.0, min_interval = 0.0;
     StateOf<Plant> state_scale = StateOf<Plant>::Ones();
@@ -44,10 +44,10 @@ struct ZooProblem {
     template <class ControllerOptions>
     void apply_to(ControllerOptions& o) const {
       if (!(radius > 0.0)) return;
-      o.regulation_weight.setConstant(weight);
-      o.regulation_radius = radius;
-      o.regulation_min_interval = min_interval;
-      o.state_scale = state_scale;
+      o.regulation.weight.setConstant(weight);
+      o.regulation.radius = radius;
+      o.regulation.min_interval = min_interval;
+      o.regulation.state_scale = state_scale;
     }
   } regulation;
 };
