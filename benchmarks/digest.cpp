@@ -6,10 +6,10 @@
 // Hashes (FNV-1a over the bytes) every status, iteration count, T, interval length, control,
 // node and multiplier of: the paper's Table I cases, cold and warm, on both backends and in
 // every derivative mode; every zoo problem cold on its minimal grid and on 10 and 20
-// intervals, and its multi-stage search from 20 nodes; seeded stress problems of the rocket,
-// Van der Pol and the servo; and closed loops of the servo and the rocket whose wall-clock
-// budgets never bind (so they repeat exactly). Timings are left out. Two builds that print the
-// same digests returned the same bits.
+// intervals, and its multi-stage search from 20 nodes; the stress suite's seeded problems
+// (stress_problems.hpp) of the rocket, Van der Pol and the servo; and closed loops of the
+// servo and the rocket whose wall-clock budgets never bind, so they repeat exactly. Timings
+// are left out. Two builds that print the same digests returned the same bits.
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "bench_stats.hpp"
+#include "stress_problems.hpp"
 
 namespace {
 
@@ -127,10 +128,6 @@ std::string zoo() {
   return d.hex();
 }
 
-double draw(std::mt19937& g, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(g);
-}
-
 template <class Plant, class Make>
 void stress_plant(Digest& d, Make make, std::mt19937& rng, int cases) {
   for (int i = 0; i < cases; ++i) {
@@ -152,39 +149,9 @@ std::string stress() {
   using namespace mintime::plants;
   Digest d;
   std::mt19937 rng(2026);
-  stress_plant<Rocket>(
-      d,
-      [](std::mt19937& g) {
-        auto p = rocket_controller_problem();
-        p.start << draw(g, 0, 2), draw(g, -0.5, 1.7), draw(g, 0.8, 1.0);
-        p.target << draw(g, 3, 15), draw(g, -0.5, 1.7), 0.0;
-        return p;
-      },
-      rng, 20);
-  stress_plant<VanDerPol>(
-      d,
-      [](std::mt19937& g) {
-        auto p = van_der_pol_problem(4);
-        p.substeps = 20;
-        p.interior_checks = 4;
-        p.interval_max = 5.0;
-        p.start << draw(g, -1.5, 1.5), draw(g, -0.8, 0.8);
-        p.target << draw(g, -1.5, 1.5), 0.0;
-        return p;
-      },
-      rng, 20);
-  stress_plant<Servo>(
-      d,
-      [](std::mt19937& g) {
-        auto p = servo_problem(0, 1, 3);
-        p.substeps = 10;
-        p.interval_max = 5.0;
-        p.start << draw(g, -3, 3), draw(g, -5, 5);
-        p.target << draw(g, -3, 3), 0.0;
-        p.time_guess = 1.0;
-        return p;
-      },
-      rng, 20);
+  stress_plant<Rocket>(d, stress_problems::random_rocket, rng, 20);
+  stress_plant<VanDerPol>(d, stress_problems::random_van_der_pol, rng, 20);
+  stress_plant<Servo>(d, stress_problems::random_servo, rng, 20);
   return d.hex();
 }
 

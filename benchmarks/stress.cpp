@@ -30,6 +30,7 @@
 #include <string>
 
 #include "bench_stats.hpp"
+#include "stress_problems.hpp"
 
 namespace {
 
@@ -63,17 +64,8 @@ void record(Tally& t, const mintime::Problem<Plant>& p, const mintime::Solution<
   good ? ++t.verified : ++t.wrong;
 }
 
-double uniform(std::mt19937& rng, double lo, double hi) {
-  return std::uniform_real_distribution<double>(lo, hi)(rng);
-}
-
-/// A random point inside [lo, hi], pushed onto a bound one time in five.
-double draw(std::mt19937& rng, double lo, double hi) {
-  const double r = uniform(rng, 0.0, 1.0);
-  if (r < 0.1) return lo;
-  if (r < 0.2) return hi;
-  return uniform(rng, lo, hi);
-}
+using stress_problems::draw;
+using stress_problems::uniform;
 
 /// The solver under test (--native: the native interior point; default Ipopt).
 mintime::SolverOptions solver_options;
@@ -189,30 +181,9 @@ int main(int argc, char** argv) {
   std::mt19937 rng(seed);
   using namespace mintime::plants;
 
-  auto rocket = [](std::mt19937& g) {
-    auto p = rocket_controller_problem();
-    p.start << draw(g, 0, 2), draw(g, -0.5, 1.7), uniform(g, 0.8, 1.0);
-    p.target << uniform(g, 3, 15), draw(g, -0.5, 1.7), 0.0;
-    return p;
-  };
-  auto vdp = [](std::mt19937& g) {
-    auto p = van_der_pol_problem(4);
-    p.substeps = 20;
-    p.interior_checks = 4;
-    p.interval_max = 5.0;
-    p.start << draw(g, -1.5, 1.5), draw(g, -0.8, 0.8);
-    p.target << draw(g, -1.5, 1.5), 0.0;
-    return p;
-  };
-  auto servo = [](std::mt19937& g) {
-    auto p = servo_problem(0, 1, 3);
-    p.substeps = 10;
-    p.interval_max = 5.0;
-    p.start << draw(g, -3, 3), draw(g, -5, 5);
-    p.target << draw(g, -3, 3), 0.0;
-    p.time_guess = 1.0;
-    return p;
-  };
+  auto rocket = stress_problems::random_rocket;
+  auto vdp = stress_problems::random_van_der_pol;
+  auto servo = stress_problems::random_servo;
   double_integrator_problem(1.0, 1.0);  // the held-out plant is checked against its closed form below
 
   bench::Json root, open;

@@ -24,7 +24,7 @@
 #include <string>
 
 #include "../model.hpp"
-#include "../multistage/multi_stage.hpp"
+#include "../multistage/multi_stage_options.hpp"
 #include "../solvers/solver_options.hpp"
 
 namespace mintime {
