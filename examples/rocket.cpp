@@ -1,4 +1,4 @@
-// rocket — the free-space rocket of the paper, Section III-A (Figure 1).
+// rocket — the free-space rocket of the paper, Section III-A (Figure 1), step by step.
 //
 // Moves the rocket from rest at s = 0 (mass 1) to rest at s = 10 in minimum time, with
 // |u| <= 1, -0.5 <= v <= 1.7 and m >= 0; the final mass is free. On the dynamic grid four
@@ -15,7 +15,6 @@
 //   build/examples/rocket --plot /tmp/rocket.png
 
 #include <mintime/mintime.hpp>
-#include <mintime/plants/paper_plants.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -29,7 +28,40 @@
 namespace {
 
 using mintime::Integrator;
-using mintime::plants::Rocket;
+
+// Step 1, the plant: eq. (7) of the paper, x = [s, v, m] (distance, velocity, mass) and
+// u = thrust, against a quadratic drag, burning fuel as u². The operator is a template, so the
+// library runs it on doubles to simulate and on dual numbers to differentiate it exactly.
+// (mintime::plants::Rocket is the same plant, shared by the tests and benchmarks.)
+struct Rocket {
+  static constexpr int nx = 3;
+  static constexpr int nu = 1;
+  template <class T>
+  void operator()(const Eigen::Matrix<T, nx, 1>& x, const Eigen::Matrix<T, nu, 1>& u,
+                  Eigen::Matrix<T, nx, 1>& dx) const {
+    dx(0) = x(1);                                // s' = v
+    dx(1) = (u(0) - 0.02 * x(1) * x(1)) / x(2);  // v' = (u - 0.02 v²) / m
+    dx(2) = -0.01 * u(0) * u(0);                 // m' = -0.01 u²
+  }
+};
+
+// Step 2, the transition: start, target, bounds, and a rough guess of the total time. The grid
+// (dynamic or uniform), its size and the integrator come from the command line below.
+mintime::Problem<Rocket> paper_problem() {
+  mintime::Problem<Rocket> p;
+  p.start << 0.0, 0.0, 1.0;              // at rest at s = 0, full mass
+  p.target << 10.0, 0.0, 0.0;            // at rest at s = 10 ...
+  p.target_free = {false, false, true};  // ... with whatever mass is left
+  p.control_lower << -1.0;
+  p.control_upper << 1.0;
+  p.state_lower << -mintime::infinity, -0.5, 0.0;
+  p.state_upper << mintime::infinity, 1.7, mintime::infinity;
+  p.intervals = 3;                 // 4 nodes: one interval per arc of the optimum
+  p.integrator = Integrator::RK5;  // 4 RK5 steps per interval: T to 3e-8 of RK4 x 50
+  p.substeps = 4;
+  p.time_guess = 10.0;  // the guess need not be good
+  return p;
+}
 
 const examples::ExampleInfo info{
     "rocket",
@@ -37,13 +69,33 @@ const examples::ExampleInfo info{
     {{"s", "s [m]", "distance"}, {"v", "v [m/s]", "velocity"}, {"m", "m [kg]", "mass"}},
     {{"u", "u [N]", "thrust"}}};
 
-/// --closed-loop: the Controller on the 4-node dynamic grid steers the same Rocket model,
-/// integrated more finely (RK5, 20 steps per 0.1 s sample), from rest at s = 0 to rest at
-/// s = 10. The mass is free and not scheduled: the controller sees it as part of the state.
+/// The grid the flags ask for: the dynamic grid's 4 nodes of RK5 x 4 by default, or the paper's
+/// uniform reference (76 nodes of forward Euler).
+mintime::Problem<Rocket> problem_on_grid(const examples::Flags& flags) {
+  mintime::Problem<Rocket> problem = paper_problem();
+  const bool uniform = flags.grid == mintime::Grid::Uniform;
+  problem.grid = flags.grid;
+  problem.intervals = flags.nodes.value_or(uniform ? 76 : 4) - 1;
+  problem.integrator = flags.integrator.value_or(uniform ? Integrator::Euler : problem.integrator);
+  problem.substeps = flags.substeps.value_or(uniform ? 1 : problem.substeps);
+  problem.interior_checks = flags.checks.value_or(0);
+  const int segments = problem.interior_checks + 1;  // sub-steps must be a multiple of it
+  if (!uniform && !flags.substeps && segments > 1)
+    problem.substeps = (problem.substeps + segments - 1) / segments * segments;
+  return problem;
+}
+
+// Step 3, closing the loop (--closed-loop): the Controller on the 4-node dynamic grid steers a
+// simulated rocket, the same model integrated more finely (RK5, 20 steps per 0.1 s sample),
+// from rest at s = 0 to rest at s = 10. The mass is free and not scheduled: the controller
+// sees it as part of the state.
 int closed_loop(const examples::Flags& flags) {
-  // The paper's bounds, start and target; 20 RK4 steps per interval (enough for a 0.1 s loop)
-  // and a bounded dT for a shifted plan that cannot reach the target.
-  const mintime::Problem<Rocket> problem = mintime::plants::rocket_controller_problem();
+  // The paper's transition; 20 RK4 steps per interval (enough for a 0.1 s loop) and a bounded
+  // dT for a shifted plan that cannot reach the target.
+  mintime::Problem<Rocket> problem = paper_problem();
+  problem.integrator = Integrator::RK4;
+  problem.substeps = 20;
+  problem.interval_max = 20.0;
 
   mintime::ControllerOptions<Rocket> options(flags.solver.backend);
   options.solver.derivatives = flags.solver.derivatives;
@@ -85,29 +137,17 @@ int main(int argc, char** argv) {
       "written, 2 bad arguments");
   examples::parse(app, argc, argv);
   mintime::tune_allocator_for_solver();  // keeps Ipopt's workspaces in the heap (faster solves)
-
   if (flags.mode == examples::Mode::ClosedLoop) return closed_loop(flags);
 
-  // The paper's bounds, start and target, on the grid the flags ask for.
-  const bool uniform = flags.grid == mintime::Grid::Uniform;
-  mintime::Problem<Rocket> problem = mintime::plants::rocket_problem();
-  problem.grid = flags.grid;
-  problem.intervals = flags.nodes.value_or(uniform ? 76 : 4) - 1;
-  problem.integrator = flags.integrator.value_or(uniform ? Integrator::Euler : problem.integrator);
-  problem.substeps = flags.substeps.value_or(uniform ? 1 : problem.substeps);
-  problem.interior_checks = flags.checks.value_or(0);
-  const int segments = problem.interior_checks + 1;  // sub-steps must be a multiple of it
-  if (!uniform && !flags.substeps && segments > 1)
-    problem.substeps = (problem.substeps + segments - 1) / segments * segments;
-
+  const mintime::Problem<Rocket> problem = problem_on_grid(flags);
   if (flags.mode == examples::Mode::Solve) {
-    // An invalid combination (e.g. --substeps 7 --checks 2) comes back as
-    // Status::InvalidProblem with the reason in solution.message.
+    // Step 4, the solve: never throws. An invalid combination (e.g. --substeps 7 --checks 2)
+    // comes back as Status::InvalidProblem with the reason in solution.message.
     const mintime::Solution<Rocket> solution = mintime::Solver<Rocket>(flags.solver).solve(problem);
     return examples::report(info, flags, problem, solution);
   }
-  // The default MultiStageOptions: value_tolerance 1e-4 keeps an interval only if it buys
-  // more than 0.01% of T.
+  // Or the number of interventions found by the multi-stage search (from --nodes): the default
+  // MultiStageOptions keep an interval only if it buys more than 0.01 % of T.
   mintime::MultiStageSolver<Rocket> solver(flags.solver);
   const mintime::MultiStageResult<Rocket> result =
       flags.mode == examples::Mode::MultiStage ? solver.solve(problem) : solver.reduce_at_once(problem);
