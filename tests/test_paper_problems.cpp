@@ -26,14 +26,16 @@ mintime::Solution<Plant> solve(const mintime::Problem<Plant>& p, mintime::Solver
 
 // The returned controls, applied from the start state with RK4 and >= 1000 steps per interval
 // (independent of the NLP's integrator and nodes), must reach the target and respect the bounds
-// at the checked points.
+// after every step within the verification's tolerance (1e-4): where a state rides its bound
+// (Van der Pol's |x'| <= 0.8 arc) a piecewise-constant control bulges past it between the check
+// points, by up to 1e-4 once the solver has refined them, and by up to 3e-2 before.
 template <class Plant>
 void check_resimulation(const mintime::Problem<Plant>& p, const mintime::Solution<Plant>& sol) {
   const auto report = mintime::resimulate(p, sol);
   INFO("target error " << report.target_error << ", bound violation " << report.bound_violation);
   CHECK(report.finite);
   CHECK(report.target_error < 1e-3);
-  CHECK(report.bound_violation < 1e-6);
+  CHECK(report.bound_violation <= mintime::VerificationOptions{}.bound_tolerance);
 }
 
 template <class Plant>
@@ -57,7 +59,7 @@ TEST_CASE("rocket, uniform grid with 76 nodes and forward Euler: the paper's ref
     REQUIRE(sol.status == Status::SolvedInaccurate);
     CHECK(sol.verification.performed);
     CHECK(sol.verification.target_error > 1e-3);
-    CHECK(sol.message.find("re-simulation") != std::string::npos);
+    CHECK(sol.message.find("re-simulated plan misses the target") != std::string::npos);
     CHECK(sol.nodes() == 76);
     CHECK(sol.intervals() == 75);
     CHECK(sol.T == Approx(7.5537).margin(5e-4));

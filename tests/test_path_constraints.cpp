@@ -86,7 +86,10 @@ TEST_CASE("Van der Pol's speed bound as a path constraint with 9 interior checks
     REQUIRE(a.status == Status::Solved);
     REQUIRE(b.status == Status::Solved);
     CHECK(std::abs(a.T - b.T) < 1e-6);
-    CHECK(b.verification.path_violation < 1e-6);
+    // After every fine step, not only at the 9 check points: the arc on the bound bulges past
+    // it between them by less than the verification's tolerance.
+    CHECK(b.verification.path_violation <= mintime::VerificationOptions{}.bound_tolerance);
+    CHECK(b.verification.path_violation == Approx(a.verification.bound_violation).margin(1e-9));
   }
 }
 

@@ -39,6 +39,12 @@ struct Solution {
   std::vector<Control> u;  ///< piecewise-constant controls, one per interval
   std::vector<State> s;    ///< shooting nodes, one per node
   Grid grid = Grid::Dynamic;
+  /// The interior check points and integrator sub-steps per interval the plan was solved and
+  /// verified with: the problem's, or more where the solver refined the check points of a
+  /// plan that crossed a bound between them (VerificationOptions::max_check_refinements). A
+  /// caller that solves the same problem again (a control loop) passes them on.
+  int interior_checks = 0;
+  int substeps = 0;
 
   int iterations = 0;  ///< solver iterations
   /// The native interior point's barrier parameter μ at the returned point (0 from Ipopt).
@@ -64,13 +70,15 @@ struct Solution {
 template <class Plant>
 void clear_keeping_capacity(Solution<Plant>& sol) {
   sol.status = Status::SolverError;
-  if (sol.message.capacity() < 160) sol.message.reserve(160);  // the fixed messages fit
+  if (sol.message.capacity() < 320) sol.message.reserve(320);  // every message the solvers write fits
   sol.message.clear();
   sol.T = std::numeric_limits<double>::quiet_NaN();
   sol.cost = sol.T;
   sol.dt.clear();
   sol.u.clear();
   sol.s.clear();
+  sol.interior_checks = 0;
+  sol.substeps = 0;
   sol.iterations = 0;
   sol.barrier_parameter = 0.0;
   sol.solve_ms = 0.0;

@@ -311,6 +311,8 @@ class Controller {
       std::swap(plan_, sol);  // swaps the buffers; result_ is refilled by the next solve
       warm_ = plan_;
       has_plan_ = true;
+      // Check points the solver had to add stay: the next steps start with them.
+      keep_refined_check_points(problem_, plan_);
       policy_.converged();
       out.u = plan_.u.front();
       return StepStatus::Optimal;

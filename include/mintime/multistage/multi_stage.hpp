@@ -88,6 +88,7 @@ class MultiStageSolver {
     const bool solved = is_success(plan.status) && !plan.primal.empty() && plan.intervals() == p.intervals;
     if (!solved) current = record(log, "n", center_.solve(p, plan));
     if (!is_success(current.status)) return current;
+    keep_refined_check_points(p, current);  // n-1 and n+1 start with the check points n needed
 
     const ControlOf<Plant> range = control_range(p.control_lower, p.control_upper);
     Problem<Plant> p_fewer = p, p_more = p;
@@ -239,6 +240,7 @@ class MultiStageSolver {
       plan = next;
       best = std::min(best, plan.cost);
       p.intervals = plan.intervals();
+      keep_refined_check_points(p, plan);
       r.nodes_per_stage.push_back(plan.nodes());
       r.solution = plan;
       if (unchanged) {

@@ -10,6 +10,7 @@
 // converged plan is re-simulated independently (verification/verification.hpp) before it
 // may count as a success.
 
+#include <cstdio>
 #include <string>
 
 #include "../grids/shooting_nlp.hpp"
@@ -28,6 +29,28 @@ void set_time_and_cost(const Problem<Plant>& problem, Solution<Plant>& sol) {
     sol.cost += problem.final_state_weight.dot(sol.s.back());
 }
 
+/// Why a converged plan failed its verification, naming the bound it breaks, into `message`
+/// (formatted on the stack: no allocation beyond the message's reserved capacity).
+inline void describe_failed_verification(const Verification& v, const VerificationOptions& options,
+                                         std::string& message) {
+  char where[200], text[320];
+  if (!(v.target_error <= options.target_tolerance)) {
+    std::snprintf(text, sizeof text,
+                  "converged, but the re-simulated plan misses the target by %.3g (tolerance %.3g; see "
+                  "Solution::verification)",
+                  v.target_error, options.target_tolerance);
+  } else if (v.worst.kind != BoundKind::None) {
+    v.worst.describe(where, sizeof where);
+    std::snprintf(text, sizeof text,
+                  "converged, but the re-simulated plan breaks a bound: %s (tolerance %.3g)", where,
+                  options.bound_tolerance);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "converged, but the independent re-simulation is not finite (see Solution::verification)");
+  }
+  message.assign(text);
+}
+
 /// Trajectories, T and the largest violation from the final point `x`; then, for a
 /// successful status, the independent verification.
 template <class Plant>
@@ -40,10 +63,7 @@ void finish_solution(ShootingNlp<Plant>& nlp, const double* x, const Problem<Pla
     sol.verification = verify(problem, sol, verification);
     if (!sol.verification.passed) {
       sol.status = Status::SolvedInaccurate;
-      // A fixed text (no allocation on the control path); the errors are in sol.verification.
-      sol.message =
-          "converged, but the independent re-simulation exceeds the verification tolerances (see "
-          "Solution::verification)";
+      describe_failed_verification(sol.verification, verification, sol.message);
     }
   }
 }

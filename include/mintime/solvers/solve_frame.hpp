@@ -71,6 +71,8 @@ template <class Plant>
 bool begin_solve(const Problem<Plant>& problem, const SolverOptions& options, Solution<Plant>& sol) {
   clear_keeping_capacity(sol);
   sol.grid = problem.grid;
+  sol.interior_checks = problem.interior_checks;
+  sol.substeps = problem.substeps;
   if (std::string error = validate(options); !error.empty()) {
     sol.status = Status::InvalidOptions;
     sol.message = "invalid options: " + error;

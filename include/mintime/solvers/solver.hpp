@@ -62,18 +62,30 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
   int max_iterations() const { return options().max_iterations; }
 
   // solve(problem) and solve(problem, warm_start): see SolveByValue.
-  /// See IpoptSolver::solve_into: reuses `sol`'s buffers; `warm` may be null, not `&sol`.
+  /// See SolveFrame::solve_into: reuses `sol`'s buffers; `warm` may be null, not `&sol`.
+  /// A plan that breaks a state or path bound between its check points is solved again with
+  /// more of them (refine_check_points).
   void solve_into(const Problem<Plant>& problem, const Solution<Plant>* warm, Solution<Plant>& sol) {
     if (warm == nullptr) return solve_cold(problem, options().cold_start, sol);
     if (refuse_missing_backend(problem, sol)) return;
+    const auto t0 = std::chrono::steady_clock::now();
     solve_once(problem, warm, sol);
+    refine_check_points(problem, t0, sol, [&](const Problem<Plant>& refined, Solution<Plant>& out) {
+      solve_once(refined, warm, out);
+    });
   }
   /// A solve without a warm start, from one start or the cascade (cold_start.hpp) whatever
   /// the options say; the controller's retry inside a step uses the single start.
   void solve_cold(const Problem<Plant>& problem, ColdStart how, Solution<Plant>& sol) {
     if (refuse_missing_backend(problem, sol)) return;
-    if (how == ColdStart::Cascade) return solve_cascade(problem, sol);
-    solve_once(problem, nullptr, sol);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (how == ColdStart::Cascade) solve_cascade(problem, sol);
+    else solve_once(problem, nullptr, sol);
+    // A refinement round is one start, the paper's guess: the cascade's other starts exist
+    // for a failed solve, and this one converged.
+    refine_check_points(problem, t0, sol, [&](const Problem<Plant>& refined, Solution<Plant>& out) {
+      solve_once(refined, nullptr, out);
+    });
   }
 
  private:
@@ -111,7 +123,9 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       std::snprintf(label, sizeof label, "; %s over %gx time_guess: %s", to_string(start.kind),
                     start.time_factor, to_string(attempt_.status));
       tried += label;
-      if (is_success(attempt_.status)) {
+      // A plan that breaks a bound only between its check points ends the cascade too: the
+      // refinement that follows (refine_check_points) is its remedy, not another start.
+      if (is_success(attempt_.status) || needs_more_check_points(attempt_, options().verification)) {
         std::swap(sol, attempt_);
         sol.message = std::string("cold start cascade: ") + tried;
         break;
@@ -135,6 +149,63 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     }
     sol.iterations = iterations;
     sol.solve_ms = 1e3 * elapsed();
+  }
+
+  /// Adaptive constraint transcription: while the plan converged but its fine re-simulation
+  /// breaks a state or path bound between the NLP's check points, solve again with twice as
+  /// many check points per interval (sub-steps rounded up to a multiple), within what is left
+  /// of the solve's wall-clock budget. Each round starts as a first solve would (`resolve`: the
+  /// paper's guess, or the caller's warm start), not from the plan that broke the bound: that
+  /// plan gains its time inside the gaps, and a solve started there stays in its basin (the
+  /// jerk-limited move of tests/test_verification.cpp). Only where that start fails outright
+  /// does the round start from the plan.
+  /// The plan keeps the check points it holds with (Solution::interior_checks), so a caller
+  /// that solves again does not refine again (keep_refined_check_points).
+  template <class Resolve>
+  void refine_check_points(const Problem<Plant>& problem, std::chrono::steady_clock::time_point t0,
+                           Solution<Plant>& sol, Resolve&& resolve) {
+    const VerificationOptions& v = options().verification;
+    if (!needs_more_check_points(sol, v)) return;
+    const double budget = max_wall_seconds();
+    const int iteration_cap = max_iterations();
+    auto elapsed = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
+    refined_ = problem;
+    int rounds = 0, iterations = sol.iterations;
+    while (needs_more_check_points(sol, v) && rounds < v.max_check_refinements) {
+      const int checks = 2 * (refined_.interior_checks + 1) - 1;
+      const double left = budget - elapsed();
+      if (checks > v.max_interior_checks || !(left > 0.0)) break;
+      refined_.interior_checks = checks;
+      refined_.substeps = (refined_.substeps + checks) / (checks + 1) * (checks + 1);
+      std::swap(sol, refined_plan_);  // refined_plan_: the plan that broke the bound
+      set_budget(left, iteration_cap);
+      resolve(refined_, sol);
+      iterations += sol.iterations;
+      if (!is_success(sol.status) && sol.status != Status::SolvedInaccurate && budget - elapsed() > 0.0) {
+        // That start failed outright with the new rows: start from the plan itself, whose
+        // nodes satisfy the old ones.
+        set_budget(budget - elapsed(), iteration_cap);
+        solve_once(refined_, &refined_plan_, sol);
+        iterations += sol.iterations;
+      }
+      ++rounds;
+      if (!is_success(sol.status) && sol.status != Status::SolvedInaccurate) {
+        std::swap(sol, refined_plan_);  // the refined solves failed: report the plan and its verdict
+        break;
+      }
+    }
+    set_budget(budget, iteration_cap);
+    sol.iterations = iterations;
+    sol.verification.refinements = rounds;
+    sol.solve_ms = 1e3 * elapsed();
+  }
+
+  static bool needs_more_check_points(const Solution<Plant>& sol, const VerificationOptions& v) {
+    return v.max_check_refinements > 0 && sol.status == Status::SolvedInaccurate &&
+           sol.verification.performed && sol.verification.worst.between_checks &&
+           sol.verification.target_error <= v.target_tolerance;
   }
 
   /// One start of the cascade into `out`; false if the start does not apply.
@@ -176,11 +247,25 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
 
   SolverBackend requested_ = default_backend();
   Solution<Plant> attempt_, guess_, fallback_;  // the cascade's buffers
+  Solution<Plant> refined_plan_;                // the refinement's: the plan it improves on
+  Problem<Plant> refined_;                      // the problem with refined check points
 #if defined(MINTIME_WITH_IPOPT) && MINTIME_WITH_IPOPT
   std::variant<NativeSolver<Plant>, IpoptSolver<Plant>> backend_;
 #else
   std::variant<NativeSolver<Plant>> backend_;
 #endif
 };
+
+/// Poses `problem` with the check points and sub-steps that `plan` was solved with where the
+/// solver refined them (Solution::interior_checks), so that the next solve of this problem
+/// (the next stage of a search, the next step of a control loop) starts with them.
+template <class Plant>
+void keep_refined_check_points(Problem<Plant>& problem, const Solution<Plant>& plan) {
+  if (plan.interior_checks <= problem.interior_checks || plan.substeps < 1 ||
+      plan.substeps % (plan.interior_checks + 1) != 0)
+    return;
+  problem.interior_checks = plan.interior_checks;
+  problem.substeps = plan.substeps;
+}
 
 }  // namespace mintime

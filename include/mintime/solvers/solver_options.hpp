@@ -195,6 +195,10 @@ inline std::string validate(const SolverOptions& o) {
     return option_error("verification.target_tolerance", "must be >= 0", v.target_tolerance);
   if (!(v.bound_tolerance >= 0.0))
     return option_error("verification.bound_tolerance", "must be >= 0", v.bound_tolerance);
+  if (v.max_check_refinements < 0)
+    return option_error("verification.max_check_refinements", "must be >= 0", v.max_check_refinements);
+  if (v.max_interior_checks < 0)
+    return option_error("verification.max_interior_checks", "must be >= 0", v.max_interior_checks);
   if (o.backend == SolverBackend::Native) {
     if (!kkt_backend_available(o.native.linear_solver))
       return std::string("native.linear_solver: ") + to_string(o.native.linear_solver) +

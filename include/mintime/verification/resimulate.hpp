@@ -6,10 +6,13 @@
 //
 // The controls u_k are applied for dt_k from the start state with an integrator finer than
 // the NLP's, independent of the shooting nodes the solver returned. The states are checked
-// against the state bounds at every node and at the problem's interior check points, the
-// controls and interval lengths against theirs, the plant's path constraints h(x, u) at the
-// same points, and the final state against the fixed target components.
-
+// against the state bounds, and the plant's path constraints h(x, u) against theirs, after
+// every step of that fine integration, not only where the NLP imposes them (the nodes and the
+// problem's interior check points): a state that is not monotone inside a long interval may
+// cross its bound between those points, and the check must see it. The controls and interval
+// lengths are checked against their bounds, and the final state against the fixed target
+// components. The report names the worst excess, its interval and time, and whether it lies
+// between the NLP's check points (where more check points can remove it).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,6 +21,7 @@
 #include "../integrators/integrator.hpp"
 #include "../problem.hpp"
 #include "../solution.hpp"
+#include "../verification_result.hpp"
 
 namespace mintime {
 
@@ -25,57 +29,91 @@ struct ResimulationReport {
   /// How far x(T) misses its terminal conditions: max over fixed i of |x_i(T) - target_i| beyond
   /// target_tolerance_i, and the excess of the terminal constraints r(x(T)) over their bounds.
   double target_error = std::numeric_limits<double>::infinity();
-  double bound_violation = std::numeric_limits<double>::infinity();  ///< worst state/control/dt bound excess
-  double node_error = std::numeric_limits<double>::infinity();       ///< max |x(t_k) - s_k| over nodes
-  /// Worst excess of the path constraints h(x, u) over their bounds (0 without any), at both
-  /// ends and the interior check points of every interval with its control, as the NLP
-  /// imposes them.
+  /// Worst state/control/dt bound excess, states after every fine integration step.
+  double bound_violation = std::numeric_limits<double>::infinity();
+  double node_error = std::numeric_limits<double>::infinity();  ///< max |x(t_k) - s_k| over nodes
+  /// Worst excess of the path constraints h(x, u) over their bounds (0 without any), after
+  /// every fine integration step, with the interval's control (and at both ends of it).
   double path_violation = std::numeric_limits<double>::infinity();
+  BoundExcess worst;    ///< the largest excess of the two above, and where it is
   bool finite = false;  ///< everything finite
 };
+
+namespace detail {
+/// Keeps the largest excess seen and where it was.
+inline void note_excess(BoundExcess& worst, double excess, BoundKind kind, int index, bool upper,
+                        int interval, double time, bool between_checks) {
+  if (!(excess > worst.excess)) return;
+  worst.kind = kind;
+  worst.index = index;
+  worst.upper = upper;
+  worst.excess = excess;
+  worst.interval = interval;
+  worst.time = time;
+  worst.between_checks = between_checks;
+}
+}  // namespace detail
 
 template <class Plant>
 ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plant>& sol,
                               Integrator method = Integrator::RK4, int min_substeps_per_interval = 1000) {
+  using detail::note_excess;
   ResimulationReport rep;
   using State = StateOf<Plant>;
   const int K = sol.intervals();
   if (K < 1 || static_cast<int>(sol.dt.size()) != K || sol.nodes() != K + 1) return rep;
+  // The fine steps split every segment between the NLP's check points evenly, so the check
+  // points are fine steps too: step j is one of them when j is a multiple of per_segment.
   const int segments = problem.interior_checks + 1;
-  const int substeps = segments * ((min_substeps_per_interval + segments - 1) / segments);
-  double violation = 0.0, node_error = 0.0, path_violation = 0.0;
+  const int per_segment = (std::max(1, min_substeps_per_interval) + segments - 1) / segments;
+  const int substeps = segments * per_segment;
+  BoundExcess worst_bound, worst_path;
+  double node_error = 0.0;
   bool path_finite = true;
   const ControlOf<Plant>* held = nullptr;  // the control applied where the state is checked
   PathPoint<Plant> at;
-  auto check_state = [&](const State& x) {
-    for (int i = 0; i < Plant::nx; ++i)
-      violation = std::max({violation, problem.state_lower[i] - x[i], x[i] - problem.state_upper[i]});
+  auto check_state = [&](const State& x, int k, double t, bool between) {
+    for (int i = 0; i < Plant::nx; ++i) {
+      note_excess(worst_bound, problem.state_lower[i] - x[i], BoundKind::State, i, false, k, t, between);
+      note_excess(worst_bound, x[i] - problem.state_upper[i], BoundKind::State, i, true, k, t, between);
+    }
     if constexpr (path_count<Plant> != 0) {
       if (!held) return;
       path_finite = evaluate_path(problem.plant, x, *held, false, at) && path_finite;
-      for (int r = 0; r < path_count<Plant>; ++r)
-        path_violation =
-            std::max({path_violation, problem.path_lower[r] - at.h[r], at.h[r] - problem.path_upper[r]});
+      for (int r = 0; r < path_count<Plant>; ++r) {
+        note_excess(worst_path, problem.path_lower[r] - at.h[r], BoundKind::Path, r, false, k, t, between);
+        note_excess(worst_path, at.h[r] - problem.path_upper[r], BoundKind::Path, r, true, k, t, between);
+      }
     }
   };
   bool finite = true;
   State x = problem.start;
+  double t_k = 0.0;
   for (int k = 0; k < K; ++k) {
     const auto& u = sol.u[static_cast<std::size_t>(k)];
     const double dt = sol.dt[static_cast<std::size_t>(k)];
     finite = finite && u.allFinite() && std::isfinite(dt);
-    for (int i = 0; i < Plant::nu; ++i)
-      violation = std::max({violation, problem.control_lower[i] - u[i], u[i] - problem.control_upper[i]});
-    violation = std::max({violation, problem.interval_min - dt, dt - problem.interval_max});
+    for (int i = 0; i < Plant::nu; ++i) {
+      note_excess(worst_bound, problem.control_lower[i] - u[i], BoundKind::Control, i, false, k, t_k, false);
+      note_excess(worst_bound, u[i] - problem.control_upper[i], BoundKind::Control, i, true, k, t_k, false);
+    }
+    note_excess(worst_bound, problem.interval_min - dt, BoundKind::IntervalLength, 0, false, k, t_k, false);
+    note_excess(worst_bound, dt - problem.interval_max, BoundKind::IntervalLength, 0, true, k, t_k, false);
     held = &u;
-    check_state(x);
+    check_state(x, k, t_k, false);
     node_error = std::max(node_error, (x - sol.s[static_cast<std::size_t>(k)]).cwiseAbs().maxCoeff());
-    x = integrate_interval(problem.plant, method, x, u, dt, substeps, problem.interior_checks,
-                           [&](int, const State& xi) { check_state(xi); });
+    // Every fine step reports its state (substeps - 1 interior points: all but the end).
+    x = integrate_interval(problem.plant, method, x, u, dt, substeps, substeps - 1,
+                           [&](int point, const State& xi) {
+                             const int step = point + 1;
+                             check_state(xi, k, t_k + dt * step / substeps, step % per_segment != 0);
+                           });
     finite = finite && x.allFinite();
-    if (path_count<Plant> != 0 && k + 1 < K) check_state(x);  // the interval's end, still with u_k
+    t_k += dt;
+    if (path_count<Plant> != 0 && k + 1 < K)
+      check_state(x, k, t_k, false);  // the interval's end, still with u_k
   }
-  check_state(x);
+  check_state(x, K - 1, t_k, false);
   node_error = std::max(node_error, (x - sol.s.back()).cwiseAbs().maxCoeff());
   double target_error = 0.0;
   for (int i = 0; i < Plant::nx; ++i)
@@ -92,9 +130,10 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   rep.finite = finite && path_finite;
   if (rep.finite) {
     rep.target_error = target_error;
-    rep.bound_violation = violation;
+    rep.bound_violation = worst_bound.excess;
     rep.node_error = node_error;
-    rep.path_violation = path_violation;
+    rep.path_violation = worst_path.excess;
+    rep.worst = worst_path.excess > worst_bound.excess ? worst_path : worst_bound;
   }
   return rep;
 }

@@ -7,10 +7,13 @@
 //
 // The controls are re-simulated from the start state with a finer integrator than the NLP's
 // (independent of the returned nodes), and the plan is checked for finiteness, the target
-// error, and bound violations at every node and interior check point, of the controls and of
-// the interval lengths. The solvers run this after a converged solve and report
+// error, the state bounds and path constraints after every step of that fine integration (not
+// only at the nodes and check points where the NLP imposes them), and the bounds of the
+// controls and interval lengths. The solvers run this after a converged solve and report
 // Status::SolvedInaccurate instead of success when it fails: a plan integrated too coarsely
-// (forward Euler with one step per interval, say) then cannot pass as a solution.
+// (forward Euler with one step per interval, say), or one that crosses a state bound inside a
+// long interval, then cannot pass as a solution. Solver refines the check points of the
+// second kind of plan and solves again (max_check_refinements).
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +31,14 @@ struct VerificationOptions {
   double target_tolerance = 1e-3;  ///< max |x_i(T) - target_i| over fixed components, problem units
   double bound_tolerance =
       1e-4;  ///< max bound excess (states, controls, ΔT, path constraints), problem units
+  /// A converged plan that breaks a state or path bound only between its check points (the
+  /// NLP imposes bounds at the nodes and Problem::interior_checks points per interval) is
+  /// solved again, warm, with twice as many check points, until it holds or this many
+  /// rounds have run (adaptive constraint transcription; 0: never). Plans that hold cost
+  /// nothing but the check.
+  int max_check_refinements = 4;
+  /// No refinement goes beyond this many interior check points per interval.
+  int max_interior_checks = 63;
 };
 
 template <class Plant>
@@ -43,6 +54,7 @@ Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol,
   v.bound_violation = r.bound_violation;
   v.node_error = r.node_error;
   v.path_violation = r.path_violation;
+  v.worst = r.worst;
   v.passed = r.finite && r.target_error <= options.target_tolerance &&
              r.bound_violation <= options.bound_tolerance && r.path_violation <= options.bound_tolerance;
   v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
