@@ -79,6 +79,10 @@ struct Verification {
   /// Worst excess of the path constraints h(x, u), at every step of the fine re-simulation.
   double path_violation = 0.0;
   BoundExcess worst;  ///< the largest of those excesses, and where it is
+  /// The worst state or path excess at the nodes and interior check points alone, where the NLP
+  /// imposes the bounds: above the tolerance, more check points cannot help (the NLP's
+  /// integration is too coarse).
+  double check_point_violation = 0.0;
   /// Check-point refinements the solver made before this verdict (VerificationOptions::
   /// max_check_refinements); the plan's own check points are Solution::interior_checks.
   int refinements = 0;

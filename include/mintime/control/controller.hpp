@@ -80,6 +80,8 @@ class Controller {
         solver_(with_budget(options_)),
         multi_stage_(with_budget(options_), options_.multi_stage.search),
         intervals_(problem_.intervals),
+        configured_checks_(problem_.interior_checks),
+        configured_substeps_(problem_.substeps),
         regulation_(options_.regulation, problem_.interval_min),
         policy_(options_),
         options_error_(validate(options_)),
@@ -117,11 +119,14 @@ class Controller {
   /// Median, p99 and max step time, skipping the first `skip` steps (e.g. the cold start).
   StepTiming timing(std::size_t skip = 0) const { return log_.timing(skip); }
 
-  /// Forgets the plan: the next step solves from the paper's initial guess.
+  /// Forgets the plan, and the check points solves added to the problem: the next step solves
+  /// from the paper's initial guess.
   void reset() {
     clear_keeping_capacity(plan_);  // the buffers are kept for reuse
     clear_keeping_capacity(warm_);
     has_plan_ = false;
+    problem_.interior_checks = configured_checks_;  // refined again where the next plan needs it
+    problem_.substeps = configured_substeps_;
     policy_.reset();
     rti_.discard();
     ++search_generation_;  // a background search posed before the reset is dropped
@@ -248,6 +253,7 @@ class Controller {
       return false;
     move_plan(searched_, std::max(0.0, now - posed_at), measured, target, /*grow=*/false);
     std::swap(warm_, searched_);
+    keep_refined_check_points(problem_, warm_);  // the search's grid with the check points it needed
     return true;
   }
 
@@ -433,6 +439,9 @@ class Controller {
   Solution<Plant> searched_;                             ///< a collected background result
   long search_generation_ = 0, search_posed_generation_ = -1;
   int intervals_;
+  /// The problem's check points and sub-steps as configured: the refined ones a solve found
+  /// (keep_refined_check_points) stay until reset().
+  int configured_checks_, configured_substeps_;
   Regulation<Plant> regulation_;  ///< the control cost near the target, and the target control
   RestartPolicy<Plant> policy_;   ///< when the plan is dropped, and a cold solve's budget
   Solution<Plant> plan_;          ///< the plan whose first control is applied (shifted every step)

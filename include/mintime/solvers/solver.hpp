@@ -107,7 +107,8 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     if (!worth_another_start(sol.status)) return;
     const double budget = max_wall_seconds();
     const int iteration_cap = max_iterations();
-    bool kept = false;  // fallback_ holds a failed start worth reporting
+    bool kept = false;                    // fallback_ holds a failed start worth reporting
+    bool stopped_for_refinement = false;  // sol converged but broke a bound between check points
     int iterations = sol.iterations;
     std::string tried = std::string(to_string(StartKind::PaperGuess)) + ": " + to_string(sol.status);
     auto elapsed = [&] {
@@ -125,9 +126,14 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       tried += label;
       // A plan that breaks a bound only between its check points ends the cascade too: the
       // refinement that follows (refine_check_points) is its remedy, not another start.
-      if (is_success(attempt_.status) || needs_more_check_points(attempt_, options().verification)) {
+      if (is_success(attempt_.status)) {
         std::swap(sol, attempt_);
         sol.message = std::string("cold start cascade: ") + tried;
+        break;
+      }
+      if (needs_more_check_points(attempt_, options().verification)) {
+        std::swap(sol, attempt_);  // its message names the bound; the refinement follows
+        stopped_for_refinement = true;
         break;
       }
       // Keep a converged-but-inaccurate plan, else the first failure that is not
@@ -143,7 +149,9 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
       if (attempt_.status == Status::TimeLimit) break;
     }
     set_budget(budget, iteration_cap);
-    if (!is_success(sol.status)) {
+    if (stopped_for_refinement) {
+      sol.message += std::string(" (cold start cascade: ") + tried + ")";
+    } else if (!is_success(sol.status)) {
       if (kept) std::swap(sol, fallback_);
       sol.message += std::string(" (cold start cascade, no start succeeded: ") + tried + ")";
     }
@@ -152,15 +160,17 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
   }
 
   /// Adaptive constraint transcription: while the plan converged but its fine re-simulation
-  /// breaks a state or path bound between the NLP's check points, solve again with twice as
-  /// many check points per interval (sub-steps rounded up to a multiple), within what is left
-  /// of the solve's wall-clock budget. Each round starts as a first solve would (`resolve`: the
-  /// paper's guess, or the caller's warm start), not from the plan that broke the bound: that
-  /// plan gains its time inside the gaps, and a solve started there stays in its basin (the
+  /// breaks a state or path bound between the NLP's check points (and holds at them), solve
+  /// again with 2·(checks + 1) - 1 check points per interval (0, 1, 3, 7, 15, ...; sub-steps
+  /// rounded up to a multiple of checks + 1), within what is left of the call's wall-clock
+  /// budget and iteration cap. Each round starts as a first solve would (`resolve`: the paper's
+  /// guess, or the caller's warm start), not from the plan that broke the bound: that plan
+  /// gained its time inside the gaps, and a solve started there stays in its basin (the
   /// jerk-limited move of tests/test_verification.cpp). Only where that start fails outright
-  /// does the round start from the plan.
-  /// The plan keeps the check points it holds with (Solution::interior_checks), so a caller
-  /// that solves again does not refine again (keep_refined_check_points).
+  /// does the round start from the plan. A round that ends further from holding than the plan
+  /// it started from is dropped. The plan keeps the check points it holds with
+  /// (Solution::interior_checks), so a caller that solves again need not refine again
+  /// (keep_refined_check_points).
   template <class Resolve>
   void refine_check_points(const Problem<Plant>& problem, std::chrono::steady_clock::time_point t0,
                            Solution<Plant>& sol, Resolve&& resolve) {
@@ -176,23 +186,28 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     while (needs_more_check_points(sol, v) && rounds < v.max_check_refinements) {
       const int checks = 2 * (refined_.interior_checks + 1) - 1;
       const double left = budget - elapsed();
-      if (checks > v.max_interior_checks || !(left > 0.0)) break;
+      const int iterations_left = iteration_cap - iterations;
+      if (checks > v.max_interior_checks || !(left > 0.0) || iterations_left < 1) break;
       refined_.interior_checks = checks;
       refined_.substeps = (refined_.substeps + checks) / (checks + 1) * (checks + 1);
       std::swap(sol, refined_plan_);  // refined_plan_: the plan that broke the bound
-      set_budget(left, iteration_cap);
+      set_budget(left, iterations_left);
       resolve(refined_, sol);
       iterations += sol.iterations;
-      if (!is_success(sol.status) && sol.status != Status::SolvedInaccurate && budget - elapsed() > 0.0) {
+      if (!is_success(sol.status) && sol.status != Status::SolvedInaccurate && budget - elapsed() > 0.0 &&
+          iteration_cap - iterations > 0) {
         // That start failed outright with the new rows: start from the plan itself, whose
         // nodes satisfy the old ones.
-        set_budget(budget - elapsed(), iteration_cap);
+        set_budget(budget - elapsed(), iteration_cap - iterations);
         solve_once(refined_, &refined_plan_, sol);
         iterations += sol.iterations;
       }
       ++rounds;
-      if (!is_success(sol.status) && sol.status != Status::SolvedInaccurate) {
-        std::swap(sol, refined_plan_);  // the refined solves failed: report the plan and its verdict
+      const bool failed = !is_success(sol.status) && sol.status != Status::SolvedInaccurate;
+      const bool further = sol.status == Status::SolvedInaccurate && !needs_more_check_points(sol, v) &&
+                           !(sol.verification.worst.excess <= refined_plan_.verification.worst.excess);
+      if (failed || further) {
+        std::swap(sol, refined_plan_);  // report the plan that came closest, and its verdict
         break;
       }
     }
@@ -202,10 +217,13 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     sol.solve_ms = 1e3 * elapsed();
   }
 
+  /// A converged plan that fails its verification only between its check points: the target is
+  /// met, the bounds hold at the nodes and check points, and the worst excess lies between them.
   static bool needs_more_check_points(const Solution<Plant>& sol, const VerificationOptions& v) {
-    return v.max_check_refinements > 0 && sol.status == Status::SolvedInaccurate &&
-           sol.verification.performed && sol.verification.worst.between_checks &&
-           sol.verification.target_error <= v.target_tolerance;
+    const Verification& check = sol.verification;
+    return v.max_check_refinements > 0 && sol.status == Status::SolvedInaccurate && check.performed &&
+           check.worst.between_checks && check.target_error <= v.target_tolerance &&
+           check.check_point_violation <= v.bound_tolerance;
   }
 
   /// One start of the cascade into `out`; false if the start does not apply.

@@ -35,7 +35,9 @@ struct ResimulationReport {
   /// Worst excess of the path constraints h(x, u) over their bounds (0 without any), after
   /// every fine integration step, with the interval's control (and at both ends of it).
   double path_violation = std::numeric_limits<double>::infinity();
-  BoundExcess worst;    ///< the largest excess of the two above, and where it is
+  BoundExcess worst;  ///< the largest excess of the two above, and where it is
+  /// The worst state or path excess at the nodes and the problem's interior check points only.
+  double check_point_violation = std::numeric_limits<double>::infinity();
   bool finite = false;  ///< everything finite
 };
 
@@ -68,21 +70,26 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
   const int per_segment = (std::max(1, min_substeps_per_interval) + segments - 1) / segments;
   const int substeps = segments * per_segment;
   BoundExcess worst_bound, worst_path;
+  double at_check_points = 0.0;  // the state and path excess where the NLP imposes the bounds
   double node_error = 0.0;
   bool path_finite = true;
   const ControlOf<Plant>* held = nullptr;  // the control applied where the state is checked
   PathPoint<Plant> at;
   auto check_state = [&](const State& x, int k, double t, bool between) {
     for (int i = 0; i < Plant::nx; ++i) {
-      note_excess(worst_bound, problem.state_lower[i] - x[i], BoundKind::State, i, false, k, t, between);
-      note_excess(worst_bound, x[i] - problem.state_upper[i], BoundKind::State, i, true, k, t, between);
+      const double below = problem.state_lower[i] - x[i], above = x[i] - problem.state_upper[i];
+      note_excess(worst_bound, below, BoundKind::State, i, false, k, t, between);
+      note_excess(worst_bound, above, BoundKind::State, i, true, k, t, between);
+      if (!between) at_check_points = std::max({at_check_points, below, above});
     }
     if constexpr (path_count<Plant> != 0) {
       if (!held) return;
       path_finite = evaluate_path(problem.plant, x, *held, false, at) && path_finite;
       for (int r = 0; r < path_count<Plant>; ++r) {
-        note_excess(worst_path, problem.path_lower[r] - at.h[r], BoundKind::Path, r, false, k, t, between);
-        note_excess(worst_path, at.h[r] - problem.path_upper[r], BoundKind::Path, r, true, k, t, between);
+        const double below = problem.path_lower[r] - at.h[r], above = at.h[r] - problem.path_upper[r];
+        note_excess(worst_path, below, BoundKind::Path, r, false, k, t, between);
+        note_excess(worst_path, above, BoundKind::Path, r, true, k, t, between);
+        if (!between) at_check_points = std::max({at_check_points, below, above});
       }
     }
   };
@@ -134,6 +141,7 @@ ResimulationReport resimulate(const Problem<Plant>& problem, const Solution<Plan
     rep.node_error = node_error;
     rep.path_violation = worst_path.excess;
     rep.worst = worst_path.excess > worst_bound.excess ? worst_path : worst_bound;
+    rep.check_point_violation = at_check_points;
   }
   return rep;
 }

@@ -33,9 +33,9 @@ struct VerificationOptions {
       1e-4;  ///< max bound excess (states, controls, ΔT, path constraints), problem units
   /// A converged plan that breaks a state or path bound only between its check points (the
   /// NLP imposes bounds at the nodes and Problem::interior_checks points per interval) is
-  /// solved again, warm, with twice as many check points, until it holds or this many
-  /// rounds have run (adaptive constraint transcription; 0: never). Plans that hold cost
-  /// nothing but the check.
+  /// solved again with 2·(checks + 1) - 1 check points (0, 1, 3, 7, 15, ...), until it holds or
+  /// this many rounds have run (adaptive constraint transcription, Solver::refine_check_points;
+  /// 0: never). Plans that hold cost nothing but the check.
   int max_check_refinements = 4;
   /// No refinement goes beyond this many interior check points per interval.
   int max_interior_checks = 63;
@@ -55,6 +55,7 @@ Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol,
   v.node_error = r.node_error;
   v.path_violation = r.path_violation;
   v.worst = r.worst;
+  v.check_point_violation = r.check_point_violation;
   v.passed = r.finite && r.target_error <= options.target_tolerance &&
              r.bound_violation <= options.bound_tolerance && r.path_violation <= options.bound_tolerance;
   v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

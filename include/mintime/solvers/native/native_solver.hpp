@@ -150,6 +150,8 @@ class NativeSolver : public SolveFrame<NativeSolver<Plant>, Plant> {
     ShootingNlp<Plant>& nlp = this->nlp();
     const Problem<Plant>& problem = nlp.problem();
     sol.grid = problem.grid;
+    sol.interior_checks = problem.interior_checks;
+    sol.substeps = problem.substeps;
     const StateOf<Plant> start = measured.cwiseMax(problem.state_lower).cwiseMin(problem.state_upper);
     const StateOf<Plant> change = start - predicted_start_;
     for (int r = 0, rows = nlp.start_rows(); r < rows; ++r)
