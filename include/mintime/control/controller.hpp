@@ -56,6 +56,7 @@
 #include "../grids/resize.hpp"
 #include "../multistage/multi_stage.hpp"
 #include "../solvers/solver.hpp"
+#include "../support/deadline.hpp"
 #include "background_search.hpp"
 #include "control_step.hpp"
 #include "controller_options.hpp"
@@ -193,8 +194,7 @@ class Controller {
       lengthen_first_interval(shifted_, problem_, problem_.first_interval_min);
       rti_.prepare(*native, problem_, shifted_, last_time_ + period, options_);
     }
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms = milliseconds_since(t0);
     if (!log_.empty()) log_.newest().step_ms += ms;
     return ms;
   }
@@ -389,7 +389,7 @@ class Controller {
     last_u_ = out.u;
     out.nodes = has_plan_ ? plan_.nodes() : 0;
     out.T = has_plan_ ? plan_.T : 0.0;
-    out.step_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    out.step_ms = milliseconds_since(t0);
     out.feedback_ms = out.step_ms;
     log_.record(out);
     return out;
@@ -415,10 +415,6 @@ class Controller {
     solver_.solve_cold(problem_, how, sol);
     const SolverOptions& step = options_.solver;
     solver_.set_budget(std::min(step.max_wall_seconds, options_.budgets.step_seconds), step.max_iterations);
-  }
-
-  static double seconds_since(std::chrono::steady_clock::time_point t0) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
   static SolverOptions with_budget(const ControllerOptions<Plant>& o) {

@@ -49,6 +49,7 @@
 
 #include "../grids/resize.hpp"
 #include "../solvers/solver.hpp"
+#include "../support/deadline.hpp"
 #include "arc_structure.hpp"
 #include "multi_stage_options.hpp"
 #include "multi_stage_result.hpp"
@@ -156,7 +157,7 @@ class MultiStageSolver {
     } else {
       r.message = "the first solve failed: " + first.message;
     }
-    r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    r.wall_ms = milliseconds_since(t0);
     return r;
   }
 
@@ -196,9 +197,7 @@ class MultiStageSolver {
 
   MultiStageResult<Plant> run(const Problem<Plant>& problem, const Solution<Plant>* initial) {
     const auto t0 = std::chrono::steady_clock::now();
-    auto elapsed = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
+    auto elapsed = [&] { return seconds_since(t0); };
     MultiStageResult<Plant> r;
     if (refused(problem, r)) return r;
     Problem<Plant> p = problem;

@@ -17,6 +17,7 @@
 #include <utility>
 #include <variant>
 
+#include "../support/deadline.hpp"
 #include "cold_start.hpp"
 #include "native/native_solver.hpp"
 #include "solver_options.hpp"
@@ -111,9 +112,7 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     bool stopped_for_refinement = false;  // sol converged but broke a bound between check points
     int iterations = sol.iterations;
     std::string tried = std::string(to_string(StartKind::PaperGuess)) + ": " + to_string(sol.status);
-    auto elapsed = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
+    auto elapsed = [&] { return seconds_since(t0); };
     char label[96];
     for (std::size_t a = 1; a < std::size(kColdStartCascade); ++a) {
       const ColdStartAttempt start = kColdStartCascade[a];
@@ -178,9 +177,7 @@ class Solver : public SolveByValue<Solver<Plant>, Plant> {
     if (!needs_more_check_points(sol, v)) return;
     const double budget = max_wall_seconds();
     const int iteration_cap = max_iterations();
-    auto elapsed = [&] {
-      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    };
+    auto elapsed = [&] { return seconds_since(t0); };
     refined_ = problem;
     int rounds = 0, iterations = sol.iterations;
     while (needs_more_check_points(sol, v) && rounds < v.max_check_refinements) {

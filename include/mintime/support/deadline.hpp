@@ -4,6 +4,7 @@
 //   const auto t0 = std::chrono::steady_clock::now();
 //   const auto deadline = mintime::deadline_after(t0, options.max_wall_seconds);
 //   while (std::chrono::steady_clock::now() < deadline) iterate();
+//   const double left = options.max_wall_seconds - mintime::seconds_since(t0);
 //
 // An infinite budget never expires (time_point::max(), not an overflowing sum), and a negative
 // one has expired at t0.
@@ -20,6 +21,11 @@ inline std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_
   if (!std::isfinite(seconds)) return std::chrono::steady_clock::time_point::max();
   return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                      std::chrono::duration<double>(std::max(0.0, seconds)));
+}
+
+/// Seconds since `start`.
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 /// Milliseconds since `start`.

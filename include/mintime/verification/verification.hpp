@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "../support/deadline.hpp"
 #include "../verification_result.hpp"
 #include "resimulate.hpp"
 
@@ -58,7 +59,7 @@ Verification verify(const Problem<Plant>& problem, const Solution<Plant>& sol,
   v.check_point_violation = r.check_point_violation;
   v.passed = r.finite && r.target_error <= options.target_tolerance &&
              r.bound_violation <= options.bound_tolerance && r.path_violation <= options.bound_tolerance;
-  v.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  v.ms = milliseconds_since(t0);
   return v;
 }
 
